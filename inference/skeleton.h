@@ -1,0 +1,51 @@
+// The avatar skeleton (data: names, parents, rest offsets) and forward kinematics.
+// Frame: OpenXR convention, metres, +Y up, -Z forward, +X to the avatar's right (its left side
+// is at -X). The rest pose is a T-pose standing on the floor (y = 0).
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace intentbody {
+
+// Indices of the default 25-joint avatar (the order of default_skeleton()).
+enum AvatarJoint : int {
+    kHips, kSpine, kSpine1, kSpine2, kNeck, kHead, kHeadTopEnd,
+    kLeftShoulder, kLeftArm, kLeftForeArm, kLeftHand,
+    kRightShoulder, kRightArm, kRightForeArm, kRightHand,
+    kLeftUpLeg, kLeftLeg, kLeftFoot, kLeftToeBase, kLeftToeEnd,
+    kRightUpLeg, kRightLeg, kRightFoot, kRightToeBase, kRightToeEnd,
+    kAvatarJointCount
+};
+inline constexpr int kNumAvatarJoints = kAvatarJointCount;  // 25
+
+struct Skeleton {
+    std::vector<std::string> names;
+    std::vector<int> parents;               // -1 for the root; parents[j] < j
+    std::vector<Eigen::Vector3f> offsets;   // rest offset from the parent (root: rest position)
+
+    int size() const { return static_cast<int>(names.size()); }
+    int index_of(std::string_view name) const;  // -1 when absent
+    // Height of the highest joint above the floor in the rest pose (the avatar's height).
+    float height() const;
+    Skeleton scaled(float factor) const;
+    Skeleton scaled_to_height(float height_m) const { return scaled(height_m / height()); }
+    // Throws std::invalid_argument naming the first problem (sizes, parent order, finite offsets).
+    void validate() const;
+};
+
+// The default avatar: 25 joints, 1.75 m tall.
+const Skeleton& default_skeleton();
+
+// World positions and orientations from local joint rotations. `root_position` is the root
+// joint's world position. Outputs must hold skeleton.size() entries. Does not allocate.
+void forward_kinematics(const Skeleton& skeleton, const Eigen::Quaternionf* local_rotations,
+                        const Eigen::Vector3f& root_position, Eigen::Vector3f* out_positions,
+                        Eigen::Quaternionf* out_orientations);
+
+// Rest-pose world positions (all local rotations identity, root at its rest offset).
+std::vector<Eigen::Vector3f> rest_positions(const Skeleton& skeleton);
+
+}  // namespace intentbody

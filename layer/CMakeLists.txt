@@ -1,0 +1,1 @@
+# (owned by the layer work; replaced by the foundation issue)

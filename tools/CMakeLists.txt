@@ -1,0 +1,11 @@
+# The `intentbody` command: one file per subcommand (cmd_*.cpp), each registers itself (cli.h).
+file(GLOB INTENTBODY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(intentbody ${INTENTBODY_CLI_SOURCES})
+target_link_libraries(intentbody PRIVATE IntentBody::inference)
+target_compile_definitions(intentbody PRIVATE INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}")
+install(TARGETS intentbody RUNTIME DESTINATION bin)
+foreach(sub demo_client)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
