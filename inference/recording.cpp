@@ -1,0 +1,166 @@
+#include "inference/recording.h"
+
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace intentbody {
+namespace {
+
+constexpr int kColumns = 23;
+
+[[noreturn]] void fail(const std::string& name, size_t line, const std::string& why) {
+    throw std::runtime_error(name + ":" + std::to_string(line) + ": " + why);
+}
+
+int format_sample(char* out, size_t cap, const TrackingSample& s, double t) {
+    auto pq = [](const Pose& p) {
+        return std::array<float, 7>{p.position.x(), p.position.y(), p.position.z(), p.orientation.x(),
+                                    p.orientation.y(), p.orientation.z(), p.orientation.w()};
+    };
+    const auto h = pq(s.head), l = pq(s.left), r = pq(s.right);
+    return std::snprintf(out, cap,
+                         "%.6f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.7f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.7f,"
+                         "%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.7f,%u\n",
+                         t, h[0], h[1], h[2], h[3], h[4], h[5], h[6], l[0], l[1], l[2], l[3], l[4], l[5], l[6], r[0],
+                         r[1], r[2], r[3], r[4], r[5], r[6], static_cast<unsigned>(s.flags));
+}
+
+}  // namespace
+
+Recording parse_recording(const std::string& text, const std::string& name) {
+    Recording rec;
+    std::istringstream in(text);
+    std::string line;
+    size_t lineno = 0;
+    bool header_seen = false;
+    double last_t = -INFINITY;
+    while (std::getline(in, line)) {
+        ++lineno;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty()) continue;
+        if (line[0] == '#') {
+            rec.comments.push_back(line.substr(1));
+            continue;
+        }
+        if (!header_seen) {
+            if (line != kRecordingHeader)
+                fail(name, lineno, std::string("expected the header line '") + kRecordingHeader + "'");
+            header_seen = true;
+            continue;
+        }
+        double v[kColumns];
+        const char* p = line.data();
+        const char* end = line.data() + line.size();
+        for (int c = 0; c < kColumns; ++c) {
+            const char* field_end = static_cast<const char*>(std::memchr(p, ',', end - p));
+            if (!field_end) field_end = end;
+            if (c < kColumns - 1 && field_end == end)
+                fail(name, lineno, "expected " + std::to_string(kColumns) + " columns, found " + std::to_string(c + 1));
+            auto [ptr, ec] = std::from_chars(p, field_end, v[c]);
+            if (ec != std::errc() || ptr != field_end || !std::isfinite(v[c]))
+                fail(name, lineno,
+                     "column " + std::to_string(c + 1) + " is '" + std::string(p, field_end) + "', expected a finite number");
+            p = field_end + 1;
+            if (c == kColumns - 1 && field_end != end)
+                fail(name, lineno, "expected " + std::to_string(kColumns) + " columns, found more");
+        }
+        if (v[0] < last_t) fail(name, lineno, "t goes backwards (" + std::to_string(v[0]) + " after " + std::to_string(last_t) + ")");
+        last_t = v[0];
+        const double flags = v[kColumns - 1];
+        if (flags < 0 || flags > 7 || flags != std::floor(flags))
+            fail(name, lineno, "flags is " + std::to_string(flags) + ", expected an integer bitmask 0..7");
+        TrackingSample s;
+        s.t = v[0];
+        Pose* poses[3] = {&s.head, &s.left, &s.right};
+        for (int k = 0; k < 3; ++k) {
+            const double* b = v + 1 + 7 * k;
+            poses[k]->position = Eigen::Vector3f(float(b[0]), float(b[1]), float(b[2]));
+            Eigen::Quaternionf q(float(b[6]), float(b[3]), float(b[4]), float(b[5]));
+            const float n = q.norm();
+            if (!(n > 0.5f && n < 1.5f))
+                fail(name, lineno, "quaternion " + std::to_string(k + 1) + " has norm " + std::to_string(n) + ", expected 1");
+            poses[k]->orientation = q.normalized();
+        }
+        s.flags = static_cast<uint32_t>(flags);
+        rec.samples.push_back(s);
+    }
+    if (!header_seen) fail(name, lineno, std::string("no header line; expected '") + kRecordingHeader + "'");
+    return rec;
+}
+
+Recording read_recording(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    return parse_recording(ss.str(), path);
+}
+
+void write_recording(const std::string& path, const Recording& rec) {
+    RecordingWriter w;
+    std::string err;
+    if (!w.open(path, rec.comments, &err)) throw std::runtime_error(err);
+    for (const auto& s : rec.samples) w.append(s);
+    if (!w.flush()) throw std::runtime_error(path + ": write failed");
+    w.close();
+}
+
+RecordingWriter::~RecordingWriter() { close(); }
+
+bool RecordingWriter::open(const std::string& path, const std::vector<std::string>& comments, std::string* out_error) {
+    close();
+    file_ = std::fopen(path.c_str(), "wb");
+    if (!file_) {
+        if (out_error) *out_error = path + ": cannot create (" + std::strerror(errno) + ")";
+        return false;
+    }
+    std::setvbuf(file_, nullptr, _IONBF, 0);  // we buffer whole lines ourselves
+    buffer_.assign(256 * 1024, '\0');
+    used_ = 0;
+    count_ = 0;
+    std::string head;
+    for (const auto& c : comments) head += "#" + c + "\n";
+    head += kRecordingHeader;
+    head += "\n";
+    if (std::fwrite(head.data(), 1, head.size(), file_) != head.size()) {
+        if (out_error) *out_error = path + ": write failed";
+        close();
+        return false;
+    }
+    return true;
+}
+
+void RecordingWriter::append(const TrackingSample& s) {
+    if (!file_) return;
+    if (count_ == 0) t0_ = s.t;
+    char line[512];
+    const int n = format_sample(line, sizeof line, s, s.t - t0_);
+    if (n <= 0 || n >= int(sizeof line)) return;
+    if (used_ + n > buffer_.size() && !flush()) return;
+    std::memcpy(buffer_.data() + used_, line, n);
+    used_ += n;
+    ++count_;
+}
+
+bool RecordingWriter::flush() {
+    if (!file_) return false;
+    if (used_ == 0) return true;
+    const bool ok = std::fwrite(buffer_.data(), 1, used_, file_) == used_;
+    used_ = 0;
+    return ok && std::fflush(file_) == 0;
+}
+
+void RecordingWriter::close() {
+    if (!file_) return;
+    flush();
+    std::fclose(file_);
+    file_ = nullptr;
+}
+
+}  // namespace intentbody

@@ -1,0 +1,53 @@
+// The input-recording CSV (docs/formats.md): header line, '#' comment lines, one sample a line.
+#pragma once
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "inference/tracking.h"
+
+namespace intentbody {
+
+inline constexpr const char* kRecordingHeader =
+    "t,head_px,head_py,head_pz,head_qx,head_qy,head_qz,head_qw,"
+    "lhand_px,lhand_py,lhand_pz,lhand_qx,lhand_qy,lhand_qz,lhand_qw,"
+    "rhand_px,rhand_py,rhand_pz,rhand_qx,rhand_qy,rhand_qz,rhand_qw,flags";
+
+struct Recording {
+    std::vector<std::string> comments;  // without the leading '#', in file order
+    std::vector<TrackingSample> samples;
+};
+
+// Throws std::runtime_error "FILE:LINE: reason" for the first malformed line.
+Recording read_recording(const std::string& path);
+Recording parse_recording(const std::string& text, const std::string& name = "<text>");
+void write_recording(const std::string& path, const Recording& rec);
+
+// Appends samples to a CSV. Lines are formatted into a preallocated buffer and written whole, so
+// the file on disk always ends at a line boundary (a crash loses at most the unflushed lines).
+// append() does not allocate while the buffer has room; flush() writes and fflushes.
+class RecordingWriter {
+public:
+    RecordingWriter() = default;
+    ~RecordingWriter();
+    RecordingWriter(const RecordingWriter&) = delete;
+    RecordingWriter& operator=(const RecordingWriter&) = delete;
+
+    // Creates/truncates `path`, writes the comments and the header. False (with `out_error`) on failure.
+    bool open(const std::string& path, const std::vector<std::string>& comments, std::string* out_error);
+    bool is_open() const { return file_ != nullptr; }
+    // `t` is written relative to the first appended sample's time.
+    void append(const TrackingSample& s);
+    bool flush();
+    void close();
+    size_t samples_written() const { return count_; }
+
+private:
+    std::FILE* file_ = nullptr;
+    std::vector<char> buffer_;
+    size_t used_ = 0;
+    size_t count_ = 0;
+    double t0_ = 0.0;
+};
+
+}  // namespace intentbody
