@@ -1,0 +1,82 @@
+// The streaming estimator: app-rate tracking samples in, full-body frames out at the model rate.
+//   resampler -> features -> pose network -> decode rotations -> root network (on the predicted
+//   pose vector) -> accumulate the root -> forward kinematics, scaled to the user.
+// The layer's worker and the evaluator both drive exactly this class.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "inference/features.h"
+#include "inference/model.h"
+#include "inference/network.h"
+#include "inference/resampler.h"
+#include "inference/skeleton.h"
+
+namespace intentbody {
+
+inline constexpr int kMaxBodyJoints = 25;
+
+// One estimated body. World = the base space of the input samples (metres, +Y up, floor y = 0).
+struct BodyFrame {
+    double t = 0.0;  // model-grid time, same clock as the input samples
+    bool valid = false;
+    int joint_count = 0;
+    std::array<Eigen::Vector3f, kMaxBodyJoints> positions;
+    std::array<Eigen::Quaternionf, kMaxBodyJoints> orientations;  // world orientations
+};
+
+struct EstimatorOptions {
+    float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion
+    // true (seated intent): the avatar starts at the seat origin and moves only by the root
+    // network. false (standing): the Hips' horizontal position also follows the head's floor
+    // projection with time constant follow_head_s, so a user walking in the room is followed.
+    bool seated = true;
+    float follow_head_s = 0.5f;
+    WeightStorage storage = WeightStorage::kFloat32;
+    ResamplerOptions resampler;
+};
+
+class Estimator {
+public:
+    // Throws std::invalid_argument when the model's parts do not fit together (feature set vs
+    // pose input size, pose output vs skeleton, root input/output sizes, > 25 joints).
+    explicit Estimator(Model model, EstimatorOptions options = {});
+    double frame_rate_hz() const { return features_.frame_rate_hz(); }
+    const Model& model() const { return model_; }
+    const Skeleton& skeleton() const { return skeleton_; }  // scaled to the user
+    void reset();
+    // Takes one sample at the app's time. Returns true with the newest produced model frame in
+    // *out whenever at least one model frame was produced. No allocation; never throws.
+    bool push(const TrackingSample& app_rate_sample, BodyFrame* out);
+    // One model-rate sample straight into the networks (no resampling); used by push() and by
+    // offline evaluation on already resampled data. No allocation.
+    void step_model_frame(const TrackingSample& model_rate_sample, BodyFrame* out);
+    // The last pose vector and root vector produced (network units, see pose_codec.h).
+    const float* last_pose_vector() const { return pose_out_.data(); }
+    const float* last_root_vector() const { return root_out_.data(); }
+
+private:
+    void restart_state();
+    Model model_;
+    EstimatorOptions opt_;
+    Skeleton skeleton_;
+    float scale_ = 1.f;
+    Resampler resampler_;
+    FeatureBuilder features_;
+    LstmNetwork pose_net_, root_net_;
+    std::vector<float> feat_, pose_out_, root_out_;
+    std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
+    bool have_root_ = false;
+    Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();
+    std::array<ResampledSample, Resampler::kMaxOutputsPerPush> resampled_;
+};
+
+// A model with random weights (uniform +-1/sqrt(H), as PyTorch initialises nn.LSTM), unit
+// normalisation and the default skeleton; for tests and benchmarks.
+Model random_model(int hidden, uint32_t seed, int layers = 1, RotationRep rep = RotationRep::kAxisAngle,
+                   const std::string& feature_set = "paper30");
+
+}  // namespace intentbody

@@ -1,0 +1,28 @@
+// Model files: safetensors (u64 little-endian header length, JSON header, little-endian tensors)
+// with PyTorch tensor names (model.h) and `__metadata__` carrying the model description:
+//   "intentbody": JSON text {format_version, frame_rate_hz, feature_frame, rotation, feature_set,
+//                 mode, skeleton: {names, parents, offsets}, provenance: {...}}
+// load_model / save_model (declared in model.h) are implemented in model_file.cpp. Full format
+// in docs/formats.md, section "Model file".
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "inference/model.h"
+
+namespace intentbody {
+
+// Every load problem: "FILE: tensor/field: expected X, found Y".
+class ModelError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Parses a whole file already in memory (`name` is used in messages). Throws ModelError.
+Model parse_model(const std::string& bytes, const std::string& name);
+// Serialises a model to safetensors bytes. Throws ModelError when the model is inconsistent.
+std::string serialize_model(const Model& model);
+// Checks shapes and values of a model in memory (what load_model checks after parsing).
+void validate_model(const Model& model, const std::string& name);
+
+}  // namespace intentbody
