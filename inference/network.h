@@ -38,13 +38,24 @@ public:
     void step(const float* in, float* out);
 
 private:
-    struct Layer;
+    // One LSTM layer, packed for streaming: hidden units in blocks of kUnitBlock; per block, for
+    // each input k of [x | h_prev], the 4 gates x kUnitBlock weights are contiguous.
+    static constexpr int kUnitBlock = 16;
+    struct Layer {
+        int in = 0, hidden = 0, padded = 0;  // padded: hidden rounded up to 2 * kUnitBlock
+        Eigen::VectorXf w32;                       // fp32 panels (empty when bf16)
+        Eigen::Matrix<uint16_t, Eigen::Dynamic, 1> w16;  // bf16 panels (empty when fp32)
+        Eigen::VectorXf bias;   // b_ih + b_hh, in panel order [4 * padded]
+        Eigen::VectorXf xh;     // [in + padded]: this step's input, then h_prev
+        Eigen::VectorXf c;      // [padded] cell state
+        Eigen::VectorXf h_new;  // [padded]
+    };
     int in_ = 0, hidden_ = 0, out_ = 0;
     WeightStorage storage_;
     std::vector<Layer> layers_;
-    std::vector<float> in_mean_, in_inv_std_, out_mean_, out_std_;
-    std::vector<float> fc_w_, fc_b_;  // fc weight row-major [out, H]
-    std::vector<float> x_;            // scratch: normalised input
+    Eigen::VectorXf in_mean_, in_inv_std_, out_mean_, out_std_;
+    MatrixRM fc_w_;  // [out, H]
+    Eigen::VectorXf fc_b_;
 };
 
 }  // namespace intentbody
