@@ -81,7 +81,7 @@ Recording parse_recording(const std::string& text, const std::string& name) {
         for (int k = 0; k < 3; ++k) {
             const double* b = v + 1 + 7 * k;
             poses[k]->position = Eigen::Vector3f(float(b[0]), float(b[1]), float(b[2]));
-            Eigen::Quaternionf q(float(b[6]), float(b[3]), float(b[4]), float(b[5]));
+            Eigen::Quaternionf q{float(b[6]), float(b[3]), float(b[4]), float(b[5])};
             const float n = q.norm();
             if (!(n > 0.5f && n < 1.5f))
                 fail(name, lineno, "quaternion " + std::to_string(k + 1) + " has norm " + std::to_string(n) + ", expected 1");
