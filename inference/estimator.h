@@ -68,6 +68,7 @@ private:
     FeatureBuilder features_;
     LstmNetwork pose_net_, root_net_;
     std::vector<float> feat_, pose_out_, root_out_;
+    int head_joint_ = -1;  // "Head" in the skeleton, for the standing head follow
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     bool have_root_ = false;
     Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();

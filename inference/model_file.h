@@ -20,7 +20,8 @@ public:
 
 // Parses a whole file already in memory (`name` is used in messages). Throws ModelError.
 Model parse_model(const std::string& bytes, const std::string& name);
-// Serialises a model to safetensors bytes. Throws ModelError when the model is inconsistent.
+// Serialises a model to safetensors bytes (all tensors F32). save_model also parses the bytes back
+// before writing, so an inconsistent model throws ModelError instead of producing a bad file.
 std::string serialize_model(const Model& model);
 // Checks shapes and values of a model in memory (what load_model checks after parsing).
 void validate_model(const Model& model, const std::string& name);

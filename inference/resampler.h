@@ -41,7 +41,8 @@ private:
     ResamplerOptions opt_;
     bool started_ = false, pending_restart_ = true;
     TrackingSample prev_;          // last sanitized app sample (all points filled)
-    double next_t_ = 0.0;          // next grid time
+    double grid_t0_ = 0.0;         // grid times are grid_t0_ + k / rate (no accumulated drift)
+    long long next_k_ = 0;
     double last_valid_t_[3] = {0, 0, 0};
     Pose last_valid_[3];
 };

@@ -1,0 +1,149 @@
+#include "inference/estimator.h"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "inference/pose_codec.h"
+
+namespace intentbody {
+namespace {
+
+Model& checked(Model& m) {
+    const int J = m.skeleton.size();
+    m.skeleton.validate();
+    if (J > kMaxBodyJoints)
+        throw std::invalid_argument("skeleton: expected at most " + std::to_string(kMaxBodyJoints) + " joints, found " +
+                                    std::to_string(J));
+    const int fd = feature_dims(m.meta.feature_set);
+    if (m.pose.input_size() != fd)
+        throw std::invalid_argument("pose network input: expected " + std::to_string(fd) + " (feature set " +
+                                    m.meta.feature_set + "), found " + std::to_string(m.pose.input_size()));
+    const int pd = pose_dims(m.meta.rotation, J);
+    if (m.pose.output_size() != pd)
+        throw std::invalid_argument("pose network output: expected " + std::to_string(pd) + ", found " +
+                                    std::to_string(m.pose.output_size()));
+    if (m.root.input_size() != pd)
+        throw std::invalid_argument("root network input: expected " + std::to_string(pd) + ", found " +
+                                    std::to_string(m.root.input_size()));
+    if (m.root.output_size() != kRootDims)
+        throw std::invalid_argument("root network output: expected 3, found " + std::to_string(m.root.output_size()));
+    return m;
+}
+
+}  // namespace
+
+Estimator::Estimator(Model model, EstimatorOptions options)
+    : model_(std::move(checked(model))),
+      opt_(options),
+      skeleton_(options.user_height_m > 0.f ? model_.skeleton.scaled_to_height(options.user_height_m) : model_.skeleton),
+      scale_(options.user_height_m > 0.f ? options.user_height_m / model_.skeleton.height() : 1.f),
+      resampler_(model_.meta.frame_rate_hz, options.resampler),
+      features_(model_.meta),
+      pose_net_(model_.pose, options.storage),
+      root_net_(model_.root, options.storage),
+      feat_(size_t(features_.dims())),
+      pose_out_(size_t(pose_net_.output_size())),
+      root_out_(size_t(kRootDims)),
+      head_joint_(skeleton_.index_of("Head")) {
+    reset();
+}
+
+void Estimator::restart_state() {
+    features_.reset();
+    pose_net_.reset();
+    root_net_.reset();
+    have_root_ = false;
+}
+
+void Estimator::reset() {
+    resampler_.reset();
+    restart_state();
+}
+
+bool Estimator::push(const TrackingSample& s, BodyFrame* out) {
+    const int n = resampler_.push(s, resampled_.data());
+    for (int i = 0; i < n; ++i) {
+        if (resampled_[size_t(i)].restart) restart_state();
+        step_model_frame(resampled_[size_t(i)].sample, out);
+    }
+    return n > 0;
+}
+
+void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
+    const int J = skeleton_.size();
+    features_.push(s, feat_.data());
+    pose_net_.step(feat_.data(), pose_out_.data());
+    root_net_.step(pose_out_.data(), root_out_.data());  // root network runs on the *predicted* pose
+    decode_pose(model_.meta.rotation, pose_out_.data(), J, local_.data());
+    const SeatFrame& seat = features_.seat_frame();
+    local_[0] = hips_in_world(local_[0], seat.yaw);
+    Eigen::Vector3f step(root_out_[0], root_out_[1], root_out_[2]);
+    if (!step.allFinite()) step = Eigen::Vector3f(0.f, hips_.y() / scale_, 0.f);
+    step *= scale_;
+    if (!have_root_) {
+        hips_ = Eigen::Vector3f(seat.origin.x(), step.y(), seat.origin.z());
+        have_root_ = true;
+    } else {
+        hips_ = apply_root_step(hips_, step, seat.yaw);
+    }
+    forward_kinematics(skeleton_, local_.data(), hips_, out->positions.data(), out->orientations.data());
+    if (!opt_.seated && head_joint_ >= 0 && opt_.follow_head_s > 0.f) {
+        // Standing: pull the avatar horizontally so its head drifts to the user's head.
+        const size_t head = size_t(head_joint_);
+        const float alpha = 1.f - std::exp(-1.f / (float(frame_rate_hz()) * opt_.follow_head_s));
+        Eigen::Vector3f err = s.head.position - out->positions[head];
+        err.y() = 0.f;
+        if (err.allFinite()) {
+            hips_ += alpha * err;
+            for (int j = 0; j < J; ++j) out->positions[size_t(j)] += alpha * err;
+        }
+    }
+    out->t = s.t;
+    out->valid = true;
+    out->joint_count = J;
+}
+
+Model random_model(int hidden, uint32_t seed, int layers, RotationRep rep, const std::string& feature_set) {
+    std::mt19937 rng(seed);
+    auto net = [&](int in, int out) {
+        const float k = 1.f / std::sqrt(float(hidden));
+        std::uniform_real_distribution<float> u(-k, k);
+        auto fill = [&](auto& m) {
+            for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(rng);
+        };
+        NetworkWeights w;
+        for (int l = 0; l < layers; ++l) {
+            LstmLayerWeights L;
+            L.w_ih.resize(4 * hidden, l == 0 ? in : hidden);
+            L.w_hh.resize(4 * hidden, hidden);
+            L.b_ih.resize(4 * hidden);
+            L.b_hh.resize(4 * hidden);
+            fill(L.w_ih), fill(L.w_hh), fill(L.b_ih), fill(L.b_hh);
+            w.lstm.push_back(std::move(L));
+        }
+        w.fc.weight.resize(out, hidden);
+        w.fc.bias.resize(out);
+        fill(w.fc.weight), fill(w.fc.bias);
+        w.in_mean = Eigen::VectorXf::Zero(in);
+        w.in_std = Eigen::VectorXf::Ones(in);
+        w.out_mean = Eigen::VectorXf::Zero(out);
+        w.out_std = Eigen::VectorXf::Ones(out);
+        return w;
+    };
+    Model m;
+    m.meta.rotation = rep;
+    m.meta.feature_set = feature_set;
+    m.meta.provenance_json = "{\"source\":\"random_model\",\"hidden\":" + std::to_string(hidden) +
+                             ",\"seed\":" + std::to_string(seed) + "}";
+    m.skeleton = default_skeleton();
+    const int pd = pose_dims(rep, m.skeleton.size());
+    const int fd = feature_dims(feature_set);
+    if (fd < 0) throw std::invalid_argument("random_model: unknown feature set " + feature_set);
+    m.pose = net(fd, pd);
+    m.root = net(pd, kRootDims);
+    m.root.out_mean[1] = 0.95f;  // Hips height of the default avatar, so the body stands on the floor
+    return m;
+}
+
+}  // namespace intentbody
