@@ -148,6 +148,15 @@ void RecordingWriter::append(const TrackingSample& s) {
     ++count_;
 }
 
+void RecordingWriter::append_comment(const std::string& text) {
+    if (!file_) return;
+    const std::string line = "#" + text + "\n";
+    if (used_ + line.size() > buffer_.size() && !flush()) return;
+    if (line.size() > buffer_.size()) return;
+    std::memcpy(buffer_.data() + used_, line.data(), line.size());
+    used_ += line.size();
+}
+
 bool RecordingWriter::flush() {
     if (!file_) return false;
     if (used_ == 0) return true;

@@ -38,6 +38,8 @@ public:
     bool is_open() const { return file_ != nullptr; }
     // `t` is written relative to the first appended sample's time.
     void append(const TrackingSample& s);
+    // Adds a '#' comment line at the current position (readers accept comments anywhere).
+    void append_comment(const std::string& text);
     bool flush();
     void close();
     size_t samples_written() const { return count_; }

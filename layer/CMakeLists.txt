@@ -1,1 +1,40 @@
-# (owned by the layer work; replaced by the foundation issue)
+# The API layer: a module library exporting only xrNegotiateLoaderApiLayerInterface, plus its
+# manifests: an explicit one (build/layer/) and an implicit one under build/share/ for the
+# loader's XDG search, both with the absolute build path; install gets its own.
+include(GNUInstallDirs)
+file(GLOB INTENTBODY_LAYER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(XrApiLayer_intentbody MODULE ${INTENTBODY_LAYER_SOURCES})
+target_include_directories(XrApiLayer_intentbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# OpenXR idiom "XrFoo x{XR_TYPE_FOO};" zero-fills the rest on purpose.
+if(NOT MSVC)
+  target_compile_options(XrApiLayer_intentbody PRIVATE -Wno-missing-field-initializers)
+endif()
+target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::inference OpenXR::headers Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(XrApiLayer_intentbody PRIVATE
+  INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
+set_target_properties(XrApiLayer_intentbody PROPERTIES
+  PREFIX "lib"
+  OUTPUT_NAME XrApiLayer_intentbody
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+if(NOT WIN32 AND NOT APPLE)
+  target_link_options(XrApiLayer_intentbody PRIVATE
+    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/layer.map -Wl,-Bsymbolic -Wl,--no-undefined)
+  set_property(TARGET XrApiLayer_intentbody APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/layer.map)
+endif()
+
+set(INTENTBODY_LAYER_FILE ${CMAKE_CURRENT_BINARY_DIR}/${CMAKE_SHARED_MODULE_PREFIX}XrApiLayer_intentbody${CMAKE_SHARED_MODULE_SUFFIX})
+set(INTENTBODY_MANIFEST_TEMPLATE ${INTENTBODY_SOURCE_DIR}/manifest/XrApiLayer_intentbody.json.in)
+set(INTENTBODY_LAYER_LIBRARY_PATH ${INTENTBODY_LAYER_FILE})
+configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/XrApiLayer_intentbody.json @ONLY)
+configure_file(${INTENTBODY_MANIFEST_TEMPLATE}
+  ${CMAKE_BINARY_DIR}/share/openxr/1/api_layers/implicit.d/XrApiLayer_intentbody.json @ONLY)
+set(INTENTBODY_LAYER_LIBRARY_PATH ${CMAKE_INSTALL_FULL_LIBDIR}/libXrApiLayer_intentbody.so)
+configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/install/XrApiLayer_intentbody.json @ONLY)
+
+install(TARGETS XrApiLayer_intentbody LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/XrApiLayer_intentbody.json
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/openxr/1/api_layers/implicit.d)
+# The default config sits next to the library, where the layer looks first.
+install(FILES ${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json DESTINATION ${CMAKE_INSTALL_LIBDIR})

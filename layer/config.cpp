@@ -1,0 +1,166 @@
+#include "layer/config.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "layer/platform.h"
+
+#ifndef INTENTBODY_DEFAULT_CONFIG
+#define INTENTBODY_DEFAULT_CONFIG ""
+#endif
+
+namespace intentbody {
+namespace {
+
+using nlohmann::json;
+
+const char* kKnownExtensions[] = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body", "XR_HTC_body_tracking",
+                                  "XR_BD_body_tracking"};
+
+struct Reader {
+    const json& doc;
+    const std::string& name;
+    std::vector<std::string>* messages;
+
+    void bad(const std::string& key, const std::string& expected, const json& found) const {
+        if (messages)
+            messages->push_back(name + ": key \"" + key + "\" must be " + expected + " (found " + found.dump() +
+                                "); using the default");
+    }
+    const json* get(const char* key) const {
+        auto it = doc.find(key);
+        return it == doc.end() ? nullptr : &*it;
+    }
+    void string(const char* key, std::string* out) const {
+        if (const json* v = get(key)) {
+            if (v->is_string()) *out = v->get<std::string>();
+            else bad(key, "a string", *v);
+        }
+    }
+    void number(const char* key, double lo, double hi, double* out) const {
+        if (const json* v = get(key)) {
+            if (v->is_number() && v->get<double>() >= lo && v->get<double>() <= hi) *out = v->get<double>();
+            else bad(key, "a number in [" + trim(lo) + ", " + trim(hi) + "]", *v);
+        }
+    }
+    void boolean(const char* key, bool* out) const {
+        if (const json* v = get(key)) {
+            if (v->is_boolean()) *out = v->get<bool>();
+            else bad(key, "true or false", *v);
+        }
+    }
+    static std::string trim(double x) {
+        std::ostringstream s;
+        s << x;
+        return s.str();
+    }
+};
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::string& name, const std::string& base_dir,
+                    std::vector<std::string>* out_messages) {
+    Config cfg;
+    cfg.source = name;
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+        if (out_messages)
+            out_messages->push_back(name + ": not valid JSON (" + e.what() + "); using all defaults");
+        return cfg;
+    }
+    if (!doc.is_object()) {
+        if (out_messages) out_messages->push_back(name + ": expected a JSON object at the top level; using all defaults");
+        return cfg;
+    }
+    const Reader r{doc, name, out_messages};
+    static const char* kKeys[] = {"record", "log_level", "log_file", "model", "mode", "user_height_m",
+                                  "smoothing", "extensions", "override_runtime_body_tracking"};
+    for (auto it = doc.begin(); it != doc.end(); ++it) {
+        bool known = false;
+        for (const char* k : kKeys) known = known || it.key() == k;
+        if (!known && it.key().rfind("_", 0) != 0 && out_messages)  // "_comment"-style keys are allowed
+            out_messages->push_back(name + ": unknown key \"" + it.key() +
+                                    "\" ignored (known: record, log_level, log_file, model, mode, user_height_m, "
+                                    "smoothing, extensions, override_runtime_body_tracking)");
+    }
+    r.string("record", &cfg.record);
+    r.string("log_file", &cfg.log_file);
+    r.string("model", &cfg.model);
+    if (const json* v = r.get("log_level")) {
+        const auto level = v->is_string() ? parse_log_level(v->get<std::string>()) : std::nullopt;
+        if (level) cfg.log_level = *level;
+        else r.bad("log_level", "one of the strings \"error\", \"warn\", \"info\", \"debug\"", *v);
+    }
+    if (const json* v = r.get("mode")) {
+        if (v->is_string() && (*v == "seated-intent" || *v == "standing-direct")) cfg.mode = v->get<std::string>();
+        else r.bad("mode", "the string \"seated-intent\" or \"standing-direct\"", *v);
+    }
+    r.number("user_height_m", 0.5, 3.0, &cfg.user_height_m);
+    r.number("smoothing", 0.0, 1.0, &cfg.smoothing);
+    r.boolean("override_runtime_body_tracking", &cfg.override_runtime_body_tracking);
+    if (const json* v = r.get("extensions")) {
+        bool ok = v->is_array();
+        std::vector<std::string> names;
+        if (ok) {
+            for (const auto& e : *v) {
+                bool known = false;
+                if (e.is_string())
+                    for (const char* k : kKnownExtensions) known = known || e == k;
+                if (!known) ok = false;
+                else names.push_back(e.get<std::string>());
+            }
+        }
+        if (ok) cfg.extensions = names;
+        else
+            r.bad("extensions",
+                  "an array of extension names from XR_FB_body_tracking, XR_META_body_tracking_full_body, "
+                  "XR_HTC_body_tracking, XR_BD_body_tracking",
+                  *v);
+    }
+    cfg.record = platform::resolve_path(base_dir, cfg.record);
+    cfg.log_file = platform::resolve_path(base_dir, cfg.log_file);
+    cfg.model = platform::resolve_path(base_dir, cfg.model);
+    return cfg;
+}
+
+Config load_config_file(const std::string& path, std::vector<std::string>* out_messages) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+        if (out_messages) out_messages->push_back(path + ": cannot open the config file; using all defaults");
+        Config cfg;
+        cfg.source = "";
+        return cfg;
+    }
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    return parse_config(ss.str(), path, platform::directory_of(path), out_messages);
+}
+
+std::string find_config_path() {
+    if (auto env = platform::get_env("INTENTBODY_CONFIG"); env && !env->empty()) return *env;
+    const std::string lib = platform::this_library_path();
+    if (!lib.empty()) {
+        const std::string beside = platform::resolve_path(platform::directory_of(lib), "intentbody.json");
+        if (platform::file_exists(beside)) return beside;
+    }
+    const std::string built_in = INTENTBODY_DEFAULT_CONFIG;
+    if (!built_in.empty() && platform::file_exists(built_in)) return built_in;
+    return {};
+}
+
+Config load_layer_config(std::vector<std::string>* out_messages) {
+    const std::string path = find_config_path();
+    Config cfg = path.empty() ? Config{} : load_config_file(path, out_messages);
+    if (auto rec = platform::get_env("INTENTBODY_RECORD"); rec && !rec->empty()) cfg.record = *rec;
+    if (auto lvl = platform::get_env("INTENTBODY_LOG"); lvl && !lvl->empty()) {
+        if (auto level = parse_log_level(*lvl)) cfg.log_level = *level;
+        else if (out_messages)
+            out_messages->push_back("INTENTBODY_LOG is \"" + *lvl + "\", expected error, warn, info or debug; ignored");
+    }
+    return cfg;
+}
+
+}  // namespace intentbody

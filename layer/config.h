@@ -1,0 +1,44 @@
+// The layer's configuration: one JSON file (manifest/intentbody.json by default, or the file named
+// by INTENTBODY_CONFIG), read once at instance creation. Every key is optional; a bad key is
+// reported (naming the key and the expected type) and that key keeps its default, so a typo never
+// stops the app. Relative paths resolve against the config file's folder.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "layer/log.h"
+
+namespace intentbody {
+
+struct Config {
+    std::string record;               // CSV path for the input recording; "" = off
+    LogLevel log_level = LogLevel::Info;
+    std::string log_file;             // "" = stderr only
+    std::string model;                // model file (.safetensors); "" = none
+    std::string mode = "seated-intent";  // "seated-intent" | "standing-direct"
+    double user_height_m = 1.70;      // 0.5 .. 3.0
+    double smoothing = 0.0;           // 0 .. 1 (0 = none); meaning defined by the body-tracking endpoints
+    // Body-tracking extensions the layer serves (names as in the registry).
+    std::vector<std::string> extensions = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body",
+                                           "XR_HTC_body_tracking"};
+    // When the runtime has a body-tracking extension natively: false = pass it through untouched,
+    // true = serve ours instead.
+    bool override_runtime_body_tracking = false;
+
+    std::string source;  // the file this came from ("" = built-in defaults)
+};
+
+// Parses JSON text. `name` is used in messages, `base_dir` for relative paths. Problems are
+// appended to `out_messages` (one line each); the result always holds a usable config.
+Config parse_config(const std::string& text, const std::string& name, const std::string& base_dir,
+                    std::vector<std::string>* out_messages);
+// Reads and parses `path`; a missing/unreadable file gives the defaults plus a message.
+Config load_config_file(const std::string& path, std::vector<std::string>* out_messages);
+
+// Where the layer reads its config: $INTENTBODY_CONFIG, else intentbody.json next to the layer
+// library, else the source tree's manifest/intentbody.json (build-tree runs), else "" (defaults).
+std::string find_config_path();
+// find_config_path + load + environment overrides (INTENTBODY_RECORD, INTENTBODY_LOG).
+Config load_layer_config(std::vector<std::string>* out_messages);
+
+}  // namespace intentbody

@@ -1,0 +1,293 @@
+#include "layer/estimator_worker.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <exception>
+
+#include "inference/estimator.h"
+#include "layer/log.h"
+#include "layer/platform.h"
+
+namespace intentbody::layer {
+namespace {
+
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+// One-Euro filter (Casiez et al. 2012) on one scalar channel: a low-pass whose cutoff rises with
+// the signal's speed, so slow motion is smoothed and fast motion is not lagged.
+class OneEuro {
+public:
+    void configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {
+        min_cutoff_ = min_cutoff_hz;
+        beta_ = beta;
+        d_cutoff_ = d_cutoff_hz;
+    }
+    float filter(float x, float dt) {
+        if (!started_ || !(dt > 0.f)) {
+            started_ = true;
+            x_ = x;
+            dx_ = 0.f;
+            return x;
+        }
+        const float dx = (x - x_) / dt;
+        dx_ += alpha(d_cutoff_, dt) * (dx - dx_);
+        const float cutoff = min_cutoff_ + beta_ * std::fabs(dx_);
+        x_ += alpha(cutoff, dt) * (x - x_);
+        return x_;
+    }
+
+private:
+    static float alpha(float cutoff, float dt) {
+        const float tau = 1.f / (2.f * 3.14159265f * cutoff);
+        return 1.f / (1.f + tau / dt);
+    }
+    float min_cutoff_ = 1.f, beta_ = 0.f, d_cutoff_ = 1.f;
+    bool started_ = false;
+    float x_ = 0.f, dx_ = 0.f;
+};
+
+// Smooths a whole body: 3 channels per joint position, 4 per orientation (sign-aligned to the
+// previous output, renormalised). smoothing in (0, 1] maps to a minimum cutoff of 8 Hz * 0.05^s
+// (s = 0.5: 1.8 Hz, s = 1: 0.4 Hz) with speed coefficient beta = 0.5.
+class BodySmoother {
+public:
+    explicit BodySmoother(float smoothing) {
+        const float min_cutoff = 8.f * std::pow(0.05f, smoothing);
+        for (auto& f : p_) f.configure(min_cutoff, 0.5f, 1.f);
+        for (auto& f : q_) f.configure(min_cutoff, 0.5f, 1.f);
+    }
+    void apply(EstimatorWorker::Snapshot& s, float dt) {
+        for (int j = 0; j < kNumAvatarJoints; ++j) {
+            for (int c = 0; c < 3; ++c) s.p[j][c] = p_[3 * j + c].filter(s.p[j][c], dt);
+            float* q = s.q[j];
+            if (have_prev_ && q[0] * prev_q_[j][0] + q[1] * prev_q_[j][1] + q[2] * prev_q_[j][2] + q[3] * prev_q_[j][3] < 0.f)
+                for (int c = 0; c < 4; ++c) q[c] = -q[c];
+            float n = 0.f;
+            for (int c = 0; c < 4; ++c) {
+                q[c] = q_[4 * j + c].filter(q[c], dt);
+                n += q[c] * q[c];
+            }
+            n = std::sqrt(n);
+            for (int c = 0; c < 4; ++c) {
+                q[c] = n > 1e-6f ? q[c] / n : (c == 3 ? 1.f : 0.f);
+                prev_q_[j][c] = q[c];
+            }
+        }
+        have_prev_ = true;
+    }
+
+private:
+    std::array<OneEuro, 3 * kNumAvatarJoints> p_;
+    std::array<OneEuro, 4 * kNumAvatarJoints> q_;
+    float prev_q_[kNumAvatarJoints][4] = {};
+    bool have_prev_ = false;
+};
+
+bool to_snapshot(const BodyFrame& f, EstimatorWorker::Snapshot* out) {
+    if (!f.valid || f.joint_count != kNumAvatarJoints) return false;
+    out->t = f.t;
+    for (int j = 0; j < kNumAvatarJoints; ++j) {
+        const Vector3f& p = f.positions[j];
+        const Quaternionf q = f.orientations[j].normalized();
+        if (!p.allFinite() || !q.coeffs().allFinite()) return false;
+        for (int c = 0; c < 3; ++c) out->p[j][c] = p[c];
+        out->q[j][0] = q.x();
+        out->q[j][1] = q.y();
+        out->q[j][2] = q.z();
+        out->q[j][3] = q.w();
+    }
+    return true;
+}
+
+Quaternionf quat_of(const float* q) { return Quaternionf(q[3], q[0], q[1], q[2]); }
+
+// Slerp that also extrapolates (alpha > 1) along the same rotation.
+Quaternionf slerp_ext(const Quaternionf& a, Quaternionf b, float alpha) {
+    if (a.dot(b) < 0.f) b.coeffs() = -b.coeffs();
+    if (alpha <= 1.f) return a.slerp(alpha, b);
+    const Eigen::AngleAxisf delta(b * a.conjugate());
+    return (Quaternionf(Eigen::AngleAxisf(delta.angle() * alpha, delta.axis())) * a).normalized();
+}
+
+bool same_skeleton(const Skeleton& x, const Skeleton& y) {
+    if (x.size() != y.size()) return false;
+    for (int j = 0; j < x.size(); ++j)
+        if (x.parents[j] != y.parents[j] || (x.offsets[j] - y.offsets[j]).norm() > 1e-5f) return false;
+    return true;
+}
+
+Skeleton initial_skeleton(float user_height_m) {
+    const Skeleton& d = default_skeleton();
+    return user_height_m > 0.f ? d.scaled_to_height(user_height_m) : d;
+}
+
+}  // namespace
+
+EstimatorWorker::EstimatorWorker(const TrackingBuffer& input, WorkerOptions options)
+    : input_(input), opt_(std::move(options)) {
+    rigs_.reserve(4);
+    rigs_.push_back(std::make_unique<BodyRig>(initial_skeleton(opt_.user_height_m), 1));
+    rig_.store(rigs_.back().get(), std::memory_order_release);
+    thread_ = std::thread([this] { run(); });
+}
+
+EstimatorWorker::~EstimatorWorker() {
+    stop_.store(true, std::memory_order_release);
+    if (thread_.joinable()) thread_.join();
+}
+
+void EstimatorWorker::publish(const Snapshot& s, uint32_t flags) {
+    Published p;
+    read_published(&p);  // single writer: this is our own last state
+    if (p.count > 0) p.older = p.newer;
+    p.newer = s;
+    p.count = p.count < 2 ? p.count + 1 : 2;
+    p.flags = flags;
+    uint64_t w[kWords] = {};
+    std::memcpy(w, &p, sizeof(Published));
+    const uint64_t seq = seq_.load(std::memory_order_relaxed);
+    seq_.store(seq + 1, std::memory_order_relaxed);  // odd: writing
+    std::atomic_thread_fence(std::memory_order_release);
+    for (size_t i = 0; i < kWords; ++i) words_[i].store(w[i], std::memory_order_relaxed);
+    seq_.store(seq + 2, std::memory_order_release);
+    frames_.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool EstimatorWorker::read_published(Published* out) const {
+    uint64_t w[kWords];
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+        const uint64_t before = seq_.load(std::memory_order_acquire);
+        if (before & 1u) continue;
+        for (size_t i = 0; i < kWords; ++i) w[i] = words_[i].load(std::memory_order_relaxed);
+        std::atomic_thread_fence(std::memory_order_acquire);
+        if (seq_.load(std::memory_order_relaxed) == before) {
+            std::memcpy(out, w, sizeof(Published));
+            return true;
+        }
+    }
+    *out = Published{};  // the writer never holds the lock this long; treat as "no frame"
+    return false;
+}
+
+bool EstimatorWorker::locate(double t, AvatarPose* out) const {
+    Published pub;
+    out->active = false;
+    out->confidence = 0.f;
+    out->input_flags = last_flags_.load(std::memory_order_relaxed);
+    if (!read_published(&pub) || pub.count == 0) return false;
+    const Snapshot& b = pub.newer;
+    const Snapshot& a = pub.count > 1 ? pub.older : pub.newer;
+    const double span = b.t - a.t;
+    double alpha = 1.0, represented = b.t;
+    float confidence = 1.f;
+    if (span > 1e-6) {
+        const double max_alpha = 1.0 + opt_.max_extrapolation_s / span;
+        alpha = (t - a.t) / span;
+        if (!(alpha >= 0.0)) alpha = 0.0;  // older than both frames: hold the older one (also NaN)
+        if (alpha > max_alpha) alpha = max_alpha;
+        represented = a.t + alpha * span;
+        if (alpha > 1.0) confidence = 1.f - 0.5f * float((alpha - 1.0) / (max_alpha - 1.0));
+    }
+    const float al = float(alpha);
+    for (int j = 0; j < kNumAvatarJoints; ++j) {
+        const Vector3f pa(a.p[j][0], a.p[j][1], a.p[j][2]), pb(b.p[j][0], b.p[j][1], b.p[j][2]);
+        out->p[j] = pa + al * (pb - pa);
+        out->q[j] = slerp_ext(quat_of(a.q[j]), quat_of(b.q[j]), al);
+    }
+    const uint32_t flags = out->input_flags;
+    const double last_input = last_input_t_.load(std::memory_order_relaxed);
+    if ((flags & (kLeftValid | kRightValid)) != (kLeftValid | kRightValid)) confidence *= 0.5f;
+    out->time = (t >= a.t && t <= represented) ? t : represented;
+    out->frame_time = b.t;
+    out->confidence = confidence;
+    out->active = (flags & kHeadValid) && t - last_input < opt_.stale_after_s;
+    if (!out->active) out->confidence = 0.f;
+    return true;
+}
+
+bool EstimatorWorker::wait_until_idle(double timeout_s) const {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < deadline) {
+        const Status s = status();
+        if (s == Status::kInactive) return true;
+        if (s == Status::kActive && consumed_.load(std::memory_order_acquire) >= input_.count()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+}
+
+void EstimatorWorker::run() {
+    platform::set_current_thread_name("ib-estimator");
+    std::unique_ptr<Estimator> est;
+    try {
+        Model model;
+        if (opt_.model_source) {
+            model = opt_.model_source();
+        } else if (opt_.model_path.empty()) {
+            throw std::runtime_error("no model configured (config key \"model\")");
+        } else {
+            model = load_model(opt_.model_path);
+        }
+        EstimatorOptions eo;
+        eo.user_height_m = opt_.user_height_m;
+        eo.seated = opt_.seated;
+        est = std::make_unique<Estimator>(std::move(model), eo);
+    } catch (const std::exception& e) {
+        IB_ERROR("body tracking inactive: cannot load the model '%s': %s", opt_.model_path.c_str(), e.what());
+        status_.store(Status::kInactive, std::memory_order_release);
+        return;
+    } catch (...) {
+        IB_ERROR("body tracking inactive: cannot load the model '%s' (unknown error)", opt_.model_path.c_str());
+        status_.store(Status::kInactive, std::memory_order_release);
+        return;
+    }
+    if (!same_skeleton(est->skeleton(), rig().avatar)) {
+        rigs_.push_back(std::make_unique<BodyRig>(est->skeleton(), rig().generation + 1));
+        rig_.store(rigs_.back().get(), std::memory_order_release);
+    }
+    IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s)", opt_.model_path.c_str(),
+            est->model().pose.hidden_size(), est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct");
+    status_.store(Status::kActive, std::memory_order_release);
+
+    std::unique_ptr<BodySmoother> smoother;
+    if (opt_.smoothing > 0.f) smoother = std::make_unique<BodySmoother>(std::min(opt_.smoothing, 1.f));
+    const float model_dt = float(1.0 / est->frame_rate_hz());
+    const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));
+    LogLimiter skip_log(3);
+    uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
+    BodyFrame frame;
+    Snapshot snap;
+    while (!stop_.load(std::memory_order_acquire)) {
+        const uint64_t n = input_.count();
+        if (cursor >= n) {
+            std::this_thread::sleep_for(poll);
+            continue;
+        }
+        // Behind (the machine was busy) or overwritten: jump to the newest input instead of queueing.
+        TrackingSample first, last;
+        if (n - cursor > TrackingBuffer::kCapacity / 2 ||
+            (input_.read(cursor, &first) && input_.latest(&last) && last.t - first.t > opt_.max_backlog_s)) {
+            const uint64_t keep = std::min<uint64_t>(n - cursor, 4);
+            skipped_.fetch_add(n - keep - cursor, std::memory_order_relaxed);
+            if (skip_log.allow())
+                IB_WARN("body tracking: estimator behind, skipped %llu input samples",
+                        static_cast<unsigned long long>(n - keep - cursor));
+            cursor = n - keep;
+        }
+        for (; cursor < n; ++cursor) {
+            TrackingSample s;
+            if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
+            last_flags_.store(s.flags, std::memory_order_relaxed);
+            last_input_t_.store(s.t, std::memory_order_relaxed);
+            if (est->push(s, &frame) && to_snapshot(frame, &snap)) {
+                if (smoother) smoother->apply(snap, model_dt);
+                publish(snap, s.flags);
+            }
+        }
+        consumed_.store(cursor, std::memory_order_release);
+    }
+}
+
+}  // namespace intentbody::layer

@@ -1,0 +1,115 @@
+// The estimator off the app's threads. One worker per session: a thread reads the session's
+// tracking buffer, runs the Estimator (inference/estimator.h), optionally smooths the output
+// (One-Euro filter) and publishes the latest two body frames in a seqlock. locate() - called from
+// any app thread, any number at once - copies them without locks or allocation and interpolates,
+// or extrapolates up to max_extrapolation_s, to the requested time.
+// A missing or corrupt model leaves the worker inactive (one clear log line); locate() then
+// reports "not active" and the app runs on.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "inference/model.h"
+#include "inference/skeleton.h"
+#include "layer/joint_map.h"
+#include "layer/tracking_buffer.h"
+
+namespace intentbody::layer {
+
+struct WorkerOptions {
+    std::string model_path;           // .safetensors; "" = no model (inactive)
+    bool seated = true;               // seated-intent (true) or standing-direct
+    float user_height_m = 0.f;        // 0 = the model's skeleton as is
+    float smoothing = 0.f;            // 0 = off, (0, 1] = One-Euro, stronger towards 1
+    double max_extrapolation_s = 0.05;
+    double stale_after_s = 0.5;       // no input newer than this before the requested time: inactive
+    double max_backlog_s = 0.2;       // behind by more than this: skip to the newest input
+    // Tests and tools may hand the model over directly instead of a path.
+    std::function<Model()> model_source;
+};
+
+// The avatar and the joint maps built on it; immutable once published. A new rig (generation + 1)
+// replaces the old one when the skeleton changes (e.g. the model's skeleton differs from the default).
+struct BodyRig {
+    uint32_t generation = 1;
+    Skeleton avatar;
+    JointMap fb, meta, htc;
+    explicit BodyRig(const Skeleton& s, uint32_t gen)
+        : generation(gen), avatar(s), fb(JointSet::kFB, s), meta(JointSet::kMetaFullBody, s), htc(JointSet::kHTC, s) {}
+    const JointMap& map(JointSet set) const {
+        return set == JointSet::kFB ? fb : set == JointSet::kMetaFullBody ? meta : htc;
+    }
+};
+
+// The avatar at one requested time (world = the session's base space).
+struct AvatarPose {
+    bool active = false;       // a frame exists, head tracking is valid and input is recent
+    float confidence = 0.f;    // [0, 1]
+    double time = 0.0;         // the time the pose represents (requested time unless clamped)
+    double frame_time = 0.0;   // time of the newest estimator frame
+    uint32_t input_flags = 0;  // TrackingFlags of the newest input sample
+    std::array<Eigen::Vector3f, kNumAvatarJoints> p;
+    std::array<Eigen::Quaternionf, kNumAvatarJoints> q;
+};
+
+class EstimatorWorker {
+public:
+    enum class Status : int { kLoading, kActive, kInactive };
+
+    EstimatorWorker(const TrackingBuffer& input, WorkerOptions options);
+    ~EstimatorWorker();  // stops and joins the thread
+    EstimatorWorker(const EstimatorWorker&) = delete;
+    EstimatorWorker& operator=(const EstimatorWorker&) = delete;
+
+    Status status() const { return status_.load(std::memory_order_acquire); }
+    // Any thread; lock-free, no allocation. False (and out->active false) when there is no frame yet.
+    bool locate(double t, AvatarPose* out) const;
+    const BodyRig& rig() const { return *rig_.load(std::memory_order_acquire); }
+
+    uint64_t frames_published() const { return frames_.load(std::memory_order_relaxed); }
+    uint64_t samples_skipped() const { return skipped_.load(std::memory_order_relaxed); }
+    // Blocks until the worker has consumed every sample pushed so far (or timeout); for tests/tools.
+    bool wait_until_idle(double timeout_s) const;
+
+    // The published unit: plain floats so the seqlock copy is well defined.
+    struct Snapshot {
+        double t = 0.0;
+        float p[kNumAvatarJoints][3];
+        float q[kNumAvatarJoints][4];  // x, y, z, w
+    };
+
+private:
+    struct Published {
+        Snapshot older, newer;
+        uint32_t count = 0;  // frames so far, saturating at 2
+        uint32_t flags = 0;  // flags of the input that produced `newer`
+    };
+    void run();
+    void publish(const Snapshot& s, uint32_t flags);
+    bool read_published(Published* out) const;
+
+    const TrackingBuffer& input_;
+    WorkerOptions opt_;
+    std::atomic<Status> status_{Status::kLoading};
+    std::atomic<const BodyRig*> rig_{nullptr};
+    std::vector<std::unique_ptr<BodyRig>> rigs_;  // keeps every published rig alive
+    // Seqlock over the published frames, stored as words so racing reads are not data races.
+    static constexpr size_t kWords = (sizeof(Published) + 7) / 8;
+    std::atomic<uint64_t> seq_{0};
+    std::array<std::atomic<uint64_t>, kWords> words_{};
+    std::atomic<uint32_t> last_flags_{0};
+    std::atomic<double> last_input_t_{0.0};
+    std::atomic<uint64_t> consumed_{0};
+    std::atomic<uint64_t> frames_{0}, skipped_{0};
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+};
+
+}  // namespace intentbody::layer

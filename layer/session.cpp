@@ -1,0 +1,170 @@
+// Session creation/destruction and the per-frame sampling of head and hands.
+#include "layer/session.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "layer/guard.h"
+#include "layer/instance.h"
+#include "layer/recorder.h"
+#include "layer/registry.h"
+
+namespace intentbody {
+namespace {
+
+constexpr XrPosef kIdentity{{0, 0, 0, 1}, {0, 0, 0}};
+
+XrSpace create_reference_space(InstanceState& inst, XrSession session, XrReferenceSpaceType type) {
+    XrReferenceSpaceCreateInfo ci{XR_TYPE_REFERENCE_SPACE_CREATE_INFO};
+    ci.referenceSpaceType = type;
+    ci.poseInReferenceSpace = kIdentity;
+    XrSpace space = XR_NULL_HANDLE;
+    if (XR_FAILED(inst.next.xrCreateReferenceSpace(session, &ci, &space))) return XR_NULL_HANDLE;
+    return space;
+}
+
+XrReferenceSpaceType choose_base_space(InstanceState& inst, XrSession session) {
+    uint32_t n = 0;
+    if (XR_FAILED(inst.next.xrEnumerateReferenceSpaces(session, 0, &n, nullptr))) return XR_REFERENCE_SPACE_TYPE_LOCAL;
+    std::vector<XrReferenceSpaceType> types(n);
+    if (XR_FAILED(inst.next.xrEnumerateReferenceSpaces(session, n, &n, types.data()))) return XR_REFERENCE_SPACE_TYPE_LOCAL;
+    for (auto t : types)
+        if (t == XR_REFERENCE_SPACE_TYPE_STAGE) return t;
+    return XR_REFERENCE_SPACE_TYPE_LOCAL;
+}
+
+std::string recording_path(const std::string& path, int session_number) {
+    if (session_number <= 1) return path;
+    const auto dot = path.rfind('.');
+    const auto slash = path.find_last_of("/\\");
+    const std::string suffix = "-" + std::to_string(session_number);
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + suffix;
+    return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
+bool usable(const XrSpaceLocation& loc) {
+    constexpr XrSpaceLocationFlags need = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
+    const XrPosef& p = loc.pose;
+    const float v[7] = {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z,
+                        p.orientation.w};
+    for (float x : v)
+        if (!std::isfinite(x)) return false;
+    const float n2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6];
+    return (loc.locationFlags & need) == need && n2 > 0.25f && n2 < 2.25f;
+}
+
+// Writes the located pose into `out` when usable; otherwise leaves the last good pose there.
+bool locate(InstanceState& inst, XrSpace space, XrSpace base, XrTime time, Pose* out) {
+    if (space == XR_NULL_HANDLE) return false;
+    XrSpaceLocation loc{XR_TYPE_SPACE_LOCATION};
+    if (XR_FAILED(inst.next.xrLocateSpace(space, base, time, &loc)) || !usable(loc)) return false;
+    const XrPosef& p = loc.pose;
+    out->position = Eigen::Vector3f(p.position.x, p.position.y, p.position.z);
+    out->orientation = Eigen::Quaternionf(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z).normalized();
+    return true;
+}
+
+XrResult XRAPI_CALL layer_xrCreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out_session) {
+    return guarded("xrCreateSession", [&]() -> XrResult {
+        InstanceState* inst = find_instance(instance);
+        if (!inst) return XR_ERROR_HANDLE_INVALID;
+        const XrResult res = inst->next.xrCreateSession(instance, info, out_session);
+        if (XR_SUCCEEDED(res)) {
+            try {
+                create_session_state(*inst, *out_session);
+            } catch (const std::exception& e) {
+                IB_ERROR("session set-up failed (%s); the layer passes this session through", e.what());
+            }
+        }
+        return res;
+    });
+}
+
+XrResult XRAPI_CALL layer_xrDestroySession(XrSession session) {
+    return guarded("xrDestroySession", [&]() -> XrResult {
+        SessionState* s = find_session(session);
+        if (!s) {  // no layer state (set-up failed): pass straight through
+            InstanceState* any = first_instance();
+            return any ? any->next.xrDestroySession(session) : XR_ERROR_HANDLE_INVALID;
+        }
+        InstanceState& inst = *s->instance;
+        destroy_session_state(inst, session, true);
+        return inst.next.xrDestroySession(session);
+    });
+}
+
+INTENTBODY_INTERCEPT("xrCreateSession", layer_xrCreateSession, nullptr);
+INTENTBODY_INTERCEPT("xrDestroySession", layer_xrDestroySession, nullptr);
+
+}  // namespace
+
+SessionState::SessionState() = default;
+SessionState::~SessionState() = default;
+
+void create_session_state(InstanceState& inst, XrSession session) {
+    auto s = std::make_unique<SessionState>();
+    s->handle = session;
+    s->instance = &inst;
+    s->base_type = choose_base_space(inst, session);
+    s->base_space = create_reference_space(inst, session, s->base_type);
+    s->view_space = create_reference_space(inst, session, XR_REFERENCE_SPACE_TYPE_VIEW);
+    if (!s->base_space || !s->view_space) IB_ERROR("could not create the layer's reference spaces; head is not tracked");
+    ensure_layer_actions(inst);
+    const int number = ++inst.sessions_created;
+    if (!inst.config.record.empty()) {
+        const std::string path = recording_path(inst.config.record, number);
+        auto rec = std::make_unique<Recorder>(s->buffer);
+        std::string err;
+        const std::vector<std::string> comments = {
+            "source=intentbody-layer", "app=" + inst.app_name,
+            std::string("space=") + (s->base_type == XR_REFERENCE_SPACE_TYPE_STAGE ? "STAGE" : "LOCAL")};
+        if (rec->start(path, comments, &err)) {
+            IB_INFO("recording head and hands to %s", path.c_str());
+            s->recorder = std::move(rec);
+        } else {
+            IB_ERROR("recording disabled: %s", err.c_str());
+        }
+    }
+    SessionState* raw = s.get();
+    if (!inst.sessions.insert(session, raw)) {
+        IB_ERROR("too many live sessions; the layer passes this one through");
+        return;
+    }
+    s.release();
+    for (const SessionHook& h : session_hook_registry())
+        if (h.created) h.created(*raw);
+    IB_INFO("session started: base space %s", raw->base_type == XR_REFERENCE_SPACE_TYPE_STAGE ? "STAGE" : "LOCAL");
+}
+
+void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_spaces) {
+    SessionState* s = inst.sessions.erase(session);
+    if (!s) return;
+    for (const SessionHook& h : session_hook_registry())
+        if (h.destroying) h.destroying(*s);
+    if (s->recorder) s->recorder->stop();
+    if (destroy_spaces) {
+        for (XrSpace sp : {s->left_space, s->right_space, s->view_space, s->base_space})
+            if (sp != XR_NULL_HANDLE) inst.next.xrDestroySpace(sp);
+    }
+    delete s;
+}
+
+void sample_tracking(SessionState& s, XrTime time) {
+    if (time <= 0 || time == s.last_sample_time || s.base_space == XR_NULL_HANDLE) return;
+    // One producer at a time: apps may call xrSyncActions and xrWaitFrame from different threads.
+    if (s.sampling.exchange(true, std::memory_order_acquire)) return;
+    InstanceState& inst = *s.instance;
+    TrackingSample out = s.last_good;
+    out.t = static_cast<double>(time) * 1e-9;
+    out.flags = 0;
+    if (locate(inst, s.view_space, s.base_space, time, &out.head)) out.flags |= kHeadValid;
+    if (locate(inst, s.left_space, s.base_space, time, &out.left)) out.flags |= kLeftValid;
+    if (locate(inst, s.right_space, s.base_space, time, &out.right)) out.flags |= kRightValid;
+    s.last_good = out;
+    s.last_sample_time = time;
+    s.buffer.push(out);
+    s.sampling.store(false, std::memory_order_release);
+}
+
+}  // namespace intentbody

@@ -1,0 +1,56 @@
+// Per-session state: the layer's spaces, what it knows of the app's input calls, the tracking
+// buffer the estimator reads, and the recorder.
+#pragma once
+#include <openxr/openxr.h>
+
+#include <atomic>
+#include <memory>
+
+#include "inference/tracking.h"
+#include "layer/tracking_buffer.h"
+
+namespace intentbody {
+
+struct InstanceState;
+class Recorder;
+
+struct SessionState {
+    XrSession handle = XR_NULL_HANDLE;
+    InstanceState* instance = nullptr;
+
+    // Spaces the layer owns. Base = STAGE when the runtime has it, else LOCAL.
+    XrReferenceSpaceType base_type = XR_REFERENCE_SPACE_TYPE_LOCAL;
+    XrSpace base_space = XR_NULL_HANDLE;
+    XrSpace view_space = XR_NULL_HANDLE;
+    XrSpace left_space = XR_NULL_HANDLE, right_space = XR_NULL_HANDLE;  // created after attach
+
+    bool attached = false;             // action sets attached (by the app or by us)
+    bool layer_set_attached = false;   // ... and ours is among them
+    uint64_t frames = 0;               // xrWaitFrame calls that succeeded
+    uint64_t last_app_sync_frame = 0;  // value of `frames` at the app's last successful xrSyncActions
+    bool app_ever_synced = false;
+    std::atomic<XrTime> predicted_time{0};  // from the latest xrWaitFrame (apps may sync on another thread)
+    XrTime last_sample_time = 0;       // time of the latest pushed sample (one sample per frame time)
+
+    std::atomic<bool> sampling{false};  // guards the single-producer side of `buffer`
+    TrackingSample last_good;          // poses kept when a locate comes back invalid
+    TrackingBuffer buffer;             // single producer: the app thread
+    std::unique_ptr<Recorder> recorder;
+
+    // Extension endpoints hang their per-session state here (owned by them, see SessionHook).
+    void* body_tracking = nullptr;
+
+    SessionState();
+    ~SessionState();
+};
+
+// Sets up the layer's state for a session the runtime just created (failures are logged; the
+// app's session is unaffected) and tears it down (hooks, recorder flush, optionally our spaces).
+void create_session_state(InstanceState& inst, XrSession session);
+void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_spaces);
+
+// Locates head and hands at `time` and pushes one sample (at most one per distinct time).
+// App thread only; no allocation.
+void sample_tracking(SessionState& s, XrTime time);
+
+}  // namespace intentbody

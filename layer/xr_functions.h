@@ -1,0 +1,59 @@
+// X-macro of the OpenXR 1.0 core functions (the 1.0.20 openxr_reflection.h has no function
+// lists). Used to build the dispatch table of the next layer's functions.
+#pragma once
+
+#define INTENTBODY_CORE_FUNCTIONS(_) \
+    _(xrGetInstanceProcAddr)                   \
+    _(xrEnumerateApiLayerProperties)           \
+    _(xrEnumerateInstanceExtensionProperties)  \
+    _(xrDestroyInstance)                       \
+    _(xrGetInstanceProperties)                 \
+    _(xrPollEvent)                             \
+    _(xrResultToString)                        \
+    _(xrStructureTypeToString)                 \
+    _(xrGetSystem)                             \
+    _(xrGetSystemProperties)                   \
+    _(xrEnumerateEnvironmentBlendModes)        \
+    _(xrCreateSession)                         \
+    _(xrDestroySession)                        \
+    _(xrEnumerateReferenceSpaces)              \
+    _(xrCreateReferenceSpace)                  \
+    _(xrGetReferenceSpaceBoundsRect)           \
+    _(xrCreateActionSpace)                     \
+    _(xrLocateSpace)                           \
+    _(xrDestroySpace)                          \
+    _(xrEnumerateViewConfigurations)           \
+    _(xrGetViewConfigurationProperties)        \
+    _(xrEnumerateViewConfigurationViews)       \
+    _(xrEnumerateSwapchainFormats)             \
+    _(xrCreateSwapchain)                       \
+    _(xrDestroySwapchain)                      \
+    _(xrEnumerateSwapchainImages)              \
+    _(xrAcquireSwapchainImage)                 \
+    _(xrWaitSwapchainImage)                    \
+    _(xrReleaseSwapchainImage)                 \
+    _(xrBeginSession)                          \
+    _(xrEndSession)                            \
+    _(xrRequestExitSession)                    \
+    _(xrWaitFrame)                             \
+    _(xrBeginFrame)                            \
+    _(xrEndFrame)                              \
+    _(xrLocateViews)                           \
+    _(xrStringToPath)                          \
+    _(xrPathToString)                          \
+    _(xrCreateActionSet)                       \
+    _(xrDestroyActionSet)                      \
+    _(xrCreateAction)                          \
+    _(xrDestroyAction)                         \
+    _(xrSuggestInteractionProfileBindings)     \
+    _(xrAttachSessionActionSets)               \
+    _(xrGetCurrentInteractionProfile)          \
+    _(xrGetActionStateBoolean)                 \
+    _(xrGetActionStateFloat)                   \
+    _(xrGetActionStateVector2f)                \
+    _(xrGetActionStatePose)                    \
+    _(xrSyncActions)                           \
+    _(xrEnumerateBoundSourcesForAction)        \
+    _(xrGetInputSourceLocalizedName)           \
+    _(xrApplyHapticFeedback)                   \
+    _(xrStopHapticFeedback)
