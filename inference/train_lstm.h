@@ -1,0 +1,100 @@
+// Training of one network of the method (normalise -> stacked LSTM -> Linear, inference/model.h)
+// by truncated backpropagation through time, MSE loss in normalised output units, gradient-norm
+// clipping and Adam. The same NetworkWeights the estimator streams with are trained in place, so
+// there is no conversion between a "training" and an "inference" model.
+//
+// Data layout: a chunk of `steps` frames for `batch` parallel streams, column t * batch + b holds
+// stream b at step t. Streams carry their recurrent state from one chunk to the next (truncated
+// BPTT: the state flows forward, gradients stop at the chunk boundary); a reset flag zeroes a
+// stream's state before a step, which is how a stream moves on to a new clip, exactly as the
+// streaming estimator starts every clip from a zero state.
+//
+// Both cores: the batch is split into column ranges computed on separate threads, and their
+// gradients are summed in a fixed order, so results do not depend on thread timing.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "inference/model.h"
+
+namespace intentbody {
+
+struct SequenceChunk {
+    int steps = 0, batch = 0;
+    Eigen::MatrixXf inputs;       // [in, steps*batch], raw (the trainer applies in_mean/in_std)
+    Eigen::MatrixXf targets;      // [out, steps*batch], raw (the trainer applies out_mean/out_std)
+    std::vector<uint8_t> reset;   // [steps*batch]: 1 = zero the stream's state before this step
+    Eigen::VectorXf weight;       // [steps*batch] loss weight per frame (0 skips a frame); empty = all 1
+};
+
+// Recurrent state of every stream, per layer: h and c are [H, batch].
+struct StreamState {
+    std::vector<Eigen::MatrixXf> h, c;
+};
+StreamState zero_state(const NetworkWeights& net, int batch);
+
+struct AdamOptions {
+    float learning_rate = 1e-3f;
+    float beta1 = 0.9f, beta2 = 0.999f, epsilon = 1e-8f;
+    float clip_norm = 1.0f;   // global gradient-norm clip; <= 0 disables
+};
+
+// PyTorch's default initialisation (uniform +-1/sqrt(H) for the LSTM, +-1/sqrt(in) for the
+// Linear), from a seed; normalisation stats are identity until set from data.
+NetworkWeights init_network(int input_size, int hidden_size, int layers, int output_size, uint64_t seed);
+
+// Sets in/out mean and std from data columns ([dim, n]); std floored at `min_std` so constant
+// dimensions do not blow up.
+void set_normalisation(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
+                       float min_std = 1e-3f);
+
+class LstmTrainer {
+public:
+    // `net` is trained in place and must outlive the trainer. threads: 1 or more column ranges.
+    LstmTrainer(NetworkWeights& net, const AdamOptions& options, int threads = 2);
+    ~LstmTrainer();
+    LstmTrainer(const LstmTrainer&) = delete;
+    LstmTrainer& operator=(const LstmTrainer&) = delete;
+
+    // Mean squared error (normalised units) over the chunk, and its gradient into `out_grad`
+    // (same shapes as the network, overwritten). `state` is the state before the chunk and is
+    // advanced to the state after it. `out_grad` may be null (forward only: evaluation).
+    double loss_and_gradient(const SequenceChunk& chunk, StreamState& state, NetworkWeights* out_grad);
+
+    // One optimisation step: loss_and_gradient, clip, Adam update. Returns the loss before the step.
+    double train_step(const SequenceChunk& chunk, StreamState& state);
+
+    // Raw (de-normalised) outputs [out, steps*batch] of the last loss_and_gradient / train_step.
+    const Eigen::MatrixXf& last_outputs() const { return outputs_; }
+    double last_gradient_norm() const { return grad_norm_; }
+    long long adam_steps() const { return step_; }
+
+    // Adam moments, for resumable checkpoints (same shapes as the network).
+    NetworkWeights& adam_m() { return m_; }
+    NetworkWeights& adam_v() { return v_; }
+    void set_adam_steps(long long s) { step_ = s; }
+    void set_learning_rate(float lr) { options_.learning_rate = lr; }
+
+private:
+    struct Worker;
+    NetworkWeights& net_;
+    AdamOptions options_;
+    std::vector<std::unique_ptr<Worker>> workers_;
+    NetworkWeights grad_, m_, v_;
+    Eigen::MatrixXf outputs_;
+    double grad_norm_ = 0.0;
+    long long step_ = 0;
+};
+
+// Every trainable tensor of a network (LSTM layers then Linear), as (pointer, size) spans in a
+// fixed order; used by Adam, checkpoints and gradient checks.
+struct TensorSpan {
+    float* data;
+    Eigen::Index size;
+};
+std::vector<TensorSpan> trainable_tensors(NetworkWeights& net);
+NetworkWeights zeros_like(const NetworkWeights& net);
+
+}  // namespace intentbody
