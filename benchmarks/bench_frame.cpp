@@ -1,0 +1,118 @@
+// One full estimator frame (resampler + features + pose network + root network + decode + FK)
+// at H = 64..1000, fp32 and bf16 weight storage, single thread. Counters per frame:
+//   weight_MB  bytes of weights one frame reads (both networks)
+//   GB_per_s   achieved weight bandwidth (weight bytes / frame time)
+//   floor_us   time to stream a buffer of the same size once (same access pattern: the same
+//              buffer every iteration), measured in this run right before the frame loop
+//   x_floor    frame time / floor_us (1.0 = as fast as memory allows)
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "inference/estimator.h"
+#include "inference/rotation.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+using namespace intentbody;
+
+namespace {
+
+TrackingSample frame_sample(int k, double rate) {
+    const double t = k / rate;
+    TrackingSample s;
+    s.t = t;
+    const float w = float(std::sin(1.7 * t));
+    s.head.position = Eigen::Vector3f(0.05f * w, 1.2f, -0.1f);
+    s.head.orientation = yaw_quat(0.3f * w);
+    s.left.position = Eigen::Vector3f(-0.3f, 1.0f + 0.2f * w, -0.4f);
+    s.right.position = Eigen::Vector3f(0.3f, 1.0f - 0.2f * w, -0.4f);
+    s.flags = kAllValid;
+    return s;
+}
+
+// Sum of a float buffer with independent accumulators: bound by memory, not by the adds.
+float stream_once(const float* p, size_t n) {
+#if defined(__AVX512F__)
+    __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+    size_t i = 0;
+    for (; i + 64 <= n; i += 64) {
+        a0 = _mm512_add_ps(a0, _mm512_load_ps(p + i));
+        a1 = _mm512_add_ps(a1, _mm512_load_ps(p + i + 16));
+        a2 = _mm512_add_ps(a2, _mm512_load_ps(p + i + 32));
+        a3 = _mm512_add_ps(a3, _mm512_load_ps(p + i + 48));
+    }
+    float s = _mm512_reduce_add_ps(_mm512_add_ps(_mm512_add_ps(a0, a1), _mm512_add_ps(a2, a3)));
+    for (; i < n; ++i) s += p[i];
+    return s;
+#else
+    float a[8] = {};
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (int k = 0; k < 8; ++k) a[k] += p[i + size_t(k)];
+    float s = 0;
+    for (; i < n; ++i) s += p[i];
+    for (float v : a) s += v;
+    return s;
+#endif
+}
+
+// Median time (us) to stream `bytes` from a buffer read over and over, as the frame loop reads its weights.
+double floor_us(size_t bytes) {
+    Eigen::VectorXf buf = Eigen::VectorXf::Constant(Eigen::Index(bytes / 4 + 64), 1e-7f);
+    const size_t n = bytes / 4;
+    std::vector<double> t;
+    float sink = 0;
+    for (int r = 0; r < 60; ++r) {
+        const auto a = std::chrono::steady_clock::now();
+        sink += stream_once(buf.data(), n);
+        t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
+    }
+    benchmark::DoNotOptimize(sink);
+    std::nth_element(t.begin(), t.begin() + 30, t.end());
+    return t[30];
+}
+
+void BM_Frame(benchmark::State& state) {
+    const int H = int(state.range(0));
+    EstimatorOptions opt;
+    opt.storage = state.range(1) ? WeightStorage::kBFloat16 : WeightStorage::kFloat32;
+    Estimator est(random_model(H, 1), opt);
+    const double rate = est.frame_rate_hz();
+    const size_t bytes = LstmNetwork(est.model().pose, opt.storage).weight_bytes() +
+                         LstmNetwork(est.model().root, opt.storage).weight_bytes();
+    BodyFrame f;
+    int k = 0;
+    for (int w = 0; w < 50; ++w) est.push(frame_sample(k++, rate), &f);  // warm: state, caches
+    const double fl = floor_us(bytes);
+    int produced = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (auto _ : state) {
+        produced += est.push(frame_sample(k++, rate), &f);  // exactly one model frame per sample
+        benchmark::DoNotOptimize(f);
+    }
+    const double frame_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
+        double(std::max<benchmark::IterationCount>(1, state.iterations()));
+    if (produced != int(state.iterations())) state.SkipWithError("expected one frame per push");
+    state.counters["weight_MB"] = double(bytes) / 1e6;
+    state.counters["GB_per_s"] = benchmark::Counter(double(bytes) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["floor_us"] = fl;
+    state.counters["x_floor"] = frame_us / fl;
+    state.SetLabel(opt.storage == WeightStorage::kBFloat16 ? "bf16" : "fp32");
+}
+
+void frame_args(benchmark::internal::Benchmark* b) {
+    for (int storage : {0, 1})
+        for (int H : {64, 128, 256, 512, 1000}) b->Args({H, storage});
+    b->ArgNames({"H", "bf16"})->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Frame)->Apply(frame_args);

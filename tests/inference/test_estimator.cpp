@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include "inference/estimator.h"
+#include "inference/pose_codec.h"
+#include "inference/rotation.h"
+
+using namespace intentbody;
+
+namespace {
+
+TrackingSample seated_sample(double t, float head_x = 0.f) {
+    TrackingSample s;
+    s.t = t;
+    const float w = float(std::sin(2.0 * t));
+    s.head.position = Eigen::Vector3f(head_x + 0.05f * w, 1.2f, -0.1f);
+    s.head.orientation = yaw_quat(0.2f * w);
+    s.left.position = Eigen::Vector3f(head_x - 0.3f, 1.0f + 0.2f * w, -0.4f);
+    s.right.position = Eigen::Vector3f(head_x + 0.3f, 1.0f - 0.2f * w, -0.4f);
+    s.flags = kAllValid;
+    return s;
+}
+
+// Root network that always says "no horizontal motion, Hips at 0.95 m".
+Model still_root_model(int hidden, uint32_t seed) {
+    Model m = random_model(hidden, seed);
+    m.root.fc.weight.setZero();
+    m.root.fc.bias.setZero();
+    m.root.out_mean = Eigen::Vector3f(0.f, 0.95f, 0.f);
+    return m;
+}
+
+}  // namespace
+
+TEST(Estimator, StreamsAtModelRateWithFiniteBodies) {
+    Estimator est(random_model(32, 1));
+    EXPECT_DOUBLE_EQ(est.frame_rate_hz(), 30.0);
+    BodyFrame f;
+    int frames = 0;
+    double last_t = -1;
+    for (int k = 0; k <= 180; ++k) {
+        if (!est.push(seated_sample(10.0 + k / 90.0), &f)) continue;
+        ++frames;
+        EXPECT_TRUE(f.valid);
+        EXPECT_EQ(f.joint_count, 25);
+        if (last_t >= 0) EXPECT_NEAR(f.t - last_t, 1.0 / 30, 1e-9);
+        last_t = f.t;
+        for (int j = 0; j < 25; ++j) {
+            ASSERT_TRUE(f.positions[size_t(j)].allFinite());
+            ASSERT_NEAR(f.orientations[size_t(j)].norm(), 1.f, 1e-4);
+        }
+    }
+    EXPECT_EQ(frames, 61);
+}
+
+TEST(Estimator, StreamingEqualsOfflinePipeline) {
+    const Model m = random_model(24, 2);
+    Estimator est(m);
+    std::vector<TrackingSample> rec;
+    for (int k = 0; k <= 120; ++k) rec.push_back(seated_sample(k / 72.0 + 0.003 * (k % 3)));
+    std::vector<double> times;
+    const std::vector<float> feats = features_for_recording(m.meta, rec, &times);
+    LstmNetwork pose(m.pose), root(m.root);
+    std::vector<float> p(75), r(3);
+    size_t frame = 0;
+    BodyFrame f;
+    for (const auto& s : rec) {
+        if (!est.push(s, &f)) continue;
+        // push() may produce more than one frame per sample; replay up to the one it returned.
+        while (frame < times.size() && times[frame] <= f.t + 1e-12) {
+            pose.step(feats.data() + 30 * frame, p.data());
+            root.step(p.data(), r.data());
+            ++frame;
+        }
+        for (int i = 0; i < 75; ++i) ASSERT_FLOAT_EQ(est.last_pose_vector()[i], p[size_t(i)]);
+        for (int i = 0; i < 3; ++i) ASSERT_FLOAT_EQ(est.last_root_vector()[i], r[size_t(i)]);
+    }
+    EXPECT_EQ(frame, times.size());
+}
+
+TEST(Estimator, ScalesToUserHeight) {
+    const Model m = random_model(16, 3);
+    Estimator tall(m), small(m, EstimatorOptions{1.50f});
+    EXPECT_NEAR(small.skeleton().height(), 1.50f, 1e-5);
+    BodyFrame a, b;
+    for (int k = 0; k < 30; ++k) {
+        tall.push(seated_sample(k / 60.0), &a);
+        small.push(seated_sample(k / 60.0), &b);
+    }
+    const float la = (a.positions[kHead] - a.positions[kHips]).norm();
+    const float lb = (b.positions[kHead] - b.positions[kHips]).norm();
+    EXPECT_NEAR(lb / la, 1.50f / 1.75f, 1e-4);
+    EXPECT_NEAR(b.positions[kHips].y() / a.positions[kHips].y(), 1.50f / 1.75f, 1e-4);
+}
+
+TEST(Estimator, ResetReplaysIdentically) {
+    Estimator est(random_model(16, 4));
+    BodyFrame a, b;
+    for (int k = 0; k < 50; ++k) est.push(seated_sample(k / 90.0), &a);
+    est.reset();
+    for (int k = 0; k < 50; ++k) est.push(seated_sample(k / 90.0), &b);
+    for (int j = 0; j < 25; ++j) EXPECT_EQ(a.positions[size_t(j)], b.positions[size_t(j)]);
+}
+
+TEST(Estimator, SeatedStaysAtSeatStandingFollowsHead) {
+    const Model m = still_root_model(16, 5);
+    EstimatorOptions standing;
+    standing.seated = false;
+    Estimator seated_est(m), standing_est(m, standing);
+    BodyFrame a, b;
+    // The user walks 1 m to +X over 2 s, then stays there 3 s.
+    for (int k = 0; k <= 450; ++k) {
+        const double t = k / 90.0;
+        const float x = float(std::min(1.0, t / 2.0));
+        seated_est.push(seated_sample(t, x), &a);
+        standing_est.push(seated_sample(t, x), &b);
+    }
+    EXPECT_NEAR(a.positions[kHips].y(), 0.95f, 1e-5);
+    // Seated: the Hips stay where the seat frame started (root network says no motion).
+    EXPECT_NEAR(a.positions[kHips].x(), 0.f, 0.06f);
+    // Standing: the avatar's head is pulled under the user's head.
+    EXPECT_NEAR(b.positions[kHead].x(), 1.f, 0.1f);
+}
+
+TEST(Estimator, RejectsMismatchedModel) {
+    Model m = random_model(8, 6);
+    m.meta.feature_set = "paper30+ori";  // 42 inputs, but the network takes 30
+    EXPECT_THROW(Estimator{m}, std::invalid_argument);
+    m = random_model(8, 6);
+    m.meta.rotation = RotationRep::kSixD;  // 150 outputs expected, network gives 75
+    EXPECT_THROW(Estimator{m}, std::invalid_argument);
+}
+
+TEST(Estimator, SixDModelRuns) {
+    Estimator est(random_model(16, 7, 1, RotationRep::kSixD, "paper30+ori"));
+    BodyFrame f;
+    bool any = false;
+    for (int k = 0; k < 30; ++k) any |= est.push(seated_sample(k / 90.0), &f);
+    ASSERT_TRUE(any);
+    for (int j = 0; j < 25; ++j) EXPECT_TRUE(f.positions[size_t(j)].allFinite());
+}

@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "inference/features.h"
+#include "inference/rotation.h"
+
+using namespace intentbody;
+
+namespace {
+
+// Head and hands on constant-acceleration paths: p(t) = p0 + v0 t + a t^2 / 2.
+struct Path {
+    Eigen::Vector3d p0, v0, a;
+    Eigen::Vector3d pos(double t) const { return p0 + v0 * t + 0.5 * a * t * t; }
+    Eigen::Vector3d vel(double t) const { return v0 + a * t; }
+};
+const Path kPaths[3] = {
+    {{0.1, 1.2, -0.2}, {0.3, -0.1, 0.2}, {-0.5, 0.4, 1.0}},
+    {{-0.3, 0.9, -0.4}, {0.0, 0.6, -0.2}, {2.0, -1.0, 0.5}},
+    {{0.35, 1.0, -0.3}, {-0.4, 0.0, 0.1}, {0.3, 1.5, -2.0}},
+};
+
+TrackingSample sample_at(double t, const Eigen::Quaternionf& head_q, const Eigen::Quaternionf& world = Eigen::Quaternionf::Identity(),
+                         const Eigen::Vector3f& shift = Eigen::Vector3f::Zero()) {
+    TrackingSample s;
+    s.t = t;
+    Pose* p[3] = {&s.head, &s.left, &s.right};
+    for (int k = 0; k < 3; ++k) {
+        p[k]->position = world * kPaths[k].pos(t).cast<float>() + shift;
+        p[k]->orientation = world * head_q;
+    }
+    s.flags = kAllValid;
+    return s;
+}
+
+}  // namespace
+
+TEST(Features, ConstantAccelerationGivesExactDerivativesRoomFrame) {
+    ModelMetadata meta;
+    meta.feature_frame = FeatureFrame::kRoom;
+    FeatureBuilder fb(meta);
+    ASSERT_EQ(fb.dims(), kPaperFeatureDims);
+    const Eigen::Quaternionf q(Eigen::AngleAxisf(0.4f, Eigen::Vector3f(0.2f, 1.f, 0.1f).normalized()));
+    float f[30];
+    for (int k = 0; k < 10; ++k) {
+        const double t = k / 30.0;
+        fb.push(sample_at(t, q), f);
+        if (k < 2) continue;  // the difference stencils need three frames
+        EXPECT_LT((Eigen::Map<Eigen::Vector3f>(f) - axis_angle_from_quat(q)).norm(), 1e-6);
+        for (int p = 0; p < 3; ++p)
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_NEAR(f[3 + 3 * p + a], kPaths[p].pos(t)[a], 1e-6) << "position " << p << a;
+                EXPECT_NEAR(f[12 + 3 * p + a], kPaths[p].vel(t)[a], 1e-4) << "velocity " << p << a;
+                EXPECT_NEAR(f[21 + 3 * p + a], kPaths[p].a[a], 2e-3) << "acceleration " << p << a;
+            }
+    }
+}
+
+TEST(Features, ConstantAccelerationGivesExactDerivativesBodyFrame) {
+    ModelMetadata meta;  // body frame by default
+    FeatureBuilder fb(meta);
+    const float yaw = 0.8f;
+    const Eigen::Quaternionf q = yaw_quat(yaw);
+    const Eigen::Quaternionf to_body = yaw_quat(-yaw);
+    float f[30];
+    for (int k = 0; k < 10; ++k) {
+        const double t = k / 30.0;
+        fb.push(sample_at(t, q), f);
+        EXPECT_NEAR(fb.seat_frame().yaw, yaw, 1e-6);  // the head never turns: the seat keeps its heading
+        if (k < 2) continue;
+        for (int p = 0; p < 3; ++p) {
+            const Eigen::Vector3f v = to_body * kPaths[p].vel(t).cast<float>();
+            const Eigen::Vector3f a = to_body * kPaths[p].a.cast<float>();
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_NEAR(f[12 + 3 * p + c], v[c], 1e-4);
+                EXPECT_NEAR(f[21 + 3 * p + c], a[c], 2e-3);
+            }
+        }
+    }
+}
+
+TEST(Features, BodyFrameIgnoresWhereTheSeatIs) {
+    // The same motion performed in another place of the room, facing elsewhere, gives the same features.
+    ModelMetadata meta;
+    FeatureBuilder a(meta), b(meta);
+    const Eigen::Quaternionf world = yaw_quat(2.1f);
+    const Eigen::Vector3f shift(3.f, 0.f, -2.f);
+    const Eigen::Quaternionf q = yaw_quat(0.3f) * Eigen::Quaternionf(Eigen::AngleAxisf(-0.3f, Eigen::Vector3f::UnitX()));
+    float fa[30], fb[30];
+    for (int k = 0; k < 40; ++k) {
+        a.push(sample_at(k / 30.0, q), fa);
+        b.push(sample_at(k / 30.0, q, world, shift), fb);
+        for (int i = 0; i < 30; ++i) EXPECT_NEAR(fa[i], fb[i], 2e-3) << "frame " << k << " feature " << i;
+    }
+}
+
+TEST(Features, SeatFollowsSlowlyNotInstantly) {
+    ModelMetadata meta;
+    FeatureBuilder fb(meta);
+    float f[30];
+    TrackingSample s = sample_at(0, Eigen::Quaternionf::Identity());
+    fb.push(s, f);
+    // The head turns 90 degrees and stays: after one frame the seat has barely moved, after
+    // 5 time constants it has followed.
+    s.head.orientation = yaw_quat(1.5f);
+    fb.push(s, f);
+    EXPECT_LT(fb.seat_frame().yaw, 0.05f);
+    EXPECT_GT(f[1], 1.4f);  // the head rotation feature shows the turn (about +Y)
+    for (int k = 0; k < int(5 * kSeatTimeConstantS * 30); ++k) fb.push(s, f);
+    EXPECT_NEAR(fb.seat_frame().yaw, 1.5f, 0.02f);
+}
+
+TEST(Features, OrientationSetAndNonFinite) {
+    ModelMetadata meta;
+    meta.feature_set = "paper30+ori";
+    FeatureBuilder fb(meta);
+    EXPECT_EQ(fb.dims(), 42);
+    float f[42];
+    TrackingSample s = sample_at(0, Eigen::Quaternionf::Identity());
+    s.left.position.x() = NAN;
+    fb.push(s, f);
+    for (float v : f) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_NEAR(f[30], 1.f, 1e-6);  // identity: first column (1, 0, 0)
+    meta.feature_set = "paper99";
+    EXPECT_THROW(FeatureBuilder{meta}, std::invalid_argument);
+}
+
+TEST(Features, ForRecordingResamplesToModelRate) {
+    std::vector<TrackingSample> in;
+    for (int k = 0; k <= 180; ++k) in.push_back(sample_at(k / 90.0, Eigen::Quaternionf::Identity()));
+    ModelMetadata meta;
+    std::vector<double> times;
+    std::vector<SeatFrame> frames;
+    const std::vector<float> f = features_for_recording(meta, in, &times, &frames);
+    ASSERT_EQ(times.size(), 61u);  // 2 s at 30 Hz, both ends included
+    EXPECT_EQ(f.size(), 61u * 30u);
+    EXPECT_EQ(frames.size(), 61u);
+    EXPECT_NEAR(times.back(), 2.0, 1e-9);
+}

@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "inference/estimator.h"
+#include "inference/network.h"
+#include "test_helpers.h"
+
+using namespace intentbody;
+
+namespace {
+
+// max |a - b| / max(|b|, 1) over a streamed run: C++ step vs the double reference.
+double stream_error(const NetworkWeights& w, WeightStorage storage, int frames, uint32_t seed) {
+    LstmNetwork net(w, storage);
+    test::ReferenceNetwork ref(w);
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> n;
+    std::vector<float> in(size_t(net.input_size())), out(size_t(net.output_size()));
+    double worst = 0;
+    for (int t = 0; t < frames; ++t) {
+        for (float& v : in) v = 2.f * n(rng);
+        net.step(in.data(), out.data());
+        const Eigen::VectorXd r = ref.step(Eigen::Map<Eigen::VectorXf>(in.data(), net.input_size()).cast<double>());
+        for (int i = 0; i < net.output_size(); ++i)
+            worst = std::max(worst, std::abs(out[size_t(i)] - r[i]) / std::max(1.0, std::abs(r[i])));
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST(LstmNetwork, MatchesReferenceForOddSizesAndStackedLayers) {
+    for (int H : {1, 16, 37, 64, 100}) {
+        for (int layers : {1, 2}) {
+            Model m = random_model(H, uint32_t(H * 10 + layers), layers);
+            m.pose.in_mean.setConstant(0.3f);
+            m.pose.in_std.setConstant(1.7f);
+            m.pose.out_mean.setConstant(-0.2f);
+            m.pose.out_std.setConstant(0.5f);
+            EXPECT_LT(stream_error(m.pose, WeightStorage::kFloat32, 60, 7), 1e-5) << "H=" << H << " layers=" << layers;
+            EXPECT_LT(stream_error(m.root, WeightStorage::kFloat32, 60, 8), 1e-5) << "H=" << H << " layers=" << layers;
+        }
+    }
+}
+
+TEST(LstmNetwork, BFloat16StorageIsCloseAndHalfTheBytes) {
+    const Model m = random_model(256, 3);
+    const double err = stream_error(m.pose, WeightStorage::kBFloat16, 100, 9);
+    EXPECT_LT(err, 2e-2);   // 8-bit mantissa weights
+    EXPECT_GT(err, 1e-6);   // and really rounded
+    const LstmNetwork a(m.pose, WeightStorage::kFloat32), b(m.pose, WeightStorage::kBFloat16);
+    EXPECT_LT(double(b.weight_bytes()), 0.6 * double(a.weight_bytes()));
+}
+
+TEST(LstmNetwork, ResetRestoresInitialState) {
+    const Model m = random_model(40, 11);
+    LstmNetwork net(m.pose);
+    std::vector<float> in(30, 0.5f), first(75), again(75), other(75);
+    net.step(in.data(), first.data());
+    net.step(in.data(), other.data());
+    EXPECT_NE(first, other);  // the state matters
+    net.reset();
+    net.step(in.data(), again.data());
+    EXPECT_EQ(first, again);
+}
+
+TEST(LstmNetwork, NonFiniteInputDoesNotPoisonState) {
+    const Model m = random_model(32, 12);
+    LstmNetwork net(m.pose);
+    std::vector<float> in(30, 0.1f), out(75);
+    in[3] = NAN;
+    in[4] = INFINITY;
+    for (int k = 0; k < 3; ++k) {
+        net.step(in.data(), out.data());
+        for (float v : out) ASSERT_TRUE(std::isfinite(v));
+    }
+}
+
+TEST(LstmNetwork, RejectsInconsistentShapes) {
+    Model m = random_model(20, 13);
+    NetworkWeights w = m.pose;
+    w.lstm[0].w_hh.resize(80, 19);
+    EXPECT_THROW(LstmNetwork{w}, std::invalid_argument);
+    w = m.pose;
+    w.fc.weight.resize(75, 21);
+    EXPECT_THROW(LstmNetwork{w}, std::invalid_argument);
+    w = m.pose;
+    w.in_std[2] = 0.f;
+    EXPECT_THROW(LstmNetwork{w}, std::invalid_argument);
+    w = m.pose;
+    w.lstm.clear();
+    EXPECT_THROW(LstmNetwork{w}, std::invalid_argument);
+}
