@@ -1,0 +1,117 @@
+// XR_HTC_body_tracking served by the layer: 26 joints, the same body as the FB endpoints. The
+// skeleton is reported in the app's base space (standing where the body is) and only for a
+// skeletonGenerationId this session has handed out, as the spec requires.
+#include "layer/body_tracking_ext.h"
+#include "layer/body_tracking_session.h"
+#include "layer/guard.h"
+#include "layer/instance.h"
+#include "layer/registry.h"
+#include "layer/session.h"
+
+namespace intentbody::layer {
+namespace {
+
+constexpr const char* kHTC = XR_HTC_BODY_TRACKING_EXTENSION_NAME;
+
+XrResult XRAPI_CALL layer_xrCreateBodyTrackerHTC(XrSession session, const XrBodyTrackerCreateInfoHTC* info,
+                                                 XrBodyTrackerHTC* out_tracker) {
+    return guarded("xrCreateBodyTrackerHTC", [&]() -> XrResult {
+        SessionState* s = find_session(session);
+        if (!s) return fail(XR_ERROR_HANDLE_INVALID, "xrCreateBodyTrackerHTC", "unknown session");
+        if (!info || info->type != XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerHTC",
+                        "createInfo is null or its type is not XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC");
+        if (!out_tracker) return fail(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerHTC", "bodyTracker is null");
+        if (info->bodyJointSet != XR_BODY_JOINT_SET_FULL_HTC)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerHTC", "bodyJointSet is not XR_BODY_JOINT_SET_FULL_HTC");
+        const uint64_t id = create_tracker(*s, TrackerApi::kHTC, JointSet::kHTC);
+        if (!id) return XR_ERROR_LIMIT_REACHED;
+        *out_tracker = as_handle<XrBodyTrackerHTC>(id);
+        IB_INFO("body tracker created (%s, %d joints)", joint_set_name(JointSet::kHTC), joint_count(JointSet::kHTC));
+        return XR_SUCCESS;
+    });
+}
+
+XrResult XRAPI_CALL layer_xrDestroyBodyTrackerHTC(XrBodyTrackerHTC tracker) {
+    return guarded("xrDestroyBodyTrackerHTC", [&]() -> XrResult {
+        if (!destroy_tracker(handle_id(tracker), TrackerApi::kHTC))
+            return fail(XR_ERROR_HANDLE_INVALID, "xrDestroyBodyTrackerHTC", "bodyTracker is null or already destroyed");
+        return XR_SUCCESS;
+    });
+}
+
+XrResult XRAPI_CALL layer_xrLocateBodyJointsHTC(XrBodyTrackerHTC handle, const XrBodyJointsLocateInfoHTC* info,
+                                                XrBodyJointLocationsHTC* locations) {
+    return guarded("xrLocateBodyJointsHTC", [&]() -> XrResult {
+        BodyTracker* t = find_tracker(handle_id(handle), TrackerApi::kHTC);
+        if (!t) return fail(XR_ERROR_HANDLE_INVALID, "xrLocateBodyJointsHTC", "bodyTracker is null or destroyed");
+        if (!info || info->type != XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsHTC",
+                        "locateInfo is null or its type is not XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC");
+        if (!locations || locations->type != XR_TYPE_BODY_JOINT_LOCATIONS_HTC)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsHTC",
+                        "locations is null or its type is not XR_TYPE_BODY_JOINT_LOCATIONS_HTC");
+        if (locations->jointLocationCount != XR_BODY_JOINT_COUNT_HTC || !locations->jointLocations)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsHTC",
+                        "jointLocationCount is not XR_BODY_JOINT_COUNT_HTC (26), or jointLocations is null");
+        if (info->baseSpace == XR_NULL_HANDLE)
+            return fail(XR_ERROR_HANDLE_INVALID, "xrLocateBodyJointsHTC", "baseSpace is XR_NULL_HANDLE");
+        if (info->time <= 0) return fail(XR_ERROR_TIME_INVALID, "xrLocateBodyJointsHTC", "time is not a valid XrTime");
+        LocatedBody body;
+        const XrResult r = locate_body(*t, info->baseSpace, info->time, &body);
+        if (XR_FAILED(r)) return r;
+        const XrSpaceLocationFlags flags =
+            body.active ? XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT : 0;
+        for (uint32_t j = 0; j < XR_BODY_JOINT_COUNT_HTC; ++j) {
+            locations->jointLocations[j].locationFlags = flags;
+            locations->jointLocations[j].pose = body.poses[j];
+        }
+        locations->combinedLocationFlags = flags;
+        locations->confidenceLevel = !body.active              ? XR_BODY_JOINT_CONFIDENCE_NONE_HTC
+                                     : body.confidence >= 0.75f ? XR_BODY_JOINT_CONFIDENCE_HIGH_HTC
+                                                                : XR_BODY_JOINT_CONFIDENCE_LOW_HTC;
+        locations->skeletonGenerationId = body.generation;
+        uint32_t seen = t->max_generation_seen.load(std::memory_order_relaxed);
+        while (seen < body.generation && !t->max_generation_seen.compare_exchange_weak(seen, body.generation)) {
+        }
+        return XR_SUCCESS;
+    });
+}
+
+XrResult XRAPI_CALL layer_xrGetBodySkeletonHTC(XrBodyTrackerHTC handle, XrSpace base_space, uint32_t generation,
+                                               XrBodySkeletonHTC* skeleton) {
+    return guarded("xrGetBodySkeletonHTC", [&]() -> XrResult {
+        const BodyTracker* t = find_tracker(handle_id(handle), TrackerApi::kHTC);
+        if (!t) return fail(XR_ERROR_HANDLE_INVALID, "xrGetBodySkeletonHTC", "bodyTracker is null or destroyed");
+        if (base_space == XR_NULL_HANDLE)
+            return fail(XR_ERROR_HANDLE_INVALID, "xrGetBodySkeletonHTC", "baseSpace is XR_NULL_HANDLE");
+        if (!skeleton || skeleton->type != XR_TYPE_BODY_SKELETON_HTC)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
+                        "skeleton is null or its type is not XR_TYPE_BODY_SKELETON_HTC");
+        if (skeleton->jointCount != XR_BODY_JOINT_COUNT_HTC || !skeleton->joints)
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
+                        "jointCount is not XR_BODY_JOINT_COUNT_HTC (26), or joints is null");
+        if (generation == 0 || generation > t->max_generation_seen.load(std::memory_order_relaxed))
+            return fail(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
+                        "skeletonGenerationId was not returned by xrLocateBodyJointsHTC in this session");
+        std::array<XrPosef, kMaxSetJoints> poses;
+        const XrResult r = skeleton_poses(*t, base_space, poses.data(), nullptr);
+        if (XR_FAILED(r)) return r;
+        for (uint32_t j = 0; j < XR_BODY_JOINT_COUNT_HTC; ++j) skeleton->joints[j].pose = poses[j];
+        return XR_SUCCESS;
+    });
+}
+
+void fill_htc_properties(InstanceState& inst, XrSystemId, XrBaseOutStructure* out) {
+    reinterpret_cast<XrSystemBodyTrackingPropertiesHTC*>(out)->supportsBodyTracking = XR_TRUE;
+}
+
+INTENTBODY_LAYER_EXTENSION(XR_HTC_BODY_TRACKING_EXTENSION_NAME, XR_HTC_body_tracking_SPEC_VERSION);
+INTENTBODY_SYSTEM_PROPERTIES(XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_HTC, fill_htc_properties);
+INTENTBODY_INTERCEPT("xrCreateBodyTrackerHTC", layer_xrCreateBodyTrackerHTC, kHTC);
+INTENTBODY_INTERCEPT("xrDestroyBodyTrackerHTC", layer_xrDestroyBodyTrackerHTC, kHTC);
+INTENTBODY_INTERCEPT("xrLocateBodyJointsHTC", layer_xrLocateBodyJointsHTC, kHTC);
+INTENTBODY_INTERCEPT("xrGetBodySkeletonHTC", layer_xrGetBodySkeletonHTC, kHTC);
+
+}  // namespace
+}  // namespace intentbody::layer

@@ -1,0 +1,181 @@
+#include "layer/body_tracking_session.h"
+
+#include <cmath>
+#include <vector>
+
+#include "layer/handle_map.h"
+#include "layer/instance.h"
+#include "layer/log.h"
+#include "layer/registry.h"
+#include "layer/session.h"
+
+namespace intentbody::layer {
+namespace {
+
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+// Handle values: (serial << 4) | api tag. Serials only grow, so a destroyed handle never becomes
+// valid again, and an FB handle passed to an HTC function is recognised as invalid.
+std::atomic<uint64_t> g_next_serial{1};
+HandleMap<uint64_t, BodyTracker, 64> g_trackers;
+
+constexpr uint64_t tag_of(TrackerApi api) { return api == TrackerApi::kFB ? 0x5u : 0xAu; }
+
+SessionBody* body_of(SessionState& s) { return static_cast<SessionBody*>(s.body_tracking); }
+
+EstimatorWorker* ensure_worker(SessionState& s) {
+    SessionBody* body = body_of(s);
+    if (!body) return nullptr;
+    if (EstimatorWorker* w = body->ready.load(std::memory_order_acquire)) return w;
+    std::lock_guard<std::mutex> lock(body->mutex);
+    if (!body->worker) {
+        const Config& cfg = s.instance->config;
+        WorkerOptions o;
+        o.model_path = cfg.model;
+        o.seated = cfg.mode != "standing-direct";
+        o.user_height_m = float(cfg.user_height_m);
+        o.smoothing = float(cfg.smoothing);
+        body->worker = std::make_unique<EstimatorWorker>(s.buffer, std::move(o));
+        body->ready.store(body->worker.get(), std::memory_order_release);
+    }
+    return body->worker.get();
+}
+
+void on_session_created(SessionState& s) { s.body_tracking = new SessionBody(); }
+
+void on_session_destroying(SessionState& s) {
+    // Trackers are children of the session: they die with it.
+    std::vector<uint64_t> ids;
+    g_trackers.for_each([&](BodyTracker* t) {
+        if (t->session == &s) ids.push_back(t->id);
+    });
+    for (uint64_t id : ids) delete g_trackers.erase(id);
+    delete body_of(s);
+    s.body_tracking = nullptr;
+}
+
+INTENTBODY_SESSION_HOOK(on_session_created, on_session_destroying);
+
+Vector3f to_eigen(const XrVector3f& v) { return Vector3f(v.x, v.y, v.z); }
+Quaternionf to_eigen(const XrQuaternionf& q) { return Quaternionf(q.w, q.x, q.y, q.z); }
+XrPosef to_xr(const Vector3f& p, const Quaternionf& q) {
+    XrPosef out;
+    out.position = {p.x(), p.y(), p.z()};
+    out.orientation = {q.x(), q.y(), q.z(), q.w()};
+    return out;
+}
+
+struct Rigid {
+    Quaternionf q = Quaternionf::Identity();
+    Vector3f p = Vector3f::Zero();
+    XrPosef apply(const Vector3f& x, const Quaternionf& r) const { return to_xr(q * x + p, (q * r).normalized()); }
+};
+
+}  // namespace
+
+uint64_t create_tracker(SessionState& s, TrackerApi api, JointSet set) {
+    EstimatorWorker* w = ensure_worker(s);
+    if (!w) return 0;
+    auto t = std::make_unique<BodyTracker>();
+    t->id = (g_next_serial.fetch_add(1) << 4) | tag_of(api);
+    t->api = api;
+    t->set = set;
+    t->session = &s;
+    t->worker = w;
+    if (!g_trackers.insert(t->id, t.get())) {
+        IB_ERROR("body tracking: too many live body trackers (64)");
+        return 0;
+    }
+    return t.release()->id;
+}
+
+BodyTracker* find_tracker(uint64_t id, TrackerApi api) {
+    if ((id & 0xFu) != tag_of(api)) return nullptr;
+    return g_trackers.find(id);
+}
+
+bool destroy_tracker(uint64_t id, TrackerApi api) {
+    if (!find_tracker(id, api)) return false;
+    BodyTracker* t = g_trackers.erase(id);
+    delete t;
+    return t != nullptr;
+}
+
+const JointMap& tracker_map(const BodyTracker& t) { return t.worker->rig().map(t.set); }
+
+bool layer_serves(const SessionState& s, const char* extension) { return s.instance->layer_serves(extension); }
+
+XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time, LocatedBody* out) {
+    SessionState& s = *tracker.session;
+    InstanceState& inst = *s.instance;
+    const double t = double(time) * 1e-9;
+    AvatarPose pose;
+    tracker.worker->locate(t, &pose);
+    const BodyRig& rig = tracker.worker->rig();
+    const JointMap& map = rig.map(tracker.set);
+    out->count = map.size();
+    out->generation = rig.generation;
+    out->time = time;
+
+    // The layer's base space in the app's space at the requested time.
+    Rigid base_in_app;
+    bool placed = false;
+    if (s.base_space != XR_NULL_HANDLE) {
+        XrSpaceLocation loc{XR_TYPE_SPACE_LOCATION};
+        const XrResult r = inst.next.xrLocateSpace(s.base_space, app_space, time, &loc);
+        if (XR_FAILED(r)) return r;
+        constexpr XrSpaceLocationFlags need = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
+        placed = (loc.locationFlags & need) == need;
+        if (placed) {
+            base_in_app.p = to_eigen(loc.pose.position);
+            base_in_app.q = to_eigen(loc.pose.orientation).normalized();
+        }
+    }
+    out->active = pose.active && placed;
+    out->confidence = out->active ? pose.confidence : 0.f;
+    if (out->active && pose.time != t) out->time = XrTime(std::llround(pose.time * 1e9));
+
+    std::array<Vector3f, kMaxSetJoints> p;
+    std::array<Quaternionf, kMaxSetJoints> q;
+    if (pose.frame_time > 0.0) {
+        map.apply(pose.p.data(), pose.q.data(), p.data(), q.data());
+    } else {  // no estimate yet: the rest pose at the base origin (the flags say it is not valid)
+        for (int j = 0; j < map.size(); ++j) {
+            p[j] = map.rest_positions()[j];
+            q[j] = map.rest_orientations()[j];
+        }
+    }
+    for (int j = 0; j < map.size(); ++j) out->poses[j] = base_in_app.apply(p[j], q[j]);
+    return XR_SUCCESS;
+}
+
+XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, XrPosef* out, uint32_t* out_generation) {
+    const BodyRig& rig = tracker.worker->rig();
+    const JointMap& map = rig.map(tracker.set);
+    if (out_generation) *out_generation = rig.generation;
+    Rigid place;
+    if (app_space != XR_NULL_HANDLE) {
+        // T-pose standing where the body is now: at its root (floor under the hips, their heading).
+        SessionState& s = *tracker.session;
+        const XrTime time = s.predicted_time.load(std::memory_order_relaxed);
+        if (time > 0) {
+            LocatedBody now;
+            const XrResult r = locate_body(tracker, app_space, time, &now);
+            if (XR_FAILED(r)) return r;
+            const int root = tracker.set == JointSet::kHTC ? 0 : XR_BODY_JOINT_ROOT_FB;
+            const XrPosef& rp = now.poses[root];
+            place.p = to_eigen(rp.position);
+            place.q = to_eigen(rp.orientation).normalized();
+            if (tracker.set == JointSet::kHTC) {  // HTC's root is the pelvis: drop it to the floor
+                const Vector3f fwd = place.q * Vector3f(0.f, 0.f, -1.f);
+                place.q = Quaternionf(Eigen::AngleAxisf(std::atan2(-fwd.x(), -fwd.z()), Vector3f::UnitY()));
+                place.p -= Vector3f(0.f, map.rest_positions()[0].y(), 0.f);
+            }
+        }
+    }
+    for (int j = 0; j < map.size(); ++j) out[j] = place.apply(map.rest_positions()[j], map.rest_orientations()[j]);
+    return XR_SUCCESS;
+}
+
+}  // namespace intentbody::layer

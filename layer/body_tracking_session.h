@@ -1,0 +1,76 @@
+// What the body-tracking endpoints (body_tracking_fb.cpp, body_tracking_htc.cpp) share: the
+// per-session body (the estimator worker, started when the first tracker is created), the
+// registry of live trackers (handles are never-reused ids, so a destroyed handle is recognised),
+// and the placement of the avatar in the app's base space.
+#pragma once
+#include <openxr/openxr.h>
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+#include "layer/body_tracking_ext.h"
+#include "layer/estimator_worker.h"
+#include "layer/joint_map.h"
+
+namespace intentbody {
+struct SessionState;
+struct InstanceState;
+}  // namespace intentbody
+
+namespace intentbody::layer {
+
+// Per-session state, hung on SessionState::body_tracking.
+struct SessionBody {
+    std::mutex mutex;                         // guards creation of the worker only
+    std::unique_ptr<EstimatorWorker> worker;  // created with the first tracker
+    std::atomic<EstimatorWorker*> ready{nullptr};
+};
+
+enum class TrackerApi : uint8_t { kFB, kHTC };
+
+struct BodyTracker {
+    uint64_t id = 0;  // the handle value the app holds
+    TrackerApi api = TrackerApi::kFB;
+    JointSet set = JointSet::kFB;
+    SessionState* session = nullptr;
+    EstimatorWorker* worker = nullptr;
+    // HTC: skeleton generations handed out so far (xrGetBodySkeletonHTC accepts only those).
+    std::atomic<uint32_t> max_generation_seen{0};
+};
+
+// Creates the tracker (and the session's worker if needed); returns its handle id, 0 on failure.
+uint64_t create_tracker(SessionState& s, TrackerApi api, JointSet set);
+// The live tracker for a handle id of the given API, or nullptr (never created, destroyed, or the
+// other API's handle).
+BodyTracker* find_tracker(uint64_t id, TrackerApi api);
+bool destroy_tracker(uint64_t id, TrackerApi api);
+
+// The avatar's joints of one tracker at `time`, in `app_space`. Returns an XrResult for the
+// space lookup (errors the app must see: XR_ERROR_HANDLE_INVALID, XR_ERROR_TIME_INVALID, ...);
+// *out_active false when there is no usable body (no frame yet, model missing, head lost, the
+// spaces not locatable). Per-frame: no allocation, no lock.
+struct LocatedBody {
+    bool active = false;
+    float confidence = 0.f;
+    XrTime time = 0;
+    uint32_t generation = 1;
+    int count = 0;
+    std::array<XrPosef, kMaxSetJoints> poses;
+};
+XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time, LocatedBody* out);
+
+// The tracker's T-pose skeleton joint poses: in the body frame (app_space == XR_NULL_HANDLE), or
+// placed at the body's current root in `app_space` (HTC). `out` holds the set's joint count.
+XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, XrPosef* out, uint32_t* out_generation);
+const JointMap& tracker_map(const BodyTracker& tracker);
+
+// Whether the app enabled an extension the layer serves itself (vs the runtime's, passed through).
+bool layer_serves(const SessionState& s, const char* extension);
+
+inline uint64_t handle_id(const void* h) { return reinterpret_cast<uint64_t>(h); }
+template <typename H>
+H as_handle(uint64_t id) { return reinterpret_cast<H>(id); }
+
+}  // namespace intentbody::layer
