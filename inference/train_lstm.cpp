@@ -7,6 +7,13 @@
 
 #include "inference/train_rng.h"
 
+// GCC 12 reports Eigen's AVX-512 packet code in the gate loops as "maybe uninitialized" (a known
+// false positive on partial packets); the values are all written before use.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
+
 namespace intentbody {
 namespace {
 

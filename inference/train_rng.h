@@ -2,6 +2,7 @@
 // the same seed gives the same numbers on every platform and standard library, which the
 // standard distributions do not promise.
 #pragma once
+#include <cmath>
 #include <cstdint>
 
 namespace intentbody {
@@ -20,6 +21,11 @@ public:
     float uniform(float lo, float hi) { return lo + float(uniform()) * (hi - lo); }
     // Uniform integer in [0, n); n > 0.
     uint64_t below(uint64_t n) { return next_u64() % n; }
+    // Standard normal (Box-Muller; one draw per call keeps the sequence simple to reproduce).
+    float normal() {
+        const double u1 = 1.0 - uniform(), u2 = uniform();
+        return float(std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2));
+    }
 
 private:
     uint64_t state_;

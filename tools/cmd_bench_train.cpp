@@ -1,0 +1,95 @@
+// intentbody bench-train [--hidden 256,1000] [--batch 32] [--steps 32] [--iters N] [--threads 2]
+//                        [--no-peer] [--python /usr/bin/python3]
+// Training throughput (frames/s: batch * steps per optimisation step) of the pose-network shape
+// (30 -> LSTM(H) -> 75: forward, MSE, truncated BPTT, clip, Adam), beside PyTorch 1.13
+// (tools/reference/train_throughput.py, same model, batch, chunk length and thread count) run in
+// the same invocation, and the ratio.
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "inference/train_lstm.h"
+#include "inference/train_rng.h"
+
+#ifdef _WIN32
+#define INTENTBODY_POPEN _popen
+#define INTENTBODY_PCLOSE _pclose
+#else
+#define INTENTBODY_POPEN popen
+#define INTENTBODY_PCLOSE pclose
+#endif
+
+namespace {
+
+using namespace intentbody;
+
+double ours(int hidden, int batch, int steps, int iters, int threads) {
+    NetworkWeights net = init_network(30, hidden, 1, 75, 1);
+    LstmTrainer trainer(net, AdamOptions{}, threads);
+    TrainRng rng(2);
+    SequenceChunk c;
+    c.steps = steps;
+    c.batch = batch;
+    c.inputs.resize(30, steps * batch);
+    c.targets.resize(75, steps * batch);
+    for (Eigen::Index i = 0; i < c.inputs.size(); ++i) c.inputs.data()[i] = rng.normal();
+    for (Eigen::Index i = 0; i < c.targets.size(); ++i) c.targets.data()[i] = rng.normal();
+    StreamState s = zero_state(net, batch);
+    trainer.train_step(c, s);  // warm-up: buffers sized, caches warm
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < iters; ++i) trainer.train_step(c, s);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return double(iters) * batch * steps / dt;
+}
+
+// Runs the PyTorch peer; -1 when it cannot run (no torch), with the reason on stderr.
+double peer(const std::string& python, int hidden, int batch, int steps, int iters, int threads) {
+    std::ostringstream cmd;
+    cmd << python << " " << INTENTBODY_SOURCE_DIR << "/tools/reference/train_throughput.py --hidden " << hidden
+        << " --batch " << batch << " --steps " << steps << " --iters " << iters << " --warmup 1 --threads " << threads
+        << " 2>&1";
+    FILE* p = INTENTBODY_POPEN(cmd.str().c_str(), "r");
+    if (!p) return -1.0;
+    std::string out;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    const int rc = INTENTBODY_PCLOSE(p);
+    double fps = -1.0;
+    const size_t at = out.rfind("frames_per_s ");
+    if (rc == 0 && at != std::string::npos) fps = std::stod(out.substr(at + 13));
+    if (fps < 0) std::fprintf(stderr, "bench-train: PyTorch peer failed (%s):\n%s\n", cmd.str().c_str(), out.c_str());
+    return fps;
+}
+
+int run_bench_train(const cli::Args& args) {
+    std::vector<int> hidden;
+    std::stringstream hs(cli::option(args, "--hidden", "256,1000"));
+    for (std::string h; std::getline(hs, h, ',');) hidden.push_back(std::stoi(h));
+    const int batch = std::stoi(cli::option(args, "--batch", "32"));
+    const int steps = std::stoi(cli::option(args, "--steps", "32"));
+    const int threads = std::stoi(cli::option(args, "--threads", "2"));
+    const std::string iters_opt = cli::option(args, "--iters");
+    const std::string python = cli::option(args, "--python", "/usr/bin/python3");
+    const bool with_peer = !cli::flag(args, "--no-peer");
+    std::printf("training throughput, pose-network shape 30 -> LSTM(H) -> 75, batch %d, chunk %d frames, %d threads\n",
+                batch, steps, threads);
+    std::printf("%6s %16s %16s %8s\n", "H", "intentbody f/s", "PyTorch f/s", "ratio");
+    for (int h : hidden) {
+        // Enough steps for a stable figure; PyTorch's generic-BLAS build is slow at large H.
+        const int it_ours = iters_opt.empty() ? (h >= 512 ? 6 : 30) : std::stoi(iters_opt);
+        const int it_peer = iters_opt.empty() ? (h >= 512 ? 2 : 10) : std::stoi(iters_opt);
+        const double a = ours(h, batch, steps, it_ours, threads);
+        const double b = with_peer ? peer(python, h, batch, steps, it_peer, threads) : -1.0;
+        if (b > 0) std::printf("%6d %16.0f %16.0f %7.1fx\n", h, a, b, a / b);
+        else std::printf("%6d %16.0f %16s %8s\n", h, a, "-", "-");
+        std::fflush(stdout);
+    }
+    return 0;
+}
+
+INTENTBODY_COMMAND("bench-train", "training throughput beside PyTorch (frames/s)", run_bench_train);
+
+}  // namespace
