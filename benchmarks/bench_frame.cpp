@@ -1,15 +1,19 @@
 // One full estimator frame (resampler + features + pose network + root network + decode + FK)
-// at H = 64..1000, fp32 and bf16 weight storage, single thread. Counters per frame:
+// at H = 64..1000, fp32, bf16 and int8 weight storage (storage:0/1/2), single thread. Counters per frame:
 //   weight_MB  bytes of weights one frame reads (both networks)
 //   GB_per_s   achieved weight bandwidth (weight bytes / frame time)
 //   floor_us   time to stream a buffer of the same size once (same access pattern: the same
 //              buffer every iteration), measured in this run right before the frame loop
-//   x_floor    frame time / floor_us (1.0 = as fast as memory allows)
+//   median_us  median wall time of one frame (robust to other processes sharing the cores)
+//   x_floor    median_us / floor_us (1.0 = as fast as streaming the weights allows)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "inference/estimator.h"
@@ -78,11 +82,10 @@ double floor_us(size_t bytes) {
     return t[30];
 }
 
-void BM_Frame(benchmark::State& state) {
-    const int H = int(state.range(0));
+void run_frames(benchmark::State& state, const Model& model, WeightStorage storage) {
     EstimatorOptions opt;
-    opt.storage = state.range(1) ? WeightStorage::kBFloat16 : WeightStorage::kFloat32;
-    Estimator est(random_model(H, 1), opt);
+    opt.storage = storage;
+    Estimator est(model, opt);
     const double rate = est.frame_rate_hz();
     const size_t bytes = LstmNetwork(est.model().pose, opt.storage).weight_bytes() +
                          LstmNetwork(est.model().root, opt.storage).weight_bytes();
@@ -91,28 +94,58 @@ void BM_Frame(benchmark::State& state) {
     for (int w = 0; w < 50; ++w) est.push(frame_sample(k++, rate), &f);  // warm: state, caches
     const double fl = floor_us(bytes);
     int produced = 0;
-    const auto start = std::chrono::steady_clock::now();
+    std::vector<float> times;  // per-frame wall times: the median ignores preemption by other processes
+    times.reserve(1 << 20);
     for (auto _ : state) {
-        produced += est.push(frame_sample(k++, rate), &f);  // exactly one model frame per sample
+        const TrackingSample s = frame_sample(k++, rate);
+        const auto a = std::chrono::steady_clock::now();
+        produced += est.push(s, &f);  // exactly one model frame per sample
         benchmark::DoNotOptimize(f);
+        if (times.size() < times.capacity())
+            times.push_back(std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - a).count());
     }
-    const double frame_us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
-        double(std::max<benchmark::IterationCount>(1, state.iterations()));
+    std::nth_element(times.begin(), times.begin() + std::ptrdiff_t(times.size() / 2), times.end());
+    const double frame_us = times.empty() ? 0.0 : times[times.size() / 2];
     if (produced != int(state.iterations())) state.SkipWithError("expected one frame per push");
     state.counters["weight_MB"] = double(bytes) / 1e6;
     state.counters["GB_per_s"] = benchmark::Counter(double(bytes) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
     state.counters["floor_us"] = fl;
+    state.counters["median_us"] = frame_us;
     state.counters["x_floor"] = frame_us / fl;
-    state.SetLabel(opt.storage == WeightStorage::kBFloat16 ? "bf16" : "fp32");
+    state.SetLabel(storage_name(opt.storage));
+}
+
+void BM_Frame(benchmark::State& state) {
+    run_frames(state, random_model(int(state.range(0)), 1), WeightStorage(state.range(1)));
 }
 
 void frame_args(benchmark::internal::Benchmark* b) {
-    for (int storage : {0, 1})
-        for (int H : {64, 128, 256, 512, 1000}) b->Args({H, storage});
-    b->ArgNames({"H", "bf16"})->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
+        for (int H : {64, 128, 256, 512, 1000}) b->Args({H, int(st)});
+    b->ArgNames({"H", "storage"})->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 }
 
 }  // namespace
 
 BENCHMARK(BM_Frame)->Apply(frame_args);
+
+// INTENTBODY_BENCH_MODEL=a.safetensors[,b.safetensors...] adds BM_ModelFile/<path>/<storage>: the
+// same frame on a model file, e.g. the weights benchmarks/peers/run_peers exports for its peers.
+static const bool kModelFileBenchmarks = [] {
+    const char* env = std::getenv("INTENTBODY_BENCH_MODEL");
+    if (!env) return false;
+    std::string list = env;
+    for (size_t at = 0; at <= list.size();) {
+        const size_t end = std::min(list.find(',', at), list.size());
+        const std::string path = list.substr(at, end - at);
+        at = end + 1;
+        if (path.empty()) continue;
+        auto model = std::make_shared<Model>(load_model(path));
+        for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
+            benchmark::RegisterBenchmark(("BM_ModelFile/" + path + "/" + storage_name(st)).c_str(),
+                                         [model, st](benchmark::State& s) { run_frames(s, *model, st); })
+                ->Unit(benchmark::kMicrosecond)
+                ->MinTime(0.5);
+    }
+    return true;
+}();

@@ -1,5 +1,6 @@
 #include "inference/network.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -26,6 +27,8 @@ uint16_t to_bf16(float f) {  // round to nearest even; NaN stays NaN
     u += 0x7fffu + ((u >> 16) & 1u);
     return uint16_t(u >> 16);
 }
+
+alignas(64) constexpr float kZeros[kPanelRows] = {};
 
 [[noreturn]] void shape_error(const std::string& what, const std::string& expected, long long found) {
     throw std::invalid_argument(what + ": expected " + expected + ", found " + std::to_string(found));
@@ -58,6 +61,9 @@ inline __m512 tanh512(__m512 x) {  // 2 sigmoid(2x) - 1
     return _mm512_fmsub_ps(s, _mm512_set1_ps(2.f), _mm512_set1_ps(1.f));
 }
 inline __m512 load_weights(const float* w) { return _mm512_load_ps(w); }
+inline __m512 load_weights(const int8_t* w) {
+    return _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(w))));
+}
 inline __m512 load_weights(const uint16_t* w) {
     const __m256i raw = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w));  // uint16 storage may be 16-byte aligned only
     return _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(raw), 16));
@@ -65,6 +71,7 @@ inline __m512 load_weights(const uint16_t* w) {
 #else
 float sigmoid_scalar(float x) { return 1.f / (1.f + std::exp(-x)); }
 inline float load_weight(const float* w) { return *w; }
+inline float load_weight(const int8_t* w) { return float(*w); }
 inline float load_weight(const uint16_t* w) {
     const uint32_t u = uint32_t(*w) << 16;
     float f;
@@ -74,8 +81,10 @@ inline float load_weight(const uint16_t* w) {
 #endif
 
 // One LSTM step over packed panels: gates = W [x | h_prev] + b; c = f c + i g; h_new = o tanh(c).
+// `scale` (int8 only, else null): gate = scale * (W_q [x | h_prev]) + b.
 template <typename W>
-void lstm_step(const W* weights, const float* bias, const float* xh, int K, int padded, float* c, float* h_new) {
+void lstm_step(const W* weights, const float* scale, const float* bias, const float* xh, int K, int padded, float* c,
+               float* h_new) {
     const int panels = padded / kPanelUnits;
     for (int p = 0; p < panels; ++p) {
         const W* w = weights + size_t(p) * size_t(K) * kPanelRows;
@@ -83,9 +92,10 @@ void lstm_step(const W* weights, const float* bias, const float* xh, int K, int 
         float* cp = c + p * kPanelUnits;
         float* hp = h_new + p * kPanelUnits;
 #if INTENTBODY_AVX512
-        __m512 a0 = _mm512_load_ps(b), a1 = _mm512_load_ps(b + 16), a2 = _mm512_load_ps(b + 32),
-               a3 = _mm512_load_ps(b + 48), a4 = _mm512_load_ps(b + 64), a5 = _mm512_load_ps(b + 80),
-               a6 = _mm512_load_ps(b + 96), a7 = _mm512_load_ps(b + 112);
+        const float* init = scale ? kZeros : b;
+        __m512 a0 = _mm512_load_ps(init), a1 = _mm512_load_ps(init + 16), a2 = _mm512_load_ps(init + 32),
+               a3 = _mm512_load_ps(init + 48), a4 = _mm512_load_ps(init + 64), a5 = _mm512_load_ps(init + 80),
+               a6 = _mm512_load_ps(init + 96), a7 = _mm512_load_ps(init + 112);
         for (int k = 0; k < K; ++k, w += kPanelRows) {
             const __m512 x = _mm512_set1_ps(xh[k]);
             a0 = _mm512_fmadd_ps(load_weights(w), x, a0);
@@ -97,6 +107,17 @@ void lstm_step(const W* weights, const float* bias, const float* xh, int K, int 
             a6 = _mm512_fmadd_ps(load_weights(w + 96), x, a6);
             a7 = _mm512_fmadd_ps(load_weights(w + 112), x, a7);
         }
+        if (scale) {
+            const float* sc = scale + p * kPanelRows;
+            a0 = _mm512_fmadd_ps(a0, _mm512_load_ps(sc), _mm512_load_ps(b));
+            a1 = _mm512_fmadd_ps(a1, _mm512_load_ps(sc + 16), _mm512_load_ps(b + 16));
+            a2 = _mm512_fmadd_ps(a2, _mm512_load_ps(sc + 32), _mm512_load_ps(b + 32));
+            a3 = _mm512_fmadd_ps(a3, _mm512_load_ps(sc + 48), _mm512_load_ps(b + 48));
+            a4 = _mm512_fmadd_ps(a4, _mm512_load_ps(sc + 64), _mm512_load_ps(b + 64));
+            a5 = _mm512_fmadd_ps(a5, _mm512_load_ps(sc + 80), _mm512_load_ps(b + 80));
+            a6 = _mm512_fmadd_ps(a6, _mm512_load_ps(sc + 96), _mm512_load_ps(b + 96));
+            a7 = _mm512_fmadd_ps(a7, _mm512_load_ps(sc + 112), _mm512_load_ps(b + 112));
+        }
         const __m512 gi[2] = {a0, a4}, gf[2] = {a1, a5}, gg[2] = {a2, a6}, go[2] = {a3, a7};
         for (int h = 0; h < 2; ++h) {
             const __m512 cn = _mm512_fmadd_ps(sigmoid512(gf[h]), _mm512_load_ps(cp + 16 * h),
@@ -106,11 +127,12 @@ void lstm_step(const W* weights, const float* bias, const float* xh, int K, int 
         }
 #else
         float acc[kPanelRows];
-        for (int r = 0; r < kPanelRows; ++r) acc[r] = b[r];
+        for (int r = 0; r < kPanelRows; ++r) acc[r] = 0.f;
         for (int k = 0; k < K; ++k, w += kPanelRows) {
             const float x = xh[k];
             for (int r = 0; r < kPanelRows; ++r) acc[r] += load_weight(w + r) * x;
         }
+        for (int r = 0; r < kPanelRows; ++r) acc[r] = (scale ? acc[r] * scale[p * kPanelRows + r] : acc[r]) + b[r];
         for (int h = 0; h < 2; ++h) {
             const float* a = acc + h * 4 * kBlock;
             for (int l = 0; l < kBlock; ++l) {
@@ -126,6 +148,23 @@ void lstm_step(const W* weights, const float* bias, const float* xh, int K, int 
 }
 
 }  // namespace
+
+const char* storage_name(WeightStorage s) {
+    switch (s) {
+        case WeightStorage::kBFloat16: return "bf16";
+        case WeightStorage::kInt8: return "int8";
+        default: return "fp32";
+    }
+}
+
+bool parse_storage(const std::string& name, WeightStorage* out) {
+    for (WeightStorage s : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
+        if (name == storage_name(s)) {
+            *out = s;
+            return true;
+        }
+    return false;
+}
 
 LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage) : storage_(storage) {
     static_assert(kUnitBlock == kBlock);
@@ -149,8 +188,10 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage) : stor
         const int K = L.in + L.padded;
         const size_t n = size_t(L.padded) * 4 * size_t(K);
         if (storage == WeightStorage::kFloat32) L.w32.setZero(Eigen::Index(n));
-        else L.w16.setZero(Eigen::Index(n));
+        else if (storage == WeightStorage::kBFloat16) L.w16.setZero(Eigen::Index(n));
+        else L.w8.setZero(Eigen::Index(n));
         L.bias.setZero(4 * L.padded);
+        if (storage == WeightStorage::kInt8) L.scale.setZero(4 * L.padded);
         for (int p = 0; p < L.padded / kPanelUnits; ++p) {
             for (int h = 0; h < 2; ++h)
                 for (int g = 0; g < 4; ++g)
@@ -160,11 +201,19 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage) : stor
                         const int row = g * H + unit;
                         const int slot = (h * 4 + g) * kBlock + lane;
                         L.bias[p * kPanelRows + slot] = src.b_ih[row] + src.b_hh[row];
+                        float inv = 0.f;
+                        if (storage == WeightStorage::kInt8) {
+                            const float amax = std::max(src.w_ih.row(row).cwiseAbs().maxCoeff(),
+                                                        src.w_hh.row(row).cwiseAbs().maxCoeff());
+                            L.scale[p * kPanelRows + slot] = amax / 127.f;
+                            inv = amax > 0.f ? 127.f / amax : 0.f;
+                        }
                         for (int k = 0; k < L.in + H; ++k) {
                             const float v = k < L.in ? src.w_ih(row, k) : src.w_hh(row, k - L.in);
-                            const size_t at = (size_t(p) * size_t(K) + size_t(k)) * kPanelRows + size_t(slot);
-                            if (storage == WeightStorage::kFloat32) L.w32[Eigen::Index(at)] = v;
-                            else L.w16[Eigen::Index(at)] = to_bf16(v);
+                            const Eigen::Index at = Eigen::Index((size_t(p) * size_t(K) + size_t(k)) * kPanelRows + size_t(slot));
+                            if (storage == WeightStorage::kFloat32) L.w32[at] = v;
+                            else if (storage == WeightStorage::kBFloat16) L.w16[at] = to_bf16(v);
+                            else L.w8[at] = int8_t(std::lround(std::clamp(v * inv, -127.f, 127.f)));
                         }
                     }
         }
@@ -199,8 +248,8 @@ LstmNetwork& LstmNetwork::operator=(LstmNetwork&&) noexcept = default;
 size_t LstmNetwork::weight_bytes() const {
     size_t b = size_t(fc_w_.size() + fc_b_.size()) * sizeof(float);
     for (const Layer& L : layers_)
-        b += size_t(L.w32.size()) * sizeof(float) + size_t(L.w16.size()) * sizeof(uint16_t) +
-             size_t(L.bias.size()) * sizeof(float);
+        b += size_t(L.w32.size()) * sizeof(float) + size_t(L.w16.size()) * sizeof(uint16_t) + size_t(L.w8.size()) +
+             size_t(L.bias.size() + L.scale.size()) * sizeof(float);
     return b;
 }
 
@@ -221,10 +270,17 @@ void LstmNetwork::step(const float* in, float* out) {
     for (size_t l = 0; l < layers_.size(); ++l) {
         Layer& L = layers_[l];
         const int K = L.in + L.padded;
-        if (storage_ == WeightStorage::kFloat32)
-            lstm_step(L.w32.data(), L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
-        else
-            lstm_step(L.w16.data(), L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
+        switch (storage_) {
+            case WeightStorage::kFloat32:
+                lstm_step(L.w32.data(), nullptr, L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
+                break;
+            case WeightStorage::kBFloat16:
+                lstm_step(L.w16.data(), nullptr, L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
+                break;
+            case WeightStorage::kInt8:
+                lstm_step(L.w8.data(), L.scale.data(), L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
+                break;
+        }
         std::memcpy(L.xh.data() + L.in, L.h_new.data(), sizeof(float) * size_t(L.padded));
         if (l + 1 < layers_.size()) std::memcpy(layers_[l + 1].xh.data(), L.h_new.data(), sizeof(float) * size_t(L.hidden));
     }

@@ -3,19 +3,25 @@
 //     -> Linear -> y * out_std + out_mean
 // The gate weights of each layer are packed at construction into one fused matrix [W_ih | W_hh]
 // with the four gates of each hidden unit block interleaved, so one pass over memory computes all
-// gates (the step is memory-bandwidth bound at large H). Storage can be fp32 (exact) or bf16
-// (half the bytes; weights rounded to nearest even, activations and accumulation in fp32).
+// gates (the step is memory-bandwidth bound at large H). Storage can be fp32 (exact), bf16
+// (half the bytes; weights rounded to nearest even) or int8 (a quarter; symmetric per gate-row
+// scale max|w| / 127). Activations, accumulation and the output Linear stay fp32 in all cases.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "inference/model.h"
 
 namespace intentbody {
 
-enum class WeightStorage { kFloat32, kBFloat16 };
+enum class WeightStorage { kFloat32, kBFloat16, kInt8 };
+
+// "fp32" | "bf16" | "int8"; parse returns false for anything else.
+const char* storage_name(WeightStorage s);
+bool parse_storage(const std::string& name, WeightStorage* out);
 
 class LstmNetwork {
 public:
@@ -44,7 +50,9 @@ private:
     struct Layer {
         int in = 0, hidden = 0, padded = 0;  // padded: hidden rounded up to 2 * kUnitBlock
         Eigen::VectorXf w32;                       // fp32 panels (empty when bf16)
-        Eigen::Matrix<uint16_t, Eigen::Dynamic, 1> w16;  // bf16 panels (empty when fp32)
+        Eigen::Matrix<uint16_t, Eigen::Dynamic, 1> w16;  // bf16 panels (empty unless bf16)
+        Eigen::Matrix<int8_t, Eigen::Dynamic, 1> w8;     // int8 panels (empty unless int8)
+        Eigen::VectorXf scale;  // int8 only: per gate-row dequantisation scale, panel order [4 * padded]
         Eigen::VectorXf bias;   // b_ih + b_hh, in panel order [4 * padded]
         Eigen::VectorXf xh;     // [in + padded]: this step's input, then h_prev
         Eigen::VectorXf c;      // [padded] cell state

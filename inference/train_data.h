@@ -29,10 +29,6 @@
 
 namespace intentbody {
 
-// The clips named by a --data argument: a dataset folder (load_dataset), or
-// "builtin:MODE[:CLIPS_PER_CLASS[:SEED]]" for the built-in generator (MODE seated | direct).
-std::vector<DatasetClip> load_clips(const std::string& spec);
-
 // A rigid yaw + horizontal shift applied to a target clip.
 struct TargetPlacement {
     float yaw = 0.f;                                    // added heading, radians about +Y

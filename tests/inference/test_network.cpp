@@ -53,6 +53,19 @@ TEST(LstmNetwork, BFloat16StorageIsCloseAndHalfTheBytes) {
     EXPECT_LT(double(b.weight_bytes()), 0.6 * double(a.weight_bytes()));
 }
 
+TEST(LstmNetwork, Int8StorageIsCloseAndAQuarterOfTheBytes) {
+    const Model m = random_model(256, 4);
+    const double err = stream_error(m.pose, WeightStorage::kInt8, 100, 10);
+    EXPECT_LT(err, 5e-2);
+    EXPECT_GT(err, 1e-5);
+    const LstmNetwork a(m.pose, WeightStorage::kFloat32), b(m.pose, WeightStorage::kInt8);
+    EXPECT_LT(double(b.weight_bytes()), 0.35 * double(a.weight_bytes()));
+    WeightStorage s;
+    EXPECT_TRUE(parse_storage("int8", &s));
+    EXPECT_EQ(s, WeightStorage::kInt8);
+    EXPECT_FALSE(parse_storage("fp16", &s));
+}
+
 TEST(LstmNetwork, ResetRestoresInitialState) {
     const Model m = random_model(40, 11);
     LstmNetwork net(m.pose);

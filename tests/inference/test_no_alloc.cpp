@@ -54,7 +54,7 @@ TEST(NoAllocation, CounterWorks) {
 }
 
 TEST(NoAllocation, NetworkStep) {
-    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16}) {
+    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8}) {
         const Model m = random_model(64, 1, 2);
         LstmNetwork net(m.pose, st);
         std::vector<float> in(30, 0.2f), out(75);

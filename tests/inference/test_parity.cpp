@@ -5,6 +5,8 @@
 #include "inference/network.h"
 #include "test_helpers.h"
 
+#include <cstdio>
+
 using namespace intentbody;
 
 namespace {
@@ -52,7 +54,7 @@ TEST(PyTorchParity, SmallStackedModelSavedByPyTorchLoadsAndMatches) {
     ASSERT_TRUE(test::read_golden(kRef + "golden_h48_l2.golden.safetensors", &g));
     ASSERT_EQ(g.rows("input"), 200);
     const double err = golden_error(m, g);
-    RecordProperty("max_rel_error", std::to_string(err));
+    std::printf("max relative error vs PyTorch: %.3g\n", err);
     EXPECT_LT(err, 1e-5);
 }
 
@@ -61,6 +63,6 @@ TEST(PyTorchParity, PublishedSizeH1000) {
     ASSERT_TRUE(test::read_golden(kRef + "golden_h1000.golden.safetensors", &g));
     const Model m = test::seeded_model(1000, 1, 1);
     const double err = golden_error(m, g);
-    RecordProperty("max_rel_error", std::to_string(err));
+    std::printf("max relative error vs PyTorch: %.3g\n", err);
     EXPECT_LT(err, 1e-5);
 }
