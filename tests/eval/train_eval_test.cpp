@@ -1,0 +1,106 @@
+// End to end on a tiny model: train on a toy direct-mode dataset, evaluate through the streaming
+// estimator, beat the mean-pose baseline clearly; checkpoints resume; config errors are precise.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "inference/eval.h"
+#include "inference/model_file.h"
+#include "inference/train_lstm.h"
+#include "inference/train_model.h"
+#include "toy_dataset.h"
+
+namespace intentbody {
+namespace {
+
+TrainConfig tiny_config() {
+    TrainConfig c;
+    c.hidden = 32;
+    c.batch = 8;
+    c.steps = 32;
+    c.pose_iterations = 250;
+    c.root_iterations = 120;
+    c.learning_rate = 1e-2f;
+    c.final_learning_rate = 1e-3f;
+    c.validate_every = 60;
+    c.mode = "standing-direct";
+    return c;
+}
+
+TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
+    const auto train = toy::dataset(4, 11, "A", "creator");
+    const auto test = toy::dataset(2, 99, "B", "heldout");
+    const TrainResult r = train_model(train, tiny_config(), "", "{\"command\":\"test\"}");
+    EXPECT_GT(r.training_clips, 8);
+    EXPECT_GT(r.validation_clips, 0);
+    const EvalReport model = evaluate(r.model, test);
+    const EvalReport base = evaluate(mean_pose_model(r.model), test);
+    std::printf("toy held-out MPJPE: model %.2f cm, mean pose %.2f cm; MPJRE %.2f vs %.2f deg\n", model.overall.mpjpe_cm,
+                base.overall.mpjpe_cm, model.overall.mpjre_deg, base.overall.mpjre_deg);
+    EXPECT_LT(model.overall.mpjpe_cm, 0.3 * base.overall.mpjpe_cm);
+    EXPECT_LT(model.overall.mpjre_deg, 0.3 * base.overall.mpjre_deg);
+    EXPECT_EQ(model.by_label.size(), 3u);
+    EXPECT_EQ(model.by_group.count("heldout"), 1u);
+    EXPECT_EQ(model.overall.clips, 6);
+
+    const auto j = nlohmann::json::parse(report_json(model));
+    for (const char* k : {"mpjpe_cm", "mpjre_deg", "jitter", "groups", "per_clip"}) EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_EQ(j["per_clip"].size(), 6u);
+    EXPECT_NE(report_table(model).find("squat"), std::string::npos);
+
+    // The trained model survives the model file, provenance included.
+    const std::string path = std::string(INTENTBODY_BINARY_DIR) + "/eval_tiny_model.safetensors";
+    save_model(path, r.model);
+    const Model back = load_model(path);
+    const auto prov = nlohmann::json::parse(back.meta.provenance_json);
+    EXPECT_EQ(prov["command"], "test");
+    EXPECT_EQ(prov["config"]["hidden"], 32);
+    EXPECT_NEAR(evaluate(back, test).overall.mpjpe_cm, model.overall.mpjpe_cm, 1e-3);
+    std::filesystem::remove(path);
+}
+
+TEST(TrainEval, CheckpointResumesAndRefusesAnotherConfig) {
+    const auto train = toy::dataset(2, 12, "A", "creator");
+    TrainConfig cfg = tiny_config();
+    cfg.pose_iterations = 60;
+    cfg.root_iterations = 30;
+    cfg.validate_every = 30;
+    const std::string ckpt = std::string(INTENTBODY_BINARY_DIR) + "/eval_test.ckpt";
+    std::filesystem::remove(ckpt);
+    const TrainResult a = train_model(train, cfg, ckpt, "{}");
+    ASSERT_TRUE(std::filesystem::exists(ckpt));
+    // A finished checkpoint: the second run trains nothing and returns the same networks.
+    int reports = 0;
+    const TrainResult b = train_model(train, cfg, ckpt, "{}", [&](const TrainProgress&) { ++reports; });
+    EXPECT_EQ(reports, 0);
+    EXPECT_EQ(a.model.pose.fc.weight, b.model.pose.fc.weight);
+    EXPECT_EQ(a.model.root.lstm[0].w_hh, b.model.root.lstm[0].w_hh);
+    cfg.hidden = 16;
+    EXPECT_THROW(train_model(train, cfg, ckpt, "{}"), std::runtime_error);
+    std::filesystem::remove(ckpt);
+}
+
+TEST(TrainEval, ConfigErrorsNameTheField) {
+    const TrainConfig c = TrainConfig::from_json(R"({"hidden": 64, "rotation": "6d", "groups": []})", "x.json");
+    EXPECT_EQ(c.hidden, 64);
+    EXPECT_EQ(c.rotation, RotationRep::kSixD);
+    EXPECT_TRUE(c.groups.empty());
+    EXPECT_EQ(TrainConfig::from_json(c.to_json(), "y").to_json(), c.to_json());
+    auto message = [](const std::string& text) {
+        try {
+            TrainConfig::from_json(text, "cfg.json");
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(message(R"({"hiden": 3})"), "cfg.json: hiden: expected a known field (hidden, layers, rotation, ...; docs/training.md), found an unknown field");
+    EXPECT_NE(message(R"({"hidden": 0})").find("cfg.json: hidden: expected an integer >= 1, found 0"), std::string::npos);
+    EXPECT_NE(message(R"({"rotation": "euler"})").find("rotation: expected \"axis_angle\" or \"6d\""), std::string::npos);
+    EXPECT_NE(message("{").find("cfg.json: not valid JSON"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace intentbody
