@@ -295,6 +295,12 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
 }
 
 std::string TrainConfig::to_json() const {
+    // Floats printed with their own precision (2e-3, not 0.0020000000949949026).
+    auto f = [](float v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.7g", double(v));
+        return std::stod(b);
+    };
     json j = {{"hidden", hidden},
               {"layers", layers},
               {"rotation", rotation == RotationRep::kSixD ? "6d" : "axis_angle"},
@@ -308,11 +314,11 @@ std::string TrainConfig::to_json() const {
               {"steps", steps},
               {"pose_iterations", pose_iterations},
               {"root_iterations", root_iterations},
-              {"learning_rate", learning_rate},
-              {"final_learning_rate", final_learning_rate},
-              {"clip_norm", clip_norm},
+              {"learning_rate", f(learning_rate)},
+              {"final_learning_rate", f(final_learning_rate)},
+              {"clip_norm", f(clip_norm)},
               {"warmup_frames", warmup_frames},
-              {"root_input_noise", root_input_noise},
+              {"root_input_noise", f(root_input_noise)},
               {"validate_every", validate_every},
               {"threads", threads},
               {"seed", seed}};

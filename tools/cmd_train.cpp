@@ -1,0 +1,88 @@
+// intentbody train --data DIR|builtin:MODE[:N] [--config train.json] --out MODEL.safetensors
+//                  [--checkpoint FILE | --no-checkpoint] [--quiet]
+// Trains the pose network (operator features -> target joint rotations) and the root network
+// (target rotations -> target root steps), see inference/train_model.h and docs/training.md.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli.h"
+#include "inference/model_file.h"
+#include "inference/train_clips.h"
+#include "inference/train_model.h"
+
+namespace {
+
+using namespace intentbody;
+
+std::string read_text(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw std::runtime_error(path + ": cannot open");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+std::string utc_now() {
+    const std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
+std::string duration(double s) {
+    char buf[32];
+    const int m = int(s) / 60, sec = int(s) % 60;
+    std::snprintf(buf, sizeof buf, "%dm%02ds", m, sec);
+    return buf;
+}
+
+int run_train(const cli::Args& args) {
+    const std::string data = cli::option(args, "--data"), out = cli::option(args, "--out");
+    if (data.empty() || out.empty()) {
+        std::fprintf(stderr,
+                     "usage: intentbody train --data DIR|builtin:MODE[:N] [--config train.json] --out MODEL.safetensors\n"
+                     "                        [--checkpoint FILE | --no-checkpoint] [--quiet]\n");
+        return 2;
+    }
+    const std::string config_path = cli::option(args, "--config");
+    TrainConfig cfg = config_path.empty() ? TrainConfig{} : TrainConfig::from_json(read_text(config_path), config_path);
+    const std::string ckpt = cli::flag(args, "--no-checkpoint") ? "" : cli::option(args, "--checkpoint", out + ".ckpt");
+    const bool quiet = cli::flag(args, "--quiet");
+
+    const auto clips = load_clips(data);
+    std::fprintf(stderr, "train: %zu clips from %s; config %s\n", clips.size(), data.c_str(), cfg.to_json().c_str());
+    std::string command = "intentbody train";
+    for (const auto& a : args) command += " " + a;
+    nlohmann::json prov = {{"command", command},
+                           {"data", data},
+                           {"dataset_clips", clips.size()},
+                           {"config_file", config_path},
+                           {"seed", cfg.seed},
+                           {"date", utc_now()},
+                           {"trainer", "intentbody LstmTrainer (truncated BPTT, Adam)"}};
+    auto progress = [&](const TrainProgress& p) {
+        if (quiet && p.validation_loss < 0) return;
+        const int width = 24, filled = int(double(width) * p.iteration / std::max(1, p.iterations));
+        std::string bar(size_t(filled), '#');
+        bar.resize(size_t(width), '.');
+        char val[32] = "";
+        if (p.validation_loss >= 0) std::snprintf(val, sizeof val, " val %.4f", p.validation_loss);
+        std::fprintf(stderr, "[%s] %s %6d/%d loss %.4f%s %7.0f frames/s ETA %s\n", p.network, bar.c_str(), p.iteration,
+                     p.iterations, p.train_loss, val, p.frames_per_s, duration(p.eta_s).c_str());
+    };
+    TrainResult r = train_model(clips, cfg, ckpt, prov.dump(), progress);
+    save_model(out, r.model);
+    std::printf("trained %s in %s: %d training clips (%lld frames), %d validation clips (%lld frames); "
+                "best validation loss pose %.4f, root %.4f\n",
+                out.c_str(), duration(r.seconds).c_str(), r.training_clips, r.training_frames, r.validation_clips,
+                r.validation_frames, r.pose_validation_loss, r.root_validation_loss);
+    return 0;
+}
+
+INTENTBODY_COMMAND("train", "train the pose and root networks on a dataset", run_train);
+
+}  // namespace
