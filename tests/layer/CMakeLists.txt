@@ -5,3 +5,19 @@ target_link_libraries(intentbody_test_app PRIVATE OpenXR::openxr_loader OpenXR::
 if(NOT MSVC)
   target_compile_options(intentbody_test_app PRIVATE -Wno-missing-field-initializers)
 endif()
+
+set(INTENTBODY_LAYER_SRC ${INTENTBODY_SOURCE_DIR}/layer)
+intentbody_add_test(intentbody_layer_app_tests
+  SOURCES test_layer_app.cpp app_harness.cpp process.cpp
+  LIBS IntentBody::inference)
+target_include_directories(intentbody_layer_app_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
+# The app test needs the layer, its manifests, the mock runtime and the test app built.
+add_dependencies(intentbody_layer_app_tests XrApiLayer_intentbody intentbody_mock_runtime intentbody_test_app)
+
+intentbody_add_test(intentbody_layer_unit_tests
+  SOURCES test_config.cpp test_recording.cpp test_tracking_buffer.cpp process.cpp
+          ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
+  LIBS IntentBody::inference ${CMAKE_DL_LIBS})
+target_include_directories(intentbody_layer_unit_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
+target_compile_definitions(intentbody_layer_unit_tests PRIVATE
+  INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")

@@ -1,0 +1,110 @@
+// Layer config parsing: good files, bad keys and types (named in the message, defaults kept),
+// relative paths, environment overrides.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "layer/config.h"
+#include "process.h"
+
+using intentbody::Config;
+using intentbody::LogLevel;
+using intentbody::parse_config;
+
+namespace {
+
+bool any_contains(const std::vector<std::string>& v, const std::string& s) {
+    for (const auto& m : v)
+        if (m.find(s) != std::string::npos) return true;
+    return false;
+}
+
+TEST(LayerConfig, GoodFileIsReadCompletely) {
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({
+        "record": "rec.csv", "log_level": "debug", "log_file": "/tmp/x.log", "model": "../models/m.safetensors",
+        "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25,
+        "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
+                                  "cfg.json", "/etc/ib", &msgs);
+    EXPECT_TRUE(msgs.empty()) << msgs.front();
+    EXPECT_EQ(c.record, "/etc/ib/rec.csv");
+    EXPECT_EQ(c.log_level, LogLevel::Debug);
+    EXPECT_EQ(c.log_file, "/tmp/x.log");
+    EXPECT_EQ(c.model, "/etc/models/m.safetensors");
+    EXPECT_EQ(c.mode, "standing-direct");
+    EXPECT_DOUBLE_EQ(c.user_height_m, 1.82);
+    EXPECT_DOUBLE_EQ(c.smoothing, 0.25);
+    ASSERT_EQ(c.extensions.size(), 1u);
+    EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
+    EXPECT_TRUE(c.override_runtime_body_tracking);
+}
+
+TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
+    std::vector<std::string> msgs;
+    const Config d;
+    const Config c = parse_config(R"({"record": 3, "log_level": "loud", "mode": "flying", "user_height_m": "tall",
+        "smoothing": 2, "extensions": ["XR_FOO"], "override_runtime_body_tracking": "yes", "model": []})",
+                                  "bad.json", "/x", &msgs);
+    EXPECT_EQ(msgs.size(), 8u);
+    EXPECT_TRUE(any_contains(msgs, "bad.json: key \"record\" must be a string (found 3)"));
+    EXPECT_TRUE(any_contains(msgs, "key \"log_level\" must be one of the strings"));
+    EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be the string \"seated-intent\" or \"standing-direct\""));
+    EXPECT_TRUE(any_contains(msgs, "key \"user_height_m\" must be a number in [0.5, 3]"));
+    EXPECT_TRUE(any_contains(msgs, "key \"smoothing\" must be a number in [0, 1]"));
+    EXPECT_TRUE(any_contains(msgs, "key \"extensions\" must be an array of extension names"));
+    EXPECT_TRUE(any_contains(msgs, "key \"override_runtime_body_tracking\" must be true or false"));
+    EXPECT_TRUE(any_contains(msgs, "key \"model\" must be a string"));
+    EXPECT_EQ(c.record, "");
+    EXPECT_EQ(c.log_level, d.log_level);
+    EXPECT_EQ(c.mode, d.mode);
+    EXPECT_EQ(c.user_height_m, d.user_height_m);
+    EXPECT_EQ(c.extensions, d.extensions);
+}
+
+TEST(LayerConfig, UnknownKeysAndBrokenJsonAreReported) {
+    std::vector<std::string> msgs;
+    parse_config(R"({"recrod": "x.csv"})", "typo.json", "/", &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("unknown key \"recrod\""), std::string::npos);
+    msgs.clear();
+    const Config c = parse_config("{\"record\": ", "broken.json", "/", &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("broken.json: not valid JSON"), std::string::npos);
+    EXPECT_EQ(c.record, "");
+    msgs.clear();
+    parse_config("[1, 2]", "array.json", "/", &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("expected a JSON object"), std::string::npos);
+}
+
+TEST(LayerConfig, ShippedDefaultConfigIsClean) {
+    std::vector<std::string> msgs;
+    const Config c = intentbody::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
+    EXPECT_TRUE(msgs.empty()) << msgs.front();
+    EXPECT_EQ(c.mode, "seated-intent");
+}
+
+TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
+    const std::string dir = testing_support::make_temp_dir("config");
+    testing_support::write_text(dir + "/c.json", R"({"record": "a.csv", "log_level": "warn"})");
+    setenv("INTENTBODY_CONFIG", (dir + "/c.json").c_str(), 1);
+    setenv("INTENTBODY_RECORD", "/tmp/override.csv", 1);
+    setenv("INTENTBODY_LOG", "debug", 1);
+    std::vector<std::string> msgs;
+    Config c = intentbody::load_layer_config(&msgs);
+    EXPECT_TRUE(msgs.empty());
+    EXPECT_EQ(c.source, dir + "/c.json");
+    EXPECT_EQ(c.record, "/tmp/override.csv");
+    EXPECT_EQ(c.log_level, LogLevel::Debug);
+    unsetenv("INTENTBODY_RECORD");
+    unsetenv("INTENTBODY_LOG");
+    setenv("INTENTBODY_CONFIG", (dir + "/missing.json").c_str(), 1);
+    msgs.clear();
+    c = intentbody::load_layer_config(&msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("missing.json: cannot open"), std::string::npos);
+    EXPECT_EQ(c.record, "");
+    unsetenv("INTENTBODY_CONFIG");
+}
+
+}  // namespace
