@@ -1,6 +1,7 @@
 // One full estimator frame (resampler + features + pose network + root network + decode + FK)
 // at H = 64..1000, fp32, bf16 and int8 weight storage (storage:0/1/2), single thread. Counters per frame:
-//   weight_MB  bytes of weights one frame reads (both networks)
+//   weight_MB  bytes of weights one frame reads (both networks, as stored)
+//   memory_MB  everything the estimator holds (weights, state, scratch)
 //   GB_per_s   achieved weight bandwidth (weight bytes / frame time)
 //   floor_us   time to stream a buffer of the same size once (same access pattern: the same
 //              buffer every iteration), measured in this run right before the frame loop
@@ -87,8 +88,7 @@ void run_frames(benchmark::State& state, const Model& model, WeightStorage stora
     opt.storage = storage;
     Estimator est(model, opt);
     const double rate = est.frame_rate_hz();
-    const size_t bytes = LstmNetwork(est.model().pose, opt.storage).weight_bytes() +
-                         LstmNetwork(est.model().root, opt.storage).weight_bytes();
+    const size_t bytes = est.weight_bytes();
     BodyFrame f;
     int k = 0;
     for (int w = 0; w < 50; ++w) est.push(frame_sample(k++, rate), &f);  // warm: state, caches
@@ -108,6 +108,7 @@ void run_frames(benchmark::State& state, const Model& model, WeightStorage stora
     const double frame_us = times.empty() ? 0.0 : times[times.size() / 2];
     if (produced != int(state.iterations())) state.SkipWithError("expected one frame per push");
     state.counters["weight_MB"] = double(bytes) / 1e6;
+    state.counters["memory_MB"] = double(est.memory_bytes()) / 1e6;
     state.counters["GB_per_s"] = benchmark::Counter(double(bytes) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
     state.counters["floor_us"] = fl;
     state.counters["median_us"] = frame_us;

@@ -46,7 +46,15 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       pose_out_(size_t(pose_net_.output_size())),
       root_out_(size_t(kRootDims)),
       head_joint_(skeleton_.index_of("Head")) {
+    model_.pose = NetworkWeights{};  // packed into pose_net_ / root_net_; keep one copy only
+    model_.root = NetworkWeights{};
     reset();
+}
+
+size_t Estimator::memory_bytes() const {
+    return sizeof(*this) + pose_net_.memory_bytes() + root_net_.memory_bytes() +
+           (feat_.size() + pose_out_.size() + root_out_.size()) * sizeof(float) +
+           size_t(skeleton_.size() + model_.skeleton.size()) * (sizeof(Eigen::Vector3f) + sizeof(int) + 32);
 }
 
 void Estimator::restart_state() {

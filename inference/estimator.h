@@ -45,8 +45,12 @@ public:
     // pose input size, pose output vs skeleton, root input/output sizes, > 25 joints).
     explicit Estimator(Model model, EstimatorOptions options = {});
     double frame_rate_hz() const { return features_.frame_rate_hz(); }
-    const Model& model() const { return model_; }
+    // The model's description. Its network weights are released once packed into the networks,
+    // so the estimator holds one copy of the weights, not two.
+    const ModelMetadata& metadata() const { return model_.meta; }
     const Skeleton& skeleton() const { return skeleton_; }  // scaled to the user
+    size_t weight_bytes() const { return pose_net_.weight_bytes() + root_net_.weight_bytes(); }
+    size_t memory_bytes() const;  // everything the estimator holds, weights included
     void reset();
     // Takes one sample at the app's time. Returns true with the newest produced model frame in
     // *out whenever at least one model frame was produced. No allocation; never throws.

@@ -253,6 +253,16 @@ size_t LstmNetwork::weight_bytes() const {
     return b;
 }
 
+size_t LstmNetwork::memory_bytes() const {
+    size_t b = sizeof(*this) + size_t(in_mean_.size() + in_inv_std_.size() + out_mean_.size() + out_std_.size() +
+                                      fc_w_.size() + fc_b_.size()) * sizeof(float);
+    for (const Layer& L : layers_)
+        b += sizeof(Layer) + size_t(L.w32.size() + L.bias.size() + L.scale.size() + L.xh.size() + L.c.size() +
+                                    L.h_new.size()) * sizeof(float) +
+             size_t(L.w16.size()) * sizeof(uint16_t) + size_t(L.w8.size());
+    return b;
+}
+
 void LstmNetwork::reset() {
     for (Layer& L : layers_) {
         L.xh.setZero();

@@ -38,6 +38,8 @@ public:
     WeightStorage storage() const { return storage_; }
     // Bytes of weights read by one step() (what bounds its speed).
     size_t weight_bytes() const;
+    // Bytes of all buffers the network owns (weights, state, scratch).
+    size_t memory_bytes() const;
 
     void reset();  // h = c = 0
     // One frame: input_size() floats in, output_size() floats out. No allocation, never throws.

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "inference/estimator.h"
+#include "inference/model_file.h"
 #include "inference/pose_codec.h"
 #include "inference/rotation.h"
 
@@ -119,6 +120,20 @@ TEST(Estimator, SeatedStaysAtSeatStandingFollowsHead) {
     EXPECT_NEAR(a.positions[kHips].x(), 0.f, 0.06f);
     // Standing: the avatar's head is pulled under the user's head.
     EXPECT_NEAR(b.positions[kHead].x(), 1.f, 0.1f);
+}
+
+TEST(Estimator, HoldsOneCopyOfTheWeights) {
+    const Model m = random_model(200, 8);
+    const size_t fp32_bytes = size_t(serialize_model(m).size());  // the model file: all weights, fp32
+    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8}) {
+        EstimatorOptions opt;
+        opt.storage = st;
+        const Estimator est(m, opt);
+        // The target is <= 2x the weights; one packed copy costs 1x plus padding H to a multiple
+        // of 32 (here 200 -> 224 units: +12%), so anything near 2x means a second copy is kept.
+        EXPECT_LT(double(est.memory_bytes()), 1.3 * double(fp32_bytes)) << storage_name(st);
+        EXPECT_GE(est.memory_bytes(), est.weight_bytes());
+    }
 }
 
 TEST(Estimator, RejectsMismatchedModel) {
