@@ -221,6 +221,7 @@ bool EstimatorWorker::wait_until_idle(double timeout_s) const {
 void EstimatorWorker::run() {
     platform::set_current_thread_name("ib-estimator");
     std::unique_ptr<Estimator> est;
+    int hidden = 0;
     try {
         Model model;
         if (opt_.model_source) {
@@ -233,6 +234,7 @@ void EstimatorWorker::run() {
         EstimatorOptions eo;
         eo.user_height_m = opt_.user_height_m;
         eo.seated = opt_.seated;
+        hidden = model.pose.hidden_size();
         est = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {
         IB_ERROR("body tracking inactive: cannot load the model '%s': %s", opt_.model_path.c_str(), e.what());
@@ -248,7 +250,7 @@ void EstimatorWorker::run() {
         rig_.store(rigs_.back().get(), std::memory_order_release);
     }
     IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s)", opt_.model_path.c_str(),
-            est->model().pose.hidden_size(), est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct");
+            hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct");
     status_.store(Status::kActive, std::memory_order_release);
 
     std::unique_ptr<BodySmoother> smoother;
