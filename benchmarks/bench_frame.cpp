@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "inference/estimator.h"
-#include "inference/rotation.h"
+#include "bench_motion.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -27,19 +27,6 @@
 using namespace intentbody;
 
 namespace {
-
-TrackingSample frame_sample(int k, double rate) {
-    const double t = k / rate;
-    TrackingSample s;
-    s.t = t;
-    const float w = float(std::sin(1.7 * t));
-    s.head.position = Eigen::Vector3f(0.05f * w, 1.2f, -0.1f);
-    s.head.orientation = yaw_quat(0.3f * w);
-    s.left.position = Eigen::Vector3f(-0.3f, 1.0f + 0.2f * w, -0.4f);
-    s.right.position = Eigen::Vector3f(0.3f, 1.0f - 0.2f * w, -0.4f);
-    s.flags = kAllValid;
-    return s;
-}
 
 // Sum of a float buffer with independent accumulators: bound by memory, not by the adds.
 float stream_once(const float* p, size_t n) {
