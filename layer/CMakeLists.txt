@@ -30,7 +30,10 @@ set(INTENTBODY_LAYER_LIBRARY_PATH ${INTENTBODY_LAYER_FILE})
 configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/XrApiLayer_intentbody.json @ONLY)
 configure_file(${INTENTBODY_MANIFEST_TEMPLATE}
   ${CMAKE_BINARY_DIR}/share/openxr/1/api_layers/implicit.d/XrApiLayer_intentbody.json @ONLY)
-set(INTENTBODY_LAYER_LIBRARY_PATH ${CMAKE_INSTALL_FULL_LIBDIR}/libXrApiLayer_intentbody.so)
+# Installed: relative to the manifest's folder (<prefix>/share/openxr/1/api_layers/implicit.d), so
+# it is right for any --prefix chosen at install time.
+file(RELATIVE_PATH INTENTBODY_LAYER_LIBRARY_PATH
+  /prefix/${CMAKE_INSTALL_DATADIR}/openxr/1/api_layers/implicit.d /prefix/${CMAKE_INSTALL_LIBDIR}/libXrApiLayer_intentbody.so)
 configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/install/XrApiLayer_intentbody.json @ONLY)
 
 install(TARGETS XrApiLayer_intentbody LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
