@@ -107,7 +107,7 @@ void fill_htc_properties(InstanceState& inst, XrSystemId, XrBaseOutStructure* ou
 }
 
 INTENTBODY_LAYER_EXTENSION(XR_HTC_BODY_TRACKING_EXTENSION_NAME, XR_HTC_body_tracking_SPEC_VERSION);
-INTENTBODY_SYSTEM_PROPERTIES(XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_HTC, fill_htc_properties);
+INTENTBODY_SYSTEM_PROPERTIES_FOR(XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_HTC, fill_htc_properties, kHTC);
 INTENTBODY_INTERCEPT("xrCreateBodyTrackerHTC", layer_xrCreateBodyTrackerHTC, kHTC);
 INTENTBODY_INTERCEPT("xrDestroyBodyTrackerHTC", layer_xrDestroyBodyTrackerHTC, kHTC);
 INTENTBODY_INTERCEPT("xrLocateBodyJointsHTC", layer_xrLocateBodyJointsHTC, kHTC);

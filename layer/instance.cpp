@@ -18,19 +18,55 @@ HandleMap<XrInstance, InstanceState, 8> g_instances;
 // instance (xrEnumerateInstanceExtensionProperties for another layer).
 std::atomic<PFN_xrGetInstanceProcAddr> g_last_next_gipa{nullptr};
 
+// Extension names the next layer / runtime offers (without any layer's).
+std::vector<std::string> runtime_extensions(PFN_xrGetInstanceProcAddr next_gipa) {
+    std::vector<std::string> names;
+    PFN_xrEnumerateInstanceExtensionProperties enumerate = nullptr;
+    if (XR_FAILED(next_gipa(XR_NULL_HANDLE, "xrEnumerateInstanceExtensionProperties",
+                            reinterpret_cast<PFN_xrVoidFunction*>(&enumerate))) || !enumerate)
+        return names;
+    uint32_t n = 0;
+    if (XR_FAILED(enumerate(nullptr, 0, &n, nullptr)) || n == 0) return names;
+    std::vector<XrExtensionProperties> props(n, XrExtensionProperties{XR_TYPE_EXTENSION_PROPERTIES});
+    if (XR_FAILED(enumerate(nullptr, n, &n, props.data()))) return names;
+    for (uint32_t i = 0; i < n && i < props.size(); ++i) names.emplace_back(props[i].extensionName);
+    return names;
+}
+
 // The app's extension list minus those the layer implements itself (the runtime does not know
 // them; the loader accepted them from our manifest). Names stay owned by the app's create info.
+// An extension the runtime has natively is passed through unless override_runtime_body_tracking;
+// XR_META_body_tracking_full_body is served through the FB functions, so serving it means
+// serving XR_FB_body_tracking too.
 std::vector<const char*> filter_enabled_extensions(const XrInstanceCreateInfo& info, const Config& cfg,
+                                                   const std::vector<std::string>& native,
                                                    std::vector<std::string>* out_layer_served) {
+    auto listed = [](const std::vector<std::string>& v, const char* name) {
+        for (const auto& x : v)
+            if (x == name) return true;
+        return false;
+    };
+    auto ours = [&](const char* name) {
+        bool implemented = false;
+        for (const LayerExtension& e : layer_extension_registry()) implemented = implemented || std::strcmp(e.name, name) == 0;
+        if (!implemented || !listed(cfg.extensions, name)) return false;
+        if (listed(native, name) && !cfg.override_runtime_body_tracking) {
+            IB_INFO("%s: the runtime provides it, passed through (config override_runtime_body_tracking=false)", name);
+            return false;
+        }
+        return true;
+    };
+    std::vector<bool> served(info.enabledExtensionCount, false);
+    bool meta_served = false;
+    for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) {
+        served[i] = ours(info.enabledExtensionNames[i]);
+        meta_served = meta_served || (served[i] && std::strcmp(info.enabledExtensionNames[i], "XR_META_body_tracking_full_body") == 0);
+    }
     std::vector<const char*> down;
     for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) {
         const char* name = info.enabledExtensionNames[i];
-        bool ours = false;
-        for (const LayerExtension& e : layer_extension_registry()) {
-            if (std::strcmp(e.name, name) != 0) continue;
-            for (const auto& wanted : cfg.extensions) ours = ours || wanted == name;
-        }
-        if (ours) out_layer_served->push_back(name);
+        if (meta_served && std::strcmp(name, "XR_FB_body_tracking") == 0) served[i] = true;
+        if (served[i]) out_layer_served->push_back(name);
         else down.push_back(name);
     }
     return down;
@@ -68,7 +104,12 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
         apply_logging(state->config, messages);
 
         std::vector<std::string> served;
-        std::vector<const char*> down = filter_enabled_extensions(*info, state->config, &served);
+        // Ask the end of the chain (the loader's terminator, in front of the runtime) rather than the
+        // next layer: a layer below us may not accept global calls without an instance.
+        const XrApiLayerNextInfo* last = li->nextInfo;
+        while (last->next) last = last->next;
+        std::vector<const char*> down = filter_enabled_extensions(
+            *info, state->config, runtime_extensions(last->nextGetInstanceProcAddr), &served);
         XrInstanceCreateInfo down_info = *info;
         down_info.enabledExtensionCount = static_cast<uint32_t>(down.size());
         down_info.enabledExtensionNames = down.empty() ? nullptr : down.data();
@@ -153,7 +194,7 @@ XrResult XRAPI_CALL layer_xrGetSystemProperties(XrInstance instance, XrSystemId 
         for (auto* node = prev->next; node && n < 8;) {
             SystemPropertiesFill fill = nullptr;
             for (const auto& h : system_properties_registry())
-                if (h.type == node->type) fill = h.fill;
+                if (h.type == node->type && (!h.extension || inst->layer_serves(h.extension))) fill = h.fill;
             if (fill) {
                 taken[n++] = {node, prev, fill};
                 prev->next = node->next;
@@ -179,12 +220,15 @@ XrResult XRAPI_CALL layer_xrGetInstanceProcAddr(XrInstance instance, const char*
         InstanceState* inst = find_instance(instance);
         const char* extension = nullptr;
         if (PFN_xrVoidFunction ours = find_intercept(name, &extension)) {
-            if (extension && (!inst || !inst->extension_enabled(extension))) {
+            if (!extension || (inst && inst->layer_serves(extension))) {
+                *function = ours;
+                return XR_SUCCESS;
+            }
+            // Enabled but the runtime's own (passed through): its function, not ours.
+            if (!inst || !inst->extension_enabled(extension)) {
                 *function = nullptr;
                 return XR_ERROR_FUNCTION_UNSUPPORTED;
             }
-            *function = ours;
-            return XR_SUCCESS;
         }
         if (inst) return inst->next_gipa(instance, name, function);
         *function = nullptr;

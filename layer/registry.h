@@ -32,6 +32,7 @@ using SystemPropertiesFill = void (*)(InstanceState& inst, XrSystemId system, Xr
 struct SystemPropertiesHook {
     XrStructureType type;
     SystemPropertiesFill fill;
+    const char* extension = nullptr;  // unlink/fill only when the layer serves it (nullptr = always)
 };
 struct SessionHook {
     void (*created)(SessionState& s);     // may be nullptr
@@ -66,5 +67,8 @@ struct Registrar {
 #define INTENTBODY_SYSTEM_PROPERTIES(type, fill)                           \
     static ::intentbody::Registrar INTENTBODY_CONCAT(ib_sysprop_, __LINE__)( \
         ::intentbody::SystemPropertiesHook{type, fill})
+#define INTENTBODY_SYSTEM_PROPERTIES_FOR(type, fill, extension)            \
+    static ::intentbody::Registrar INTENTBODY_CONCAT(ib_sysprop_, __LINE__)( \
+        ::intentbody::SystemPropertiesHook{type, fill, extension})
 #define INTENTBODY_SESSION_HOOK(created, destroying) \
     static ::intentbody::Registrar INTENTBODY_CONCAT(ib_session_, __LINE__)(::intentbody::SessionHook{created, destroying})

@@ -11,3 +11,13 @@ intentbody_add_test(body_tracking_worker_test
           ${INTENTBODY_SOURCE_DIR}/layer/platform.cpp
   LIBS IntentBody::inference OpenXR::headers ${CMAKE_DL_LIBS})
 target_include_directories(body_tracking_worker_test PRIVATE ${INTENTBODY_SOURCE_DIR})
+
+# Through the real loader: needs the layer, its implicit manifest and the mock runtime built first.
+intentbody_add_test(body_tracking_loader_test
+  SOURCES loader_test.cpp xr_app.cpp
+  LIBS IntentBody::inference OpenXR::headers OpenXR::openxr_loader)
+target_include_directories(body_tracking_loader_test PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(body_tracking_loader_test XrApiLayer_intentbody)
+if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
+  add_dependencies(body_tracking_loader_test intentbody_mock_runtime)
+endif()
