@@ -18,11 +18,6 @@ namespace intentbody {
 namespace fs = std::filesystem;
 namespace {
 
-std::string group_for(const std::string& operator_id) {
-    const OperatorStyle* s = find_operator(operator_id);
-    return s ? s->group : kGroupCreator;
-}
-
 bool valid_name(const std::string& n) {
     if (n.empty() || n == "." || n == "..") return false;
     for (char c : n)
@@ -31,6 +26,11 @@ bool valid_name(const std::string& n) {
 }
 
 }  // namespace
+
+std::string default_group(const std::string& operator_id) {
+    const OperatorStyle* s = find_operator(operator_id);
+    return s ? s->group : kGroupCreator;
+}
 
 std::vector<DatasetEntry> read_dataset_index(const std::string& dir) {
     const std::string path = (fs::path(dir) / "dataset.json").string();
@@ -73,7 +73,7 @@ std::vector<DatasetEntry> read_dataset_index(const std::string& dir) {
         e.group = field("group", false);
         e.mode = field("mode", false);
         e.name = field("name", false);
-        if (e.group.empty()) e.group = group_for(e.operator_id);
+        if (e.group.empty()) e.group = default_group(e.operator_id);
         if (e.group != kGroupCreator && e.group != kGroupHeldout)
             throw std::runtime_error(where + ".group: '" + e.group + "', expected \"creator\" or \"heldout\"");
         if (e.name.empty()) e.name = fs::path(e.input).stem().string();
@@ -136,7 +136,7 @@ void write_dataset(const std::string& dir, const std::vector<DatasetClip>& clips
             throw std::runtime_error("write_dataset: clip name '" + c.name + "' is not a usable file name (A-Z a-z 0-9 _ - .)");
         if (!names.insert(c.name).second) throw std::runtime_error("write_dataset: clip name '" + c.name + "' repeats");
         DatasetEntry e{c.name, "inputs/" + c.name + ".csv", "targets/" + c.name + ".bvh", c.operator_id, c.label,
-                       c.group.empty() ? group_for(c.operator_id) : c.group, c.mode};
+                       c.group.empty() ? default_group(c.operator_id) : c.group, c.mode};
         write_recording((fs::path(dir) / e.input).string(), c.input);
         write_bvh((fs::path(dir) / e.target).string(), avatar_bvh_from_clip(c.target));
         entries.push_back(e);

@@ -19,6 +19,9 @@ namespace intentbody {
 inline constexpr const char* kGroupCreator = "creator";
 inline constexpr const char* kGroupHeldout = "heldout";
 
+// The group of a built-in operator id (C1..C3 creator, H1..H6 held out); "creator" otherwise.
+std::string default_group(const std::string& operator_id);
+
 struct DatasetEntry {  // one line of dataset.json
     std::string name, input, target, operator_id, label, group, mode;
 };

@@ -137,6 +137,7 @@ MotionParams random_motion_params(std::mt19937& rng, double fps) {
 
 MotionClip generate_motion(MotionClass c, const MotionParams& prm) {
     KeyPose k = key_pose(c);
+    const KeyPose base = k;  // before the variation: which arms just hang
     // Per-clip variation: a few centimetres / degrees on the key pose.
     if (prm.seed) {
         std::mt19937 rng(prm.seed);
@@ -192,14 +193,17 @@ MotionClip generate_motion(MotionClass c, const MotionParams& prm) {
         const int shoulder[2] = {kLeftArm, kRightArm}, elbow[2] = {kLeftForeArm, kRightForeArm};
         const int hip[2] = {kLeftUpLeg, kRightUpLeg}, knee[2] = {kLeftLeg, kRightLeg}, foot[2] = {kLeftFoot, kRightFoot};
         for (int sd = 0; sd < 2; ++sd) {
-            const float ew = twist ? std::abs(w) : w;
-            Vec wr = rest_wrist[sd] + (k.wrist[sd] - rest_wrist[sd]) * ew;
-            if (twist && w < 0) wr = Vec(-(k.wrist[1 - sd].x()), k.wrist[1 - sd].y(), k.wrist[1 - sd].z()) * ew +
-                                     rest_wrist[sd] * (1 - ew);
+            const float ew = std::min(1.f, twist ? std::abs(w) : w);
+            // The key pose's wrist is in the chest frame; the standing arm hangs under gravity.
+            Vec key = k.wrist[sd];
+            if (twist && w < 0) key = Vec(-k.wrist[1 - sd].x(), k.wrist[1 - sd].y(), k.wrist[1 - sd].z());
+            const bool hanging = (base.wrist[sd] - rest_wrist[sd]).norm() < 1e-3f;
+            Vec wr = hanging ? Vec(yaw_quat(heading_of(chest)) * rest_wrist[sd])
+                             : Vec(yaw_quat(heading_of(chest)) * rest_wrist[sd] * (1 - ew) + chest * key * ew);
             // Keep the wrist within reach (amplitude can stretch it).
             const float reach = 0.535f;
             if (wr.norm() > reach) wr *= reach / wr.norm();
-            tg.set_position(foot[sd] == kLeftFoot ? kLeftHand : kRightHand, chest * (wr * s), shoulder[sd]);
+            tg.set_position(sd == 0 ? kLeftHand : kRightHand, wr * s, shoulder[sd]);
             tg.set_position(elbow[sd], chest * (Vec(sd ? 0.1f : -0.1f, -0.3f, 0.3f) * s), shoulder[sd]);
             // Feet: planted, lifted while they travel.
             const float fw = k.one_way && sd != (k.foot[0].x() < 0 ? 0 : 1)

@@ -1,0 +1,63 @@
+// `intentbody record`: add a real recording (the layer's input-recording CSV) and the target clip
+// that was shown into a dataset folder (created if needed).
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.h"
+#include "inference/bvh.h"
+#include "inference/dataset.h"
+#include "inference/recording.h"
+#include "inference/retarget.h"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace intentbody;
+
+const char* kUsage =
+    "usage: intentbody record --dataset DIR --input REC.csv --target CLIP.bvh --operator ID --label CLASS\n"
+    "                         [--group creator|heldout] [--name NAME] [--joint-map MAP.json --units M_PER_UNIT]\n"
+    "  The recording is checked and copied to DIR/inputs/NAME.csv; the target is retargeted to the avatar\n"
+    "  (unless it already is on it) and written to DIR/targets/NAME.bvh; DIR/dataset.json gets the entry.\n";
+
+int run_record(const cli::Args& args) {
+    const std::string dir = cli::option(args, "--dataset"), input = cli::option(args, "--input"),
+                      target = cli::option(args, "--target"), op = cli::option(args, "--operator"),
+                      label = cli::option(args, "--label");
+    if (dir.empty() || input.empty() || target.empty() || op.empty() || label.empty())
+        return std::fprintf(stderr, "%s", kUsage), 2;
+    std::string name = cli::option(args, "--name", fs::path(input).stem().string());
+    const std::string group = cli::option(args, "--group");
+    if (!group.empty() && group != kGroupCreator && group != kGroupHeldout)
+        throw std::runtime_error("--group '" + group + "', expected creator or heldout");
+    const Recording rec = read_recording(input);  // validates the CSV
+    if (rec.samples.empty()) throw std::runtime_error(input + ": no samples");
+    MotionClip clip;
+    const std::string map_path = cli::option(args, "--joint-map");
+    if (!map_path.empty()) {
+        JointMap map = read_joint_map(map_path);
+        map.unit_to_m = std::stod(cli::option(args, "--units", "0.01"));
+        const Bvh bvh = read_bvh(target);
+        check_joint_map(map, bvh, target);
+        clip = retarget(bvh, map);
+    } else {
+        clip = load_target_bvh(target);
+    }
+    std::vector<DatasetEntry> entries;
+    if (fs::exists(fs::path(dir) / "dataset.json")) entries = read_dataset_index(dir);
+    for (const auto& e : entries)
+        if (e.name == name) throw std::runtime_error(dir + "/dataset.json: a clip named '" + name + "' exists; pass --name");
+    fs::create_directories(fs::path(dir) / "inputs");
+    fs::create_directories(fs::path(dir) / "targets");
+    DatasetEntry e{name, "inputs/" + name + ".csv", "targets/" + name + ".bvh", op, label, group, "recorded"};
+    if (e.group.empty()) e.group = default_group(op);
+    write_recording((fs::path(dir) / e.input).string(), rec);
+    write_bvh((fs::path(dir) / e.target).string(), avatar_bvh_from_clip(clip));
+    entries.push_back(e);
+    write_dataset_index(dir, entries);
+    std::printf("record: %s + %s -> %s (%zu samples, %.2f s; target %d frames at %.1f fps), %zu clips in the dataset\n",
+                input.c_str(), target.c_str(), dir.c_str(), rec.samples.size(),
+                rec.samples.back().t - rec.samples.front().t, clip.num_frames(), clip.fps, entries.size());
+    return 0;
+}
+INTENTBODY_COMMAND("record", "add a recording and the target clip shown into a dataset", run_record);
+}  // namespace

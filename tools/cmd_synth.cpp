@@ -1,0 +1,221 @@
+// `intentbody synth`: a dataset from target motions (the mocap folder and/or the built-in
+// parametric motions) performed by simulated operators, in direct and/or seated-intent mode.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+
+#include "cli.h"
+#include "inference/bvh.h"
+#include "inference/dataset.h"
+#include "inference/motion_library.h"
+#include "inference/operator_sim.h"
+#include "inference/retarget.h"
+#include "inference/rotation.h"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace intentbody;
+
+const char* kUsage =
+    "usage: intentbody synth --out DIR [options]\n"
+    "  --mocap DIR         BVH folder, searched recursively (default ../shared/data/mocap; 'none' to skip)\n"
+    "  --builtin N         built-in clips per motion class per operator and mode (default 3; 0 to skip)\n"
+    "  --classes SET       paper (the 11 classes, default) or all (adds step_left/step_right)\n"
+    "  --mode M            direct, seated or both (default both)\n"
+    "  --operators LIST    all (default), creator, heldout, or ids: C1,C2,H1\n"
+    "  --fps F             target frame rate (default 30)   --rate HZ  tracking rate (default 72)\n"
+    "  --segment S         cut mocap clips into pieces of at most S seconds (default 10)\n"
+    "  --augment N         augmented variants per mocap piece: mirror, tempo, body size, heading (default 1)\n"
+    "  --splices N         extra targets spliced from two random pieces (default 4)\n"
+    "  --seed N            (default 1)\n"
+    "       intentbody synth --list-operators\n";
+
+std::vector<const OperatorStyle*> pick_operators(const std::string& spec) {
+    std::vector<const OperatorStyle*> out;
+    for (const auto& o : default_operators())
+        if (spec == "all" || spec == o.group) out.push_back(&o);
+    if (!out.empty()) return out;
+    size_t start = 0;
+    while (start <= spec.size()) {
+        const size_t end = std::min(spec.find(',', start), spec.size());
+        const std::string id = spec.substr(start, end - start);
+        const OperatorStyle* o = find_operator(id);
+        if (!o) throw std::runtime_error("--operators: unknown operator '" + id + "' (known: C1-C3, H1-H6, all, creator, heldout)");
+        out.push_back(o);
+        start = end + 1;
+    }
+    return out;
+}
+
+// "13_29" from cmu_mb/13/CMU_13_29.bvh, "2_4" from cmu_cc3/002/002_04.bvh: the same take in two
+// folders is used once.
+std::string take_id(const fs::path& p) {
+    std::string s = p.stem().string();
+    if (s.rfind("CMU_", 0) == 0) s = s.substr(4);
+    const size_t u = s.find('_');
+    if (u == std::string::npos) return s;
+    auto strip = [](std::string x) {
+        x.erase(0, std::min(x.find_first_not_of('0'), x.size() - 1));
+        return x;
+    };
+    return strip(s.substr(0, u)) + "_" + strip(s.substr(u + 1));
+}
+
+std::string safe(std::string s) {
+    for (char& c : s)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.')) c = '_';
+    return s;
+}
+
+struct Target {
+    std::string name, label;
+    MotionClip clip;
+};
+
+void print_operators() {
+    std::printf("%-4s %-8s %6s %5s %6s %6s %5s %6s %5s %6s %6s %6s %5s\n", "id", "group", "height", "seat", "torso",
+                "limit", "head", "travel", "arm", "hands", "lean", "delay", "tempo");
+    for (const auto& o : default_operators())
+        std::printf("%-4s %-8s %6.2f %5.2f %6.2f %6.1f %5.2f %6.2f %5.2f %6.2f %6.2f %6.2f %5.2f\n", o.id.c_str(),
+                    o.group.c_str(), o.height_m, o.seat_height_m, o.torso_gain, o.torso_limit_rad * 57.2958f, o.head_gain,
+                    o.head_travel_m, o.arm_gain, o.hands_follow_body, o.lean_follow_body, o.reaction_delay_s, o.tempo);
+}
+
+int run_synth(const cli::Args& args) {
+    if (cli::flag(args, "--list-operators")) return print_operators(), 0;
+    const std::string out = cli::option(args, "--out");
+    if (out.empty()) return std::fprintf(stderr, "%s", kUsage), 2;
+    const auto t_start = std::chrono::steady_clock::now();
+    const std::string mocap = cli::option(args, "--mocap", INTENTBODY_SOURCE_DIR "/../shared/data/mocap");
+    const int builtin = std::stoi(cli::option(args, "--builtin", "3"));
+    const std::string mode_s = cli::option(args, "--mode", "both");
+    const double fps = std::stod(cli::option(args, "--fps", "30"));
+    const double rate = std::stod(cli::option(args, "--rate", "72"));
+    const double segment = std::stod(cli::option(args, "--segment", "10"));
+    const int augment = std::stoi(cli::option(args, "--augment", "1"));
+    const int splices = std::stoi(cli::option(args, "--splices", "4"));
+    const unsigned seed = unsigned(std::stoul(cli::option(args, "--seed", "1")));
+    const auto ops = pick_operators(cli::option(args, "--operators", "all"));
+    std::vector<OperatorMode> modes;
+    if (mode_s == "direct" || mode_s == "both") modes.push_back(OperatorMode::kDirect);
+    if (mode_s == "seated" || mode_s == "both") modes.push_back(OperatorMode::kSeated);
+    if (modes.empty()) throw std::runtime_error("--mode '" + mode_s + "', expected direct, seated or both");
+    const std::string classes = cli::option(args, "--classes", "paper");
+    if (classes != "paper" && classes != "all") throw std::runtime_error("--classes '" + classes + "', expected paper or all");
+    std::mt19937 rng(seed);
+
+    // Targets shared by every operator and mode (one BVH each).
+    std::vector<Target> targets;
+    double mocap_seconds = 0;
+    int mocap_files = 0, skipped = 0;
+    if (mocap != "none") {
+        if (!fs::is_directory(mocap)) throw std::runtime_error(mocap + ": not a directory (use --mocap none to skip)");
+        std::vector<fs::path> files;
+        for (const auto& e : fs::recursive_directory_iterator(mocap))
+            if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        std::set<std::string> seen;
+        std::vector<Target> pieces;
+        for (const auto& f : files) {
+            if (!seen.insert(take_id(f)).second) {
+                ++skipped;
+                continue;
+            }
+            const Bvh bvh = read_bvh(f.string());
+            const JointMap* map = detect_joint_map(bvh);
+            if (!map) {
+                std::fprintf(stderr, "synth: skip %s: no built-in rig fits\n", f.string().c_str());
+                continue;
+            }
+            const MotionClip clip = resampled(retarget(bvh, *map), fps);
+            ++mocap_files;
+            mocap_seconds += clip.duration();
+            const int per = std::max(2, int(segment * fps));
+            for (int first = 0, k = 0; first + int(fps) < clip.num_frames(); first += per, ++k) {
+                Target t{safe(fs::relative(f, mocap).replace_extension().string()) + "_s" + std::to_string(k), "mocap",
+                         sub_clip(clip, first, per + 1)};
+                // Each piece starts above the origin facing -Z, like the built-in motions.
+                t.clip = heading_rotated(t.clip, -heading_of(t.clip.frame_rotations(0)[0]));
+                const Eigen::Vector3f shift(-t.clip.root[0].x(), 0.f, -t.clip.root[0].z());
+                for (auto& r : t.clip.root) r += shift;
+                pieces.push_back(std::move(t));
+            }
+        }
+        std::uniform_real_distribution<double> tempo(0.8, 1.25), scale(0.88, 1.12), yaw(-M_PI, M_PI);
+        for (const auto& p : pieces) {
+            targets.push_back(p);
+            for (int a = 0; a < augment; ++a) {
+                MotionClip c = p.clip;
+                std::string tag;
+                if (rng() % 2) c = mirrored(c), tag += "m";
+                const double tf = tempo(rng);
+                c = tempo_changed(c, tf);
+                const double sf = scale(rng);
+                c = body_scaled(c, float(sf));
+                c = heading_rotated(c, float(yaw(rng)));
+                char buf[64];
+                std::snprintf(buf, sizeof buf, "_a%d%s_t%.2f_b%.2f", a, tag.c_str(), tf, sf);
+                targets.push_back({p.name + buf, "mocap", c});
+            }
+        }
+        for (int s = 0; s < splices && pieces.size() >= 2; ++s) {
+            const size_t i = rng() % pieces.size(), j = rng() % pieces.size();
+            if (i == j) continue;
+            targets.push_back({"splice" + std::to_string(s) + "_" + pieces[i].name + "+" + pieces[j].name, "mocap",
+                               spliced(pieces[i].clip, pieces[j].clip, 0.5)});
+        }
+    }
+    const auto class_list = classes == "all" ? all_motion_classes() : paper_motion_classes();
+    std::vector<Target> builtins;
+    for (MotionClass mc : class_list)
+        for (int k = 0; k < builtin; ++k)
+            builtins.push_back({std::string("builtin_") + motion_label(mc) + "_" + std::to_string(k), motion_label(mc),
+                                generate_motion(mc, random_motion_params(rng, fps))});
+    targets.insert(targets.end(), builtins.begin(), builtins.end());
+
+    fs::create_directories(fs::path(out) / "inputs");
+    fs::create_directories(fs::path(out) / "targets");
+    std::vector<DatasetEntry> entries;
+    double input_seconds = 0;
+    std::map<std::string, int> per_mode;
+    for (const auto& t : targets) {
+        const std::string target_rel = "targets/" + t.name + ".bvh";
+        write_bvh((fs::path(out) / target_rel).string(), avatar_bvh_from_clip(t.clip));
+        for (OperatorMode m : modes)
+            for (const OperatorStyle* op : ops) {
+                SimOptions so;
+                so.rate_hz = rate;
+                so.seed = rng();
+                Recording rec = simulate_operator(t.clip, *op, m, so);
+                rec.comments.push_back(" target " + target_rel);
+                const std::string name = op->id + "_" + operator_mode_name(m) + "_" + t.name;
+                const std::string input_rel = "inputs/" + name + ".csv";
+                write_recording((fs::path(out) / input_rel).string(), rec);
+                entries.push_back({name, input_rel, target_rel, op->id, t.label, op->group, operator_mode_name(m)});
+                input_seconds += t.clip.duration();
+                ++per_mode[operator_mode_name(m)];
+            }
+    }
+    write_dataset_index(out, entries);
+    double target_seconds = 0;
+    for (const auto& t : targets) target_seconds += t.clip.duration();
+    uintmax_t bytes = 0;
+    for (const auto& e : fs::recursive_directory_iterator(out))
+        if (e.is_regular_file()) bytes += e.file_size();
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::printf("synth: %s\n", out.c_str());
+    std::printf("  mocap: %d files (%d duplicate takes skipped), %.1f min -> %zu targets incl. augmented and spliced\n",
+                mocap_files, skipped, mocap_seconds / 60, targets.size() - builtins.size());
+    std::printf("  built-in: %zu targets (%zu classes x %d)\n", builtins.size(), class_list.size(), builtin);
+    std::printf("  targets: %zu, %.1f min; clips: %zu (", targets.size(), target_seconds / 60, entries.size());
+    for (const auto& [m, n] : per_mode) std::printf(" %s %d", m.c_str(), n);
+    std::printf(" ), %.1f min of operator input, %zu operators; %.1f MB; %.1f s\n", input_seconds / 60, ops.size(),
+                bytes / 1e6, secs);
+    return 0;
+}
+INTENTBODY_COMMAND("synth", "make a dataset from target motions and simulated operators", run_synth);
+}  // namespace
