@@ -11,6 +11,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 #define INTENTBODY_AVX512 1
+#if defined(__AVX512VNNI__) && defined(__AVX512BW__)
+// int8 weights x int16 activations with vpdpwssd: 32 multiply-adds per instruction, no float
+// conversion of the weights in the inner loop (which made the int8 float path compute bound).
+#define INTENTBODY_VNNI 1
+#endif
 #endif
 
 namespace intentbody {
@@ -147,6 +152,74 @@ void lstm_step(const W* weights, const float* scale, const float* bias, const fl
     }
 }
 
+
+#if INTENTBODY_VNNI
+constexpr int kQMax = 8191;  // activations as 14-bit integers: 127 * 8191 * 2048 < 2^31, no overflow
+
+// Quantises [x | h] to int16 pairs with one scale for the input part and one for h (their ranges
+// differ: normalised features vs (-1, 1)). Returns the two scales.
+void quantise(const float* xh, int in, int in_even, int padded, int16_t* q, float* sx, float* sh) {
+    auto part = [](const float* v, int n, int16_t* out, int n_even) {
+        float m = 0.f;
+        for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
+        const float s = m > 0.f ? m / float(kQMax) : 1.f, inv = 1.f / s;
+        for (int i = 0; i < n; ++i) out[i] = int16_t(std::lrint(v[i] * inv));
+        for (int i = n; i < n_even; ++i) out[i] = 0;
+        return s;
+    };
+    *sx = part(xh, in, q, in_even);
+    *sh = part(xh + in, padded, q + in_even, padded);
+}
+
+// Same step as lstm_step for int8 panels in pair layout: per pair of inputs (k, k+1) and group of
+// 16 rows, 32 bytes [row0 k, row0 k+1, row1 k, ...]. gate = scale * (sx Wq xq + sh Wq hq) + b.
+void lstm_step_q8(const int8_t* weights, const float* scale, const float* bias, const int16_t* q, int in_pairs,
+                  int h_pairs, float sx, float sh, int padded, float* c, float* h_new) {
+    const int panels = padded / kPanelUnits;
+    const int32_t* qp = reinterpret_cast<const int32_t*>(q);
+    for (int p = 0; p < panels; ++p) {
+        const int8_t* w = weights + size_t(p) * size_t(in_pairs + h_pairs) * (2 * kPanelRows);
+        __m512i ax[8], ah[8];
+#pragma GCC unroll 8
+        for (int r = 0; r < 8; ++r) ax[r] = ah[r] = _mm512_setzero_si512();
+        for (int k = 0; k < in_pairs; ++k, w += 2 * kPanelRows) {
+            const __m512i x = _mm512_set1_epi32(qp[k]);
+#pragma GCC unroll 8
+            for (int r = 0; r < 8; ++r)
+                ax[r] = _mm512_dpwssd_epi32(
+                    ax[r], _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + 32 * r))), x);
+        }
+        for (int k = 0; k < h_pairs; ++k, w += 2 * kPanelRows) {
+            const __m512i x = _mm512_set1_epi32(qp[in_pairs + k]);
+#pragma GCC unroll 8
+            for (int r = 0; r < 8; ++r)
+                ah[r] = _mm512_dpwssd_epi32(
+                    ah[r], _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + 32 * r))), x);
+        }
+        const float* b = bias + p * kPanelRows;
+        const float* sc = scale + p * kPanelRows;
+        const __m512 vsx = _mm512_set1_ps(sx), vsh = _mm512_set1_ps(sh);
+        __m512 g[8];
+#pragma GCC unroll 8
+        for (int r = 0; r < 8; ++r) {
+            const __m512 dot = _mm512_fmadd_ps(_mm512_cvtepi32_ps(ax[r]), vsx, _mm512_mul_ps(_mm512_cvtepi32_ps(ah[r]), vsh));
+            g[r] = _mm512_fmadd_ps(dot, _mm512_load_ps(sc + 16 * r), _mm512_load_ps(b + 16 * r));
+        }
+        float* cp = c + p * kPanelUnits;
+        float* hp = h_new + p * kPanelUnits;
+        for (int h = 0; h < 2; ++h) {
+            const __m512 cn = _mm512_fmadd_ps(sigmoid512(g[4 * h + 1]), _mm512_load_ps(cp + 16 * h),
+                                              _mm512_mul_ps(sigmoid512(g[4 * h]), tanh512(g[4 * h + 2])));
+            _mm512_store_ps(cp + 16 * h, cn);
+            _mm512_store_ps(hp + 16 * h, _mm512_mul_ps(sigmoid512(g[4 * h + 3]), tanh512(cn)));
+        }
+    }
+}
+constexpr bool kPairedInt8 = true;
+#else
+constexpr bool kPairedInt8 = false;
+#endif
+
 }  // namespace
 
 const char* storage_name(WeightStorage s) {
@@ -186,7 +259,13 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage) : stor
         L.hidden = H;
         L.padded = (H + kPanelUnits - 1) / kPanelUnits * kPanelUnits;
         const int K = L.in + L.padded;
-        const size_t n = size_t(L.padded) * 4 * size_t(K);
+        // Paired int8 layout: the input part is padded to an even count (pairs of inputs).
+        const bool paired = storage == WeightStorage::kInt8 && kPairedInt8;
+        const int in_even = paired ? (L.in + 1) / 2 * 2 : L.in;
+        if (paired && (in_even > 2048 || L.padded > 2048))
+            shape_error(name + " size for int8 storage", "at most 2048 inputs and hidden units", std::max(L.in, H));
+        const int Kp = in_even + L.padded;  // packed columns
+        const size_t n = size_t(L.padded) * 4 * size_t(Kp);
         if (storage == WeightStorage::kFloat32) L.w32.setZero(Eigen::Index(n));
         else if (storage == WeightStorage::kBFloat16) L.w16.setZero(Eigen::Index(n));
         else L.w8.setZero(Eigen::Index(n));
@@ -210,7 +289,11 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage) : stor
                         }
                         for (int k = 0; k < L.in + H; ++k) {
                             const float v = k < L.in ? src.w_ih(row, k) : src.w_hh(row, k - L.in);
-                            const Eigen::Index at = Eigen::Index((size_t(p) * size_t(K) + size_t(k)) * kPanelRows + size_t(slot));
+                            const int kp = k < L.in ? k : k - L.in + in_even;  // packed column
+                            const Eigen::Index at =
+                                paired ? Eigen::Index((size_t(p) * size_t(Kp) + size_t(kp & ~1)) * kPanelRows +
+                                                      size_t(slot) * 2 + size_t(kp & 1))
+                                       : Eigen::Index((size_t(p) * size_t(Kp) + size_t(kp)) * kPanelRows + size_t(slot));
                             if (storage == WeightStorage::kFloat32) L.w32[at] = v;
                             else if (storage == WeightStorage::kBFloat16) L.w16[at] = to_bf16(v);
                             else L.w8[at] = int8_t(std::lround(std::clamp(v * inv, -127.f, 127.f)));
@@ -218,6 +301,8 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage) : stor
                     }
         }
         L.xh.setZero(K);
+        L.in_even = in_even;
+        if (paired) L.xq.setZero(Kp);
         L.c.setZero(L.padded);
         L.h_new.setZero(L.padded);
         layers_.push_back(std::move(L));
@@ -259,7 +344,7 @@ size_t LstmNetwork::memory_bytes() const {
     for (const Layer& L : layers_)
         b += sizeof(Layer) + size_t(L.w32.size() + L.bias.size() + L.scale.size() + L.xh.size() + L.c.size() +
                                     L.h_new.size()) * sizeof(float) +
-             size_t(L.w16.size()) * sizeof(uint16_t) + size_t(L.w8.size());
+             size_t(L.w16.size()) * sizeof(uint16_t) + size_t(L.w8.size()) + size_t(L.xq.size()) * sizeof(int16_t);
     return b;
 }
 
@@ -288,7 +373,16 @@ void LstmNetwork::step(const float* in, float* out) {
                 lstm_step(L.w16.data(), nullptr, L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
                 break;
             case WeightStorage::kInt8:
+#if INTENTBODY_VNNI
+            {
+                float sx, sh;
+                quantise(L.xh.data(), L.in, L.in_even, L.padded, L.xq.data(), &sx, &sh);
+                lstm_step_q8(L.w8.data(), L.scale.data(), L.bias.data(), L.xq.data(), L.in_even / 2, L.padded / 2, sx, sh,
+                             L.padded, L.c.data(), L.h_new.data());
+            }
+#else
                 lstm_step(L.w8.data(), L.scale.data(), L.bias.data(), L.xh.data(), K, L.padded, L.c.data(), L.h_new.data());
+#endif
                 break;
         }
         std::memcpy(L.xh.data() + L.in, L.h_new.data(), sizeof(float) * size_t(L.padded));

@@ -5,7 +5,9 @@
 // with the four gates of each hidden unit block interleaved, so one pass over memory computes all
 // gates (the step is memory-bandwidth bound at large H). Storage can be fp32 (exact), bf16
 // (half the bytes; weights rounded to nearest even) or int8 (a quarter; symmetric per gate-row
-// scale max|w| / 127). Activations, accumulation and the output Linear stay fp32 in all cases.
+// scale max|w| / 127; where AVX512-VNNI exists the step multiplies them with [x | h] quantised to
+// 14-bit integers per step, one scale for x and one for h, in exact int32 sums; at most 2048
+// inputs / hidden units). The cell state, activations and the output Linear stay fp32 in all cases.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -59,6 +61,8 @@ private:
         Eigen::VectorXf xh;     // [in + padded]: this step's input, then h_prev
         Eigen::VectorXf c;      // [padded] cell state
         Eigen::VectorXf h_new;  // [padded]
+        int in_even = 0;        // int8 with AVX512-VNNI: inputs padded to pairs, and [x | h] as int16
+        Eigen::Matrix<int16_t, Eigen::Dynamic, 1> xq;
     };
     int in_ = 0, hidden_ = 0, out_ = 0;
     WeightStorage storage_;
