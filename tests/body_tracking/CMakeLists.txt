@@ -21,3 +21,17 @@ add_dependencies(body_tracking_loader_test XrApiLayer_intentbody)
 if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
   add_dependencies(body_tracking_loader_test intentbody_mock_runtime)
 endif()
+
+# The app-visible cost benchmark (not a test): build/tests/body_tracking/body_tracking_bench
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(body_tracking_bench bench_body_tracking.cpp xr_app.cpp)
+  target_link_libraries(body_tracking_bench PRIVATE benchmark::benchmark IntentBody::inference OpenXR::headers
+                        OpenXR::openxr_loader)
+  target_include_directories(body_tracking_bench PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(body_tracking_bench PRIVATE INTENTBODY_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(body_tracking_bench XrApiLayer_intentbody)
+  if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
+    add_dependencies(body_tracking_bench intentbody_mock_runtime)
+  endif()
+endif()

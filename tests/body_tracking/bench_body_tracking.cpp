@@ -1,0 +1,163 @@
+// App-visible cost of the body-tracking layer, through the real loader and the mock runtime:
+//  - one xrLocateBodyJointsFB call (70 joints, STAGE) while the estimator runs on its worker;
+//  - xrSyncActions with the layer (it adds its action set and samples head and hands) against the
+//    same app without the layer.
+// Each call is timed on its own; the benchmark reports p50 / p99 / max in microseconds.
+// Run: build/tests/body_tracking/body_tracking_bench
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <vector>
+
+#include "xr_app.h"
+
+using namespace bt_test;
+
+namespace {
+
+struct Percentiles {
+    double p50, p99, max;
+};
+Percentiles percentiles(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    auto at = [&](double q) { return v[std::min(v.size() - 1, size_t(q * double(v.size())))]; };
+    return {at(0.5), at(0.99), v.back()};
+}
+void report(benchmark::State& state, const std::vector<double>& us) {
+    const Percentiles p = percentiles(us);
+    state.counters["p50_us"] = p.p50;
+    state.counters["p99_us"] = p.p99;
+    state.counters["max_us"] = p.max;
+    state.counters["calls"] = double(us.size());
+}
+
+double now_us() {
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The app's own action set with a grip pose action for both hands, attached to the session.
+XrActionSet make_app_actions(XrApp& app) {
+    XrActionSetCreateInfo si{XR_TYPE_ACTION_SET_CREATE_INFO};
+    std::strcpy(si.actionSetName, "bench");
+    std::strcpy(si.localizedActionSetName, "bench");
+    XrActionSet set = XR_NULL_HANDLE;
+    xrCreateActionSet(app.instance, &si, &set);
+    XrPath hands[2];
+    xrStringToPath(app.instance, "/user/hand/left", &hands[0]);
+    xrStringToPath(app.instance, "/user/hand/right", &hands[1]);
+    XrActionCreateInfo ai{XR_TYPE_ACTION_CREATE_INFO};
+    std::strcpy(ai.actionName, "grip");
+    std::strcpy(ai.localizedActionName, "grip");
+    ai.actionType = XR_ACTION_TYPE_POSE_INPUT;
+    ai.countSubactionPaths = 2;
+    ai.subactionPaths = hands;
+    XrAction grip = XR_NULL_HANDLE;
+    xrCreateAction(set, &ai, &grip);
+    XrPath profile, bl, br;
+    xrStringToPath(app.instance, "/interaction_profiles/khr/simple_controller", &profile);
+    xrStringToPath(app.instance, "/user/hand/left/input/grip/pose", &bl);
+    xrStringToPath(app.instance, "/user/hand/right/input/grip/pose", &br);
+    XrActionSuggestedBinding b[2] = {{grip, bl}, {grip, br}};
+    XrInteractionProfileSuggestedBinding sb{XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING};
+    sb.interactionProfile = profile;
+    sb.countSuggestedBindings = 2;
+    sb.suggestedBindings = b;
+    xrSuggestInteractionProfileBindings(app.instance, &sb);
+    XrSessionActionSetsAttachInfo at{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
+    at.countActionSets = 1;
+    at.actionSets = &set;
+    xrAttachSessionActionSets(app.session, &at);
+    return set;
+}
+
+std::vector<double> time_sync_actions(bool with_layer, int frames) {
+    Env env{"{\"model\": \"" + random_model_file(256) + "\", \"log_level\": \"warn\"}"};
+    env.with_layer = with_layer;
+    apply_env(env, with_layer ? "bench-sync-layer" : "bench-sync-plain");
+    XrApp app;
+    std::vector<double> us;
+    if (app.create_instance({}) != XR_SUCCESS || !app.create_session()) return us;
+    XrActionSet set = make_app_actions(app);
+    XrActiveActionSet active{set, XR_NULL_PATH};
+    XrActionsSyncInfo si{XR_TYPE_ACTIONS_SYNC_INFO};
+    si.countActiveActionSets = 1;
+    si.activeActionSets = &active;
+    app.run_frames(frames, [&](XrTime) {
+        const double t0 = now_us();
+        xrSyncActions(app.session, &si);
+        us.push_back(now_us() - t0);
+    }, 500);
+    return us;
+}
+
+void BM_LocateBodyJointsFB(benchmark::State& state) {
+    // Paced at 90 Hz: real time, so the worker sees input as a headset would produce it.
+    apply_env({"{\"model\": \"" + random_model_file(int(state.range(0))) + "\", \"log_level\": \"warn\"}",
+               R"({"paced": true, "rate_hz": 90})"},
+              "bench-locate");
+    XrApp app;
+    BodyFns f;
+    if (app.create_instance({XR_FB_BODY_TRACKING_EXTENSION_NAME}) != XR_SUCCESS || !app.create_session() ||
+        f.load_fb(app) != XR_SUCCESS) {
+        state.SkipWithError("could not start the app through the loader");
+        return;
+    }
+    XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
+    XrBodyTrackerFB tracker = XR_NULL_HANDLE;
+    f.create_fb(app.session, &ci, &tracker);
+    app.run_frames(60, {}, 0);  // the estimator is running
+    std::vector<XrBodyJointLocationFB> joints(XR_BODY_JOINT_COUNT_FB);
+    XrBodyJointsLocateInfoFB li{XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB};
+    li.baseSpace = app.stage;
+    XrBodyJointLocationsFB out{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
+    out.jointCount = XR_BODY_JOINT_COUNT_FB;
+    out.jointLocations = joints.data();
+    std::vector<double> us, space_us;
+    int active = 0;
+    for (auto _ : state) {
+        // One app frame (the estimator keeps working on its thread), then the timed locate.
+        app.run_frames(1, {}, 0);
+        li.time = app.last_time;
+        const double t0 = now_us();
+        f.locate_fb(tracker, &li, &out);
+        const double t1 = now_us();
+        // Reference: one plain xrLocateSpace through the loader and the mock (the layer makes one).
+        XrSpaceLocation loc{XR_TYPE_SPACE_LOCATION};
+        xrLocateSpace(app.view, app.stage, li.time, &loc);
+        space_us.push_back(now_us() - t1);
+        us.push_back(t1 - t0);
+        active += out.isActive ? 1 : 0;
+    }
+    report(state, us);
+    const Percentiles sp = percentiles(space_us);
+    state.counters["xrLocateSpace_p50_us"] = sp.p50;
+    state.counters["xrLocateSpace_p99_us"] = sp.p99;
+    state.counters["active_fraction"] = double(active) / double(us.size());
+    f.destroy_fb(tracker);
+}
+BENCHMARK(BM_LocateBodyJointsFB)->Arg(256)->Arg(1000)->Iterations(900)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_SyncActionsOverhead(benchmark::State& state) {
+    std::vector<double> with, without;
+    for (auto _ : state) {
+        without = time_sync_actions(false, 1500);
+        with = time_sync_actions(true, 1500);
+    }
+    if (with.empty() || without.empty()) {
+        state.SkipWithError("could not start the app through the loader");
+        return;
+    }
+    const Percentiles a = percentiles(with), b = percentiles(without);
+    state.counters["with_layer_p50_us"] = a.p50;
+    state.counters["with_layer_p99_us"] = a.p99;
+    state.counters["without_layer_p50_us"] = b.p50;
+    state.counters["without_layer_p99_us"] = b.p99;
+    state.counters["overhead_p99_us"] = a.p99 - b.p99;
+}
+BENCHMARK(BM_SyncActionsOverhead)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
