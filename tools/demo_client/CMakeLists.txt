@@ -7,3 +7,6 @@ set_target_properties(intentbody-demo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 if(NOT MSVC)
   target_compile_options(intentbody-demo PRIVATE -Wno-missing-field-initializers)
 endif()
+# body_demo.cpp uses the layer's extension header and the source tree's models/ folder.
+target_include_directories(intentbody-demo PRIVATE ${INTENTBODY_SOURCE_DIR})
+target_compile_definitions(intentbody-demo PRIVATE INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}")

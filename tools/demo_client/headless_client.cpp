@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace demo {
 namespace {
@@ -23,12 +24,13 @@ ClientResult run_headless_client(const ClientOptions& opt) {
     ClientResult res;
     XrInstance instance = XR_NULL_HANDLE;
     try {
-        const char* exts[] = {XR_MND_HEADLESS_EXTENSION_NAME};
+        std::vector<const char*> exts = {XR_MND_HEADLESS_EXTENSION_NAME};
+        for (const auto& e : opt.extensions) exts.push_back(e.c_str());
         XrInstanceCreateInfo ci{XR_TYPE_INSTANCE_CREATE_INFO};
         std::strcpy(ci.applicationInfo.applicationName, "intentbody-demo");
         ci.applicationInfo.apiVersion = XR_MAKE_VERSION(1, 0, 0);
-        ci.enabledExtensionCount = 1;
-        ci.enabledExtensionNames = exts;
+        ci.enabledExtensionCount = static_cast<uint32_t>(exts.size());
+        ci.enabledExtensionNames = exts.data();
         XR_CHECK(xrCreateInstance(&ci, &instance));
         XrInstanceProperties ip{XR_TYPE_INSTANCE_PROPERTIES};
         XR_CHECK(xrGetInstanceProperties(instance, &ip));
@@ -52,7 +54,9 @@ ClientResult run_headless_client(const ClientOptions& opt) {
                         bi.primaryViewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
                         XR_CHECK(xrBeginSession(session, &bi));
                         running = true;
+                        if (opt.on_session_begin) opt.on_session_begin(instance, session);
                     } else if (e->state == XR_SESSION_STATE_STOPPING) {
+                        if (opt.on_session_end) opt.on_session_end();
                         XR_CHECK(xrEndSession(session));
                         running = false;
                     } else if (e->state == XR_SESSION_STATE_EXITING || e->state == XR_SESSION_STATE_LOSS_PENDING) {
@@ -65,6 +69,7 @@ ClientResult run_headless_client(const ClientOptions& opt) {
             XrFrameState fs{XR_TYPE_FRAME_STATE};
             XR_CHECK(xrWaitFrame(session, nullptr, &fs));
             XR_CHECK(xrBeginFrame(session, nullptr));
+            if (opt.on_frame) opt.on_frame(fs.predictedDisplayTime);
             XrFrameEndInfo fe{XR_TYPE_FRAME_END_INFO};
             fe.displayTime = fs.predictedDisplayTime;
             fe.environmentBlendMode = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;

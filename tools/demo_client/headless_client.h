@@ -2,12 +2,23 @@
 // frames, clean STOPPING -> IDLE -> EXITING shutdown. It has no actions of its own, like a
 // desktop tool; the layer tracks head and hands regardless.
 #pragma once
+#include <openxr/openxr.h>
+
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace demo {
 
 struct ClientOptions {
     int frames = 450;
+    // Extra instance extensions to enable (the caller checked they are offered).
+    std::vector<std::string> extensions;
+    // Hooks (all optional): once the session runs, every frame between xrBeginFrame and
+    // xrEndFrame with the predicted display time, and before the session ends.
+    std::function<void(XrInstance, XrSession)> on_session_begin;
+    std::function<void(XrTime)> on_frame;
+    std::function<void()> on_session_end;
 };
 
 struct ClientResult {

@@ -1,0 +1,275 @@
+#include "body_demo.h"
+
+#include <stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "inference/estimator.h"
+#include "inference/model.h"
+#include "inference/recording.h"
+
+namespace demo {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool offered(const char* name) {
+    uint32_t n = 0;
+    if (XR_FAILED(xrEnumerateInstanceExtensionProperties(nullptr, 0, &n, nullptr))) return false;
+    std::vector<XrExtensionProperties> props(n, XrExtensionProperties{XR_TYPE_EXTENSION_PROPERTIES});
+    if (XR_FAILED(xrEnumerateInstanceExtensionProperties(nullptr, n, &n, props.data()))) return false;
+    for (const auto& p : props)
+        if (std::strcmp(p.extensionName, name) == 0) return true;
+    return false;
+}
+
+// The newest models/*.safetensors of the source tree, or "".
+std::string newest_shipped_model() {
+    std::string best;
+    fs::file_time_type best_time{};
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::path(INTENTBODY_SOURCE_DIR) / "models", ec)) {
+        if (e.path().extension() != ".safetensors") continue;
+        const auto t = fs::last_write_time(e.path(), ec);
+        if (best.empty() || t > best_time) {
+            best = e.path().string();
+            best_time = t;
+        }
+    }
+    return best;
+}
+
+struct P2 {
+    float x, y;
+};
+
+}  // namespace
+
+bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, const std::string& mode,
+                       ClientOptions* opt) {
+    out_dir_ = out_dir;
+    fs::create_directories(out_dir);
+    std::string path = model.empty() ? newest_shipped_model() : model;
+    if (path.empty()) {
+        path = (fs::path(out_dir) / "random-model.safetensors").string();
+        intentbody::save_model(path, intentbody::random_model(256, 1));
+        model_note_ = "RANDOM model (no trained model in models/): the avatar moves but does not follow the user";
+    } else {
+        model_note_ = "model " + path;
+    }
+    std::printf("demo: %s\n", model_note_.c_str());
+    const std::string config = (fs::path(out_dir) / "intentbody.json").string();
+    std::ofstream(config) << "{\n  \"model\": \"" << path << "\",\n  \"mode\": \"" << mode
+                          << "\",\n  \"log_level\": \"info\"\n}\n";
+    setenv("INTENTBODY_CONFIG", config.c_str(), 1);
+    if (!offered(XR_FB_BODY_TRACKING_EXTENSION_NAME)) {
+        std::fprintf(stderr, "demo: XR_FB_body_tracking is not offered (is the IntentBody layer enabled?)\n");
+        return false;
+    }
+    opt->extensions.push_back(XR_FB_BODY_TRACKING_EXTENSION_NAME);
+    full_body_ = offered(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
+    if (full_body_) opt->extensions.push_back(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
+    joint_count_ = full_body_ ? XR_FULL_BODY_JOINT_COUNT_META : XR_BODY_JOINT_COUNT_FB;
+    opt->on_session_begin = [this](XrInstance i, XrSession s) { begin(i, s); };
+    opt->on_frame = [this](XrTime t) { frame(t); };
+    opt->on_session_end = [this] { end(); };
+    return true;
+}
+
+void BodyDemo::begin(XrInstance instance, XrSession session) {
+    session_ = session;
+    auto get = [&](const char* name, auto* fn) {
+        return XR_SUCCEEDED(xrGetInstanceProcAddr(instance, name, reinterpret_cast<PFN_xrVoidFunction*>(fn)));
+    };
+    if (!get("xrCreateBodyTrackerFB", &create_) || !get("xrDestroyBodyTrackerFB", &destroy_) ||
+        !get("xrLocateBodyJointsFB", &locate_) || !get("xrGetBodySkeletonFB", &skeleton_)) {
+        std::fprintf(stderr, "demo: the body-tracking functions are not available\n");
+        return;
+    }
+    XrReferenceSpaceCreateInfo rs{XR_TYPE_REFERENCE_SPACE_CREATE_INFO};
+    rs.referenceSpaceType = XR_REFERENCE_SPACE_TYPE_STAGE;
+    rs.poseInReferenceSpace.orientation.w = 1.f;
+    xrCreateReferenceSpace(session, &rs, &stage_);
+    XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
+    ci.bodyJointSet = full_body_ ? XR_BODY_JOINT_SET_FULL_BODY_META : XR_BODY_JOINT_SET_DEFAULT_FB;
+    if (XR_FAILED(create_(session, &ci, &tracker_))) {
+        std::fprintf(stderr, "demo: xrCreateBodyTrackerFB failed\n");
+        tracker_ = XR_NULL_HANDLE;
+        return;
+    }
+    std::vector<XrBodySkeletonJointFB> sk(joint_count_);
+    XrBodySkeletonFB skel{XR_TYPE_BODY_SKELETON_FB};
+    skel.jointCount = joint_count_;
+    skel.joints = sk.data();
+    if (XR_SUCCEEDED(skeleton_(tracker_, &skel)))
+        for (const auto& j : sk) parents_.push_back(j.parentJoint);
+    std::printf("demo: body tracker created (%s, %u joints)\n",
+                full_body_ ? "XR_BODY_JOINT_SET_FULL_BODY_META" : "XR_BODY_JOINT_SET_DEFAULT_FB", joint_count_);
+}
+
+void BodyDemo::frame(XrTime time) {
+    if (tracker_ == XR_NULL_HANDLE) return;
+    Frame f;
+    f.time = time;
+    f.joints.resize(joint_count_);
+    XrBodyJointsLocateInfoFB li{XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB};
+    li.baseSpace = stage_;
+    li.time = time;
+    XrBodyJointLocationsFB out{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
+    out.jointCount = joint_count_;
+    out.jointLocations = f.joints.data();
+    if (XR_FAILED(locate_(tracker_, &li, &out))) {
+        ++failures_;
+        return;
+    }
+    f.active = out.isActive;
+    f.confidence = out.confidence;
+    frames_.push_back(std::move(f));
+}
+
+void BodyDemo::end() {
+    if (tracker_ != XR_NULL_HANDLE) destroy_(tracker_);
+    if (stage_ != XR_NULL_HANDLE) xrDestroySpace(stage_);
+    tracker_ = XR_NULL_HANDLE;
+    stage_ = XR_NULL_HANDLE;
+}
+
+bool BodyDemo::finish(const std::string& recording_path) {
+    end();
+    int active = 0;
+    for (const auto& f : frames_) active += f.active ? 1 : 0;
+    std::printf("demo: %zu frames located, %d with an active body, %d failed calls\n", frames_.size(), active, failures_);
+    if (frames_.empty()) return false;
+
+    const std::string csv = (fs::path(out_dir_) / "body_joints.csv").string();
+    if (std::FILE* f = std::fopen(csv.c_str(), "w")) {
+        std::fprintf(f, "# joints located by xrLocateBodyJointsFB in STAGE; %s\n", model_note_.c_str());
+        std::fprintf(f, "frame,time_ns,active,confidence,joint,parent,px,py,pz,qx,qy,qz,qw,flags\n");
+        for (size_t k = 0; k < frames_.size(); ++k)
+            for (uint32_t j = 0; j < joint_count_; ++j) {
+                const auto& l = frames_[k].joints[j];
+                std::fprintf(f, "%zu,%lld,%d,%.3f,%u,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%llu\n", k,
+                             static_cast<long long>(frames_[k].time), frames_[k].active ? 1 : 0, frames_[k].confidence, j,
+                             j < parents_.size() ? parents_[j] : -1, l.pose.position.x, l.pose.position.y,
+                             l.pose.position.z, l.pose.orientation.x, l.pose.orientation.y, l.pose.orientation.z,
+                             l.pose.orientation.w, static_cast<unsigned long long>(l.locationFlags));
+            }
+        std::fclose(f);
+    }
+    const std::string json = (fs::path(out_dir_) / "body_joints.json").string();
+    if (std::FILE* f = std::fopen(json.c_str(), "w")) {
+        std::fprintf(f, "{\"joint_set\": \"%s\", \"space\": \"STAGE\", \"note\": \"%s\", \"parents\": [",
+                     full_body_ ? "XR_BODY_JOINT_SET_FULL_BODY_META" : "XR_BODY_JOINT_SET_DEFAULT_FB", model_note_.c_str());
+        for (size_t j = 0; j < parents_.size(); ++j) std::fprintf(f, "%s%d", j ? "," : "", parents_[j]);
+        std::fprintf(f, "],\n \"frames\": [\n");
+        for (size_t k = 0; k < frames_.size(); ++k) {
+            std::fprintf(f, "  {\"time_ns\": %lld, \"active\": %s, \"confidence\": %.3f, \"positions\": [",
+                         static_cast<long long>(frames_[k].time), frames_[k].active ? "true" : "false", frames_[k].confidence);
+            for (uint32_t j = 0; j < joint_count_; ++j) {
+                const auto& p = frames_[k].joints[j].pose.position;
+                std::fprintf(f, "%s[%.4f,%.4f,%.4f]", j ? "," : "", p.x, p.y, p.z);
+            }
+            std::fprintf(f, "]}%s\n", k + 1 < frames_.size() ? "," : "");
+        }
+        std::fprintf(f, " ]\n}\n");
+        std::fclose(f);
+    }
+
+    // The tracked head and hands, from the layer's recording (t from its xr_time_origin_ns).
+    intentbody::Recording rec;
+    long long origin = 0;
+    try {
+        rec = intentbody::read_recording(recording_path);
+        for (const auto& c : rec.comments)
+            if (c.rfind("xr_time_origin_ns=", 0) == 0) origin = std::atoll(c.c_str() + 18);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "demo: no recording for the tracked points (%s)\n", e.what());
+    }
+    auto tracked_at = [&](XrTime t, intentbody::TrackingSample* out) {
+        if (rec.samples.empty() || origin == 0) return false;
+        const double rt = double(t - origin) * 1e-9;
+        auto it = std::lower_bound(rec.samples.begin(), rec.samples.end(), rt,
+                                   [](const intentbody::TrackingSample& s, double v) { return s.t < v; });
+        if (it == rec.samples.end()) --it;
+        if (std::fabs(it->t - rt) > 0.05) return false;
+        *out = *it;
+        return true;
+    };
+
+    // The sheet: 8 evenly spaced frames, front view (x, y) above side view (-z, y).
+    std::vector<size_t> picks;
+    std::vector<size_t> pool;
+    for (size_t k = 0; k < frames_.size(); ++k)
+        if (frames_[k].active) pool.push_back(k);
+    if (pool.empty())
+        for (size_t k = 0; k < frames_.size(); ++k) pool.push_back(k);
+    const int n = int(std::min<size_t>(8, pool.size()));
+    for (int i = 0; i < n; ++i) picks.push_back(pool[size_t((double(i) + 0.5) * double(pool.size()) / n)]);
+    const float W = 170.f, H = 250.f, S = 105.f, top = 40.f;
+    const std::string svg = (fs::path(out_dir_) / "body_sheet.svg").string();
+    std::FILE* f = std::fopen(svg.c_str(), "w");
+    if (!f) return false;
+    std::fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\">\n",
+                 W * n + 20, top + 2 * H + 60);
+    std::fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
+    std::fprintf(f, "<text x=\"10\" y=\"20\" font-size=\"14\">IntentBody demo: XR_FB_body_tracking%s through loader + layer + "
+                    "mock runtime; %s</text>\n",
+                 full_body_ ? " + full body" : "", model_note_.c_str());
+    std::fprintf(f, "<text x=\"10\" y=\"34\" font-size=\"11\" fill=\"#444\">front view (top) and side view (bottom, "
+                    "forward to the right). Avatar: blue = left, red = right. Tracked: green = head, orange = hands.</text>\n");
+    for (int i = 0; i < n; ++i) {
+        const Frame& fr = frames_[picks[size_t(i)]];
+        const auto& root = fr.joints[XR_BODY_JOINT_ROOT_FB].pose.position;
+        intentbody::TrackingSample tracked;
+        const bool have_tracked = tracked_at(fr.time, &tracked);
+        for (int view = 0; view < 2; ++view) {
+            const float ox = 10.f + W * i + W / 2, oy = top + H * (view + 1) - 10.f;
+            auto proj = [&](float x, float y, float z) {
+                const float h = view == 0 ? x - root.x : -(z - root.z);
+                return P2{ox + S * h, oy - S * y};
+            };
+            std::fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"#ddd\"/>\n",
+                         10.f + W * i, top + H * view, W, H);
+            std::fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#999\"/>\n", 10.f + W * i + 5, oy,
+                         10.f + W * (i + 1) - 5, oy);
+            for (uint32_t j = 0; j < joint_count_ && j < parents_.size(); ++j) {
+                const int p = parents_[j];
+                if (p < 0) continue;
+                const auto& a = fr.joints[j].pose.position;
+                const auto& b = fr.joints[size_t(p)].pose.position;
+                const P2 pa = proj(a.x, a.y, a.z), pb = proj(b.x, b.y, b.z);
+                const bool left = a.x < root.x - 0.03f && (j >= 8 && j <= 12 || (j >= 18 && j <= 43) || (j >= 70 && j <= 76));
+                const bool right = (j >= 13 && j <= 17) || (j >= 44 && j <= 69) || (j >= 77 && j <= 83);
+                std::fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"%s\"/>\n",
+                             pa.x, pa.y, pb.x, pb.y, left ? "#2b6cd6" : right ? "#d63a2b" : "#333",
+                             (j >= 18 && j <= 69) ? "0.7" : "2");
+            }
+            const auto& head = fr.joints[XR_BODY_JOINT_HEAD_FB].pose.position;
+            const P2 ph = proj(head.x, head.y, head.z);
+            std::fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"none\" stroke=\"#333\"/>\n", ph.x, ph.y);
+            if (have_tracked) {
+                const intentbody::Pose* pts[3] = {&tracked.head, &tracked.left, &tracked.right};
+                for (int k = 0; k < 3; ++k) {
+                    if (!(tracked.flags & (1u << k))) continue;  // not tracked at that time
+                    const P2 q = proj(pts[k]->position.x(), pts[k]->position.y(), pts[k]->position.z());
+                    std::fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\" fill-opacity=\"0.7\"/>\n", q.x, q.y,
+                                 k == 0 ? "#2ca02c" : "#ff9f1c");
+                }
+            }
+        }
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">t = %.2f s %s</text>\n", 14.f + W * i,
+                     top + 2 * H + 16, double(fr.time - frames_.front().time) * 1e-9, fr.active ? "" : "(inactive)");
+    }
+    std::fprintf(f, "</svg>\n");
+    std::fclose(f);
+    std::printf("demo: joints per frame: %s and %s\n", csv.c_str(), json.c_str());
+    std::printf("demo: picture: %s\n", svg.c_str());
+    return true;
+}
+
+}  // namespace demo
