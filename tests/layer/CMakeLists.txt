@@ -8,7 +8,7 @@ endif()
 
 set(INTENTBODY_LAYER_SRC ${INTENTBODY_SOURCE_DIR}/layer)
 intentbody_add_test(intentbody_layer_app_tests
-  SOURCES test_layer_app.cpp app_harness.cpp process.cpp
+  SOURCES test_layer_app.cpp app_harness.cpp process.cpp script_check.cpp
   LIBS IntentBody::inference)
 target_include_directories(intentbody_layer_app_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
 # The app test needs the layer, its manifests, the mock runtime and the test app built.
@@ -21,3 +21,9 @@ intentbody_add_test(intentbody_layer_unit_tests
 target_include_directories(intentbody_layer_unit_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
 target_compile_definitions(intentbody_layer_unit_tests PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
+
+intentbody_add_test(intentbody_hello_xr_tests
+  SOURCES test_hello_xr.cpp app_harness.cpp process.cpp script_check.cpp
+  LIBS IntentBody::inference)
+target_include_directories(intentbody_hello_xr_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
+add_dependencies(intentbody_hello_xr_tests XrApiLayer_intentbody intentbody_mock_runtime)

@@ -7,6 +7,7 @@
 
 #include "app_harness.h"
 #include "inference/recording.h"
+#include "script_check.h"
 
 using namespace testing_support;
 using intentbody::Recording;
@@ -15,56 +16,6 @@ using intentbody::TrackingSample;
 namespace {
 
 constexpr int kFrames = 300;
-
-// The tracking script: 6 s at 90 Hz; the left hand loses tracking from 1.0 s to 1.5 s.
-Recording make_script() {
-    Recording rec;
-    rec.comments = {"source=test_layer_app script"};
-    for (int i = 0; i <= 540; ++i) {
-        const double t = i / 90.0;
-        const float a = float(t);
-        TrackingSample s;
-        s.t = t;
-        s.head.position = {0.1f * std::sin(a), 1.2f + 0.02f * std::sin(2 * a), -0.05f * std::cos(a)};
-        s.head.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(0.5f * std::sin(0.8f * a), Eigen::Vector3f::UnitY()) *
-                                                Eigen::AngleAxisf(0.2f * std::sin(1.1f * a), Eigen::Vector3f::UnitX()));
-        s.left.position = {-0.3f + 0.1f * std::cos(2 * a), 0.9f + 0.15f * std::sin(2 * a), -0.35f};
-        s.left.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(0.6f * std::sin(a), Eigen::Vector3f::UnitZ()));
-        s.right.position = {0.3f + 0.1f * std::sin(3 * a), 1.0f, -0.3f - 0.1f * std::cos(a)};
-        s.right.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(0.7f * std::cos(a), Eigen::Vector3f::UnitX()));
-        s.flags = (t >= 1.0 && t < 1.5) ? (intentbody::kHeadValid | intentbody::kRightValid) : intentbody::kAllValid;
-        rec.samples.push_back(s);
-    }
-    return rec;
-}
-
-// Script value at `t` the way any runtime would interpolate it (lerp + slerp, flags ANDed).
-TrackingSample script_at(const Recording& rec, double t) {
-    const auto& v = rec.samples;
-    size_t i = 0;
-    while (i + 1 < v.size() && v[i + 1].t <= t) ++i;
-    if (i + 1 >= v.size()) return v.back();
-    const auto& a = v[i];
-    const auto& b = v[i + 1];
-    const float w = float((t - a.t) / (b.t - a.t));
-    TrackingSample s;
-    s.t = t;
-    s.flags = a.flags & b.flags;
-    auto mix = [w](const intentbody::Pose& p, const intentbody::Pose& q) {
-        intentbody::Pose r;
-        r.position = p.position + w * (q.position - p.position);
-        r.orientation = p.orientation.slerp(w, q.orientation);
-        return r;
-    };
-    s.head = mix(a.head, b.head);
-    s.left = mix(a.left, b.left);
-    s.right = mix(a.right, b.right);
-    return s;
-}
-
-double angle_deg(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b) {
-    return a.angularDistance(b) * 180.0 / M_PI;
-}
 
 class LayerApp : public ::testing::Test {
 protected:
@@ -120,43 +71,15 @@ TEST_F(LayerApp, RecordingMatchesTheScript) {
     const auto times = frame_times(with_->output);
     ASSERT_FALSE(times.empty());
     ASSERT_GE(rec.samples.size(), size_t(kFrames));
-    const long long origin = recording_origin_ns(rec);
-    ASSERT_GT(origin, 0) << "recording lacks the xr_time_origin_ns comment";
-    const long long script_zero = times.front();  // the mock's t = 0: the first xrWaitFrame's display time
-    double max_mm = 0, max_deg = 0;
-    int invalid_left = 0;
-    TrackingSample last_left_good;
-    size_t k_time = 0;
-    for (const TrackingSample& s : rec.samples) {
-        // The exact display time of this sample: the app frame time nearest to the CSV's (µs) value.
-        const double approx = double(origin) + s.t * 1e9;
-        while (k_time + 1 < times.size() && std::abs(double(times[k_time + 1]) - approx) < std::abs(double(times[k_time]) - approx))
-            ++k_time;
-        ASSERT_LT(std::abs(double(times[k_time]) - approx), 2e3) << "a sample at a time the app never displayed";
-        const double t = double(times[k_time] - script_zero) * 1e-9;
-        const TrackingSample e = script_at(*script_, t);
-        EXPECT_EQ(s.flags, e.flags) << "at t=" << t;
-        const intentbody::Pose* got[3] = {&s.head, &s.left, &s.right};
-        const intentbody::Pose* want[3] = {&e.head, &e.left, &e.right};
-        for (int k = 0; k < 3; ++k) {
-            if (!(e.flags & (1u << k))) continue;
-            const double mm = 1000.0 * (got[k]->position - want[k]->position).norm();
-            if (mm > 1.0) ADD_FAILURE() << "part " << k << " at t=" << t << ": " << mm << " mm off";
-            max_mm = std::max(max_mm, mm);
-            max_deg = std::max(max_deg, angle_deg(got[k]->orientation, want[k]->orientation));
-        }
-        if (!(s.flags & intentbody::kLeftValid)) {
-            ++invalid_left;  // untracked: the last good pose is kept, never NaN
-            EXPECT_TRUE((s.left.position - last_left_good.left.position).norm() < 1e-6f) << "at t=" << t;
-        } else {
-            last_left_good = s;
-        }
-    }
+    const Agreement a = compare_recording(rec, *script_, times, times.front());
     std::printf("recording vs script over %zu samples: max %.4f mm, %.5f deg; %d samples with the left hand untracked\n",
-                rec.samples.size(), max_mm, max_deg, invalid_left);
-    EXPECT_LE(max_mm, 1.0);
-    EXPECT_LE(max_deg, 0.1);
-    EXPECT_GT(invalid_left, 30);  // 0.5 s at 90 Hz, minus the edges
+                a.samples, a.max_mm, a.max_deg, a.untracked_left);
+    EXPECT_EQ(a.flag_mismatches, 0) << a.first_problem;
+    EXPECT_EQ(a.off_frame, 0) << "samples at times the app never displayed";
+    EXPECT_LE(a.max_mm, 1.0);
+    EXPECT_LE(a.max_deg, 0.1);
+    EXPECT_GT(a.untracked_left, 30);  // 0.5 s at 90 Hz, minus the edges
+    EXPECT_EQ(a.last_good_broken, 0) << "untracked parts must keep the last good pose";
 }
 
 TEST(LayerAppValidation, CoreValidationStackedReportsNoError) {

@@ -103,6 +103,8 @@ std::vector<std::string> bound_paths(const Session& s, const Action& a, XrPath h
 
 // A reproducible input value per bound path: a slow wave with a phase from the path's name.
 float input_value(const Session& s, const std::string& path, XrTime time, int axis) {
+    // Menu and system buttons stay released, as a user would leave them (apps quit on them).
+    if (path.find("/input/menu/") != std::string::npos || path.find("/input/system/") != std::string::npos) return 0.0f;
     uint32_t h = 2166136261u;
     for (char c : path) h = (h ^ uint8_t(c)) * 16777619u;
     const double t = double(time - s.first_display_time) * 1e-9;

@@ -2,6 +2,12 @@
 // these lists; the 1.0.20 openxr_reflection.h has no function lists).
 #pragma once
 #include <openxr/openxr.h>
+#ifdef MOCK_HAS_VULKAN
+#include <vulkan/vulkan.h>
+// clang-format off
+#include <openxr/openxr_platform.h>
+// clang-format on
+#endif
 
 #include "mock_state.h"
 
@@ -138,6 +144,17 @@ XrResult XRAPI_CALL mock_xrGetInputSourceLocalizedName(XrSession, const XrInputS
                                                       uint32_t*, char*);
 XrResult XRAPI_CALL mock_xrApplyHapticFeedback(XrSession, const XrHapticActionInfo*, const XrHapticBaseHeader*);
 XrResult XRAPI_CALL mock_xrStopHapticFeedback(XrSession, const XrHapticActionInfo*);
+
+#ifdef MOCK_HAS_VULKAN
+XrResult XRAPI_CALL mock_xrGetVulkanInstanceExtensionsKHR(XrInstance, XrSystemId, uint32_t, uint32_t*, char*);
+XrResult XRAPI_CALL mock_xrGetVulkanDeviceExtensionsKHR(XrInstance, XrSystemId, uint32_t, uint32_t*, char*);
+XrResult XRAPI_CALL mock_xrGetVulkanGraphicsDeviceKHR(XrInstance, XrSystemId, VkInstance, VkPhysicalDevice*);
+XrResult XRAPI_CALL mock_xrGetVulkanGraphicsRequirementsKHR(XrInstance, XrSystemId, XrGraphicsRequirementsVulkanKHR*);
+XrResult XRAPI_CALL mock_xrCreateVulkanInstanceKHR(XrInstance, const XrVulkanInstanceCreateInfoKHR*, VkInstance*, VkResult*);
+XrResult XRAPI_CALL mock_xrCreateVulkanDeviceKHR(XrInstance, const XrVulkanDeviceCreateInfoKHR*, VkDevice*, VkResult*);
+XrResult XRAPI_CALL mock_xrGetVulkanGraphicsDevice2KHR(XrInstance, const XrVulkanGraphicsDeviceGetInfoKHR*, VkPhysicalDevice*);
+XrResult XRAPI_CALL mock_xrGetVulkanGraphicsRequirements2KHR(XrInstance, XrSystemId, XrGraphicsRequirementsVulkanKHR*);
+#endif
 
 // Frees a session's children and the session (instance destroy / session destroy).
 void destroy_session_objects(Session& s);

@@ -63,6 +63,9 @@ Config load_config(std::vector<std::string>* out_errors) {
         } else if (k == "has_stage") {
             if (!v.is_boolean()) bad("has_stage", "true or false");
             else cfg.has_stage = v.get<bool>();
+        } else if (k == "trace") {
+            if (!v.is_string()) bad("trace", "a string");
+            else cfg.trace = v.get<std::string>();
         } else if (k == "log") {
             if (!v.is_string()) bad("log", "a string");
             else cfg.log = v.get<std::string>();

@@ -8,6 +8,7 @@
 //   interaction_profile the controllers' native profile (default oculus/touch_controller)
 //   has_stage          offer a STAGE space (default true)
 //   log                file that also receives the log of rejected calls
+//   trace              file receiving one line per action-space location and per submitted frame
 #pragma once
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ struct Config {
     std::string interaction_profile = "/interaction_profiles/oculus/touch_controller";
     bool has_stage = true;
     std::string log;
+    std::string trace;
 };
 
 // Reads INTENTBODY_MOCK_CONFIG (defaults when unset). Problems go to `out_errors`.

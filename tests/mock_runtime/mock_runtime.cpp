@@ -21,6 +21,7 @@ std::set<const void*>& live_objects() {
     return s;
 }
 std::FILE* g_log_file = nullptr;
+std::FILE* g_trace_file = nullptr;
 
 struct ExtensionInfo {
     const char* name;
@@ -67,6 +68,11 @@ void log_info(const std::string& line) {
         std::fprintf(g_log_file, "[mock-runtime] %s\n", line.c_str());
         std::fflush(g_log_file);
     }
+}
+
+void trace(const std::string& line) {
+    if (!g_trace_file) return;
+    std::fprintf(g_trace_file, "%s\n", line.c_str());
 }
 
 XrResult reject(const char* fn, XrResult r, const std::string& why) {
@@ -169,6 +175,7 @@ XrResult XRAPI_CALL mock_xrCreateInstance(const XrInstanceCreateInfo* info, XrIn
     inst->config = g_boot_config;
     for (const auto& e : g_boot_errors) log_info("config: " + e);
     if (!inst->config.log.empty() && !g_log_file) g_log_file = std::fopen(inst->config.log.c_str(), "a");
+    if (!inst->config.trace.empty() && !g_trace_file) g_trace_file = std::fopen(inst->config.trace.c_str(), "a");
     try {
         inst->script.load(inst->config.script, inst->config.loop);
     } catch (const std::exception& e) {
@@ -190,6 +197,7 @@ XrResult XRAPI_CALL mock_xrDestroyInstance(XrInstance instance) {
     for (ActionSet* set : inst->action_sets) destroy_action_set_objects(set);
     unregister_object(inst);
     delete inst;
+    if (g_trace_file) std::fflush(g_trace_file);
     return XR_SUCCESS;
 }
 

@@ -1,6 +1,7 @@
 // Sessions, their state machine and events, the frame loop, reference spaces, space location and
 // views.
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "mock_api.h"
@@ -170,7 +171,10 @@ XrResult XRAPI_CALL mock_xrWaitFrame(XrSession session, const XrFrameWaitInfo* i
         if (!s->running) return reject(__func__, XR_ERROR_SESSION_NOT_RUNNING, "not begun");
         const XrTime display = s->next_display_time;
         s->next_display_time += s->frame_period_ns;
-        if (!s->first_display_time) s->first_display_time = display;
+        if (!s->first_display_time) {
+            s->first_display_time = display;
+            trace("first_display_time " + std::to_string(display));
+        }
         s->last_predicted = display;
         s->frame_waited = true;
         ++s->frames_waited;
@@ -302,6 +306,15 @@ XrResult XRAPI_CALL mock_xrLocateSpace(XrSpace space, XrSpace base, XrTime time,
         return XR_SUCCESS;
     }
     loc->pose = to_pose(b.inverse() * a);
+    if (sp->kind == SpaceKind::Action) {
+        const XrPosef w = to_pose(a);
+        const std::string* sub = path_string(*sp->session->instance, sp->subaction);
+        char line[512];
+        std::snprintf(line, sizeof line, "locate %s %s %lld %.6f %.6f %.6f %.7f %.7f %.7f %.7f", sp->action->name.c_str(),
+                      sub ? sub->c_str() : "-", (long long)time, w.position.x, w.position.y, w.position.z,
+                      w.orientation.x, w.orientation.y, w.orientation.z, w.orientation.w);
+        trace(line);
+    }
     loc->locationFlags = XR_SPACE_LOCATION_ORIENTATION_VALID_BIT | XR_SPACE_LOCATION_POSITION_VALID_BIT |
                          XR_SPACE_LOCATION_ORIENTATION_TRACKED_BIT | XR_SPACE_LOCATION_POSITION_TRACKED_BIT;
     return XR_SUCCESS;

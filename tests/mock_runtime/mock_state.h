@@ -120,6 +120,8 @@ struct Instance : Object {
     bool any_attached = false;
     Session* session = nullptr;  // one at a time
     bool system_got = false;
+    bool graphics_requirements_called = false;  // xrGetVulkanGraphicsRequirements*KHR before xrCreateSession
+    void* graphics_device = nullptr;            // the VkPhysicalDevice the runtime named
     bool has(const char* ext) const;
 };
 
@@ -136,6 +138,8 @@ T* get(H handle, Tag tag) {
 // Logs a rejected call ("[mock-runtime] xrFoo -> XR_ERROR_BAR: why") and returns `r`.
 XrResult reject(const char* fn, XrResult r, const std::string& why);
 void log_info(const std::string& line);
+// One line to the trace file (config "trace"), if any: what the app located and submitted.
+void trace(const std::string& line);
 const char* result_name(XrResult r);
 XrPath intern_path(Instance& inst, const std::string& s);
 const std::string* path_string(const Instance& inst, XrPath p);
