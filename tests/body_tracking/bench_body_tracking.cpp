@@ -114,7 +114,7 @@ void BM_LocateBodyJointsFB(benchmark::State& state) {
     XrBodyJointLocationsFB out{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
     out.jointCount = XR_BODY_JOINT_COUNT_FB;
     out.jointLocations = joints.data();
-    std::vector<double> us, space_us;
+    std::vector<double> us, warm_us, space_us;
     int active = 0;
     for (auto _ : state) {
         // One app frame (the estimator keeps working on its thread), then the timed locate.
@@ -123,15 +123,21 @@ void BM_LocateBodyJointsFB(benchmark::State& state) {
         const double t0 = now_us();
         f.locate_fb(tracker, &li, &out);
         const double t1 = now_us();
+        // The same call again, caches warm: what the first call paid for being first after the wait.
+        f.locate_fb(tracker, &li, &out);
+        warm_us.push_back(now_us() - t1);
+        const double t2 = now_us();
         // Reference: one plain xrLocateSpace through the loader and the mock (the layer makes one).
         XrSpaceLocation loc{XR_TYPE_SPACE_LOCATION};
         xrLocateSpace(app.view, app.stage, li.time, &loc);
-        space_us.push_back(now_us() - t1);
+        space_us.push_back(now_us() - t2);
         us.push_back(t1 - t0);
         active += out.isActive ? 1 : 0;
     }
     report(state, us);
-    const Percentiles sp = percentiles(space_us);
+    const Percentiles sp = percentiles(space_us), warm = percentiles(warm_us);
+    state.counters["warm_p50_us"] = warm.p50;
+    state.counters["warm_p99_us"] = warm.p99;
     state.counters["xrLocateSpace_p50_us"] = sp.p50;
     state.counters["xrLocateSpace_p99_us"] = sp.p99;
     state.counters["active_fraction"] = double(active) / double(us.size());

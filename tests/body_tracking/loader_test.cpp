@@ -520,3 +520,4 @@ TEST(BodyTrackingLoader, CoreValidationLayerReportsNoErrors) {
     for (size_t p = text.find("[VALID_ERROR"); p != std::string::npos; p = text.find("[VALID_ERROR", p + 1)) ++errors;
     EXPECT_EQ(errors, 0) << text.substr(0, 4000);
 }
+
