@@ -237,3 +237,24 @@ TEST(EstimatorWorker, LocatingFromTwoThreadsWhileFramesArrive) {
     EXPECT_GT(located.load(), 0);
     EXPECT_EQ(bad.load(), 0);
 }
+
+TEST(EstimatorWorker, SkeletonGenerationChangesWhenTheModelsSkeletonDiffers) {
+    TrackingBuffer buf;
+    WorkerOptions same = random_model_options();
+    EstimatorWorker a(buf, same);
+    ASSERT_TRUE(a.wait_until_idle(10.0));
+    EXPECT_EQ(a.rig().generation, 1u);  // the model drives the default avatar: unchanged
+
+    WorkerOptions other = random_model_options();
+    other.model_source = [] {
+        Model m = random_model(32, 5);
+        m.skeleton = m.skeleton.scaled(1.1f);  // a taller avatar than the default
+        return m;
+    };
+    EstimatorWorker b(buf, other);
+    ASSERT_TRUE(b.wait_until_idle(10.0));
+    EXPECT_EQ(b.rig().generation, 2u);
+    EXPECT_GT(b.rig().avatar.height(), default_skeleton().height() * 1.05f);
+    // The joint maps follow the new avatar: its T-pose head is higher.
+    EXPECT_GT(b.rig().fb.rest_positions()[7].y(), a.rig().fb.rest_positions()[7].y() + 0.05f);
+}
