@@ -160,11 +160,18 @@ constexpr int kQMax = 8191;  // activations as 14-bit integers: 127 * 8191 * 204
 // differ: normalised features vs (-1, 1)). Returns the two scales.
 void quantise(const float* xh, int in, int in_even, int padded, int16_t* q, float* sx, float* sh) {
     auto part = [](const float* v, int n, int16_t* out, int n_even) {
-        float m = 0.f;
-        for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
-        const float s = m > 0.f ? m / float(kQMax) : 1.f, inv = 1.f / s;
-        for (int i = 0; i < n; ++i) out[i] = int16_t(std::lrint(v[i] * inv));
-        for (int i = n; i < n_even; ++i) out[i] = 0;
+        __m512 m = _mm512_setzero_ps();
+        int i = 0;
+        for (; i + 16 <= n; i += 16) m = _mm512_max_ps(m, _mm512_abs_ps(_mm512_loadu_ps(v + i)));
+        float mx = _mm512_reduce_max_ps(m);
+        for (int j = i; j < n; ++j) mx = std::max(mx, std::abs(v[j]));
+        const float s = mx > 0.f ? mx / float(kQMax) : 1.f;
+        const __m512 inv = _mm512_set1_ps(1.f / s);
+        for (i = 0; i + 16 <= n; i += 16)  // round to nearest, saturate to int16
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i),
+                                _mm512_cvtsepi32_epi16(_mm512_cvtps_epi32(_mm512_mul_ps(_mm512_loadu_ps(v + i), inv))));
+        for (int j = i; j < n; ++j) out[j] = int16_t(std::nearbyint(v[j] / s));
+        for (int j = n; j < n_even; ++j) out[j] = 0;
         return s;
     };
     *sx = part(xh, in, q, in_even);
