@@ -332,11 +332,7 @@ MotionClip load_target_bvh(const std::string& path, const JointMap* map) {
     if (!map)
         throw std::runtime_error(path + ": unknown skeleton (root '" + (bvh.joints.empty() ? "" : bvh.joints[0].name) +
                                  "'): not the avatar's and no built-in joint map fits; pass a joint map");
-    try {
-        check_joint_map(*map, bvh, path);
-    } catch (const std::exception& e) {
-        throw std::runtime_error(e.what());
-    }
+    check_joint_map(*map, bvh, path);
     return retarget(bvh, *map);
 }
 

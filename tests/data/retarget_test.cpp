@@ -138,6 +138,8 @@ TEST(RetargetSharedData, EveryRigWithinOneCentimetre) {
         clip_pose(clip, 0, pos.data(), q.data());
         EXPECT_GT(pos[kHead].y(), 1.2f) << c.file << ": standing at the start";
         EXPECT_LT(std::min(pos[kLeftFoot].y(), pos[kRightFoot].y()), 0.25f) << c.file;
-        if (c.moves_forward) EXPECT_LT(clip.root.back().z(), -0.3f) << c.file << ": moves towards -Z";
+        if (c.moves_forward) {
+            EXPECT_LT(clip.root.back().z(), -0.3f) << c.file << ": moves towards -Z";
+        }
     }
 }
