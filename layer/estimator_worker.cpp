@@ -1,5 +1,6 @@
 #include "layer/estimator_worker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -102,6 +103,46 @@ bool to_snapshot(const BodyFrame& f, EstimatorWorker::Snapshot* out) {
 }
 
 Quaternionf quat_of(const float* q) { return Quaternionf(q[3], q[0], q[1], q[2]); }
+void set_quat(float* out, const Quaternionf& q) {
+    out[0] = q.x();
+    out[1] = q.y();
+    out[2] = q.z();
+    out[3] = q.w();
+}
+Vector3f vec_of(const float* p) { return Vector3f(p[0], p[1], p[2]); }
+void set_vec(float* out, const Vector3f& p) {
+    out[0] = p.x();
+    out[1] = p.y();
+    out[2] = p.z();
+}
+
+// Standing-direct: the user's hands are where the avatar's hands must be. Two-bone IK on each arm
+// (upper arm, forearm) moves the wrist onto the tracked controller, keeping the elbow in the
+// plane the estimator chose and the bone lengths; the hand turns with the forearm. Out-of-reach
+// targets are approached along the same line (the arm straightens). No allocation.
+void reach_hand(EstimatorWorker::Snapshot& s, int arm, int forearm, int hand, const Vector3f& target) {
+    const Vector3f a = vec_of(s.p[arm]), b = vec_of(s.p[forearm]), c = vec_of(s.p[hand]);
+    const float l1 = (b - a).norm(), l2 = (c - b).norm();
+    Vector3f to_target = target - a;
+    float d = to_target.norm();
+    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return;
+    const Vector3f u = to_target / d;
+    d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
+    Vector3f v = (b - a) - u * u.dot(b - a);  // elbow direction, orthogonal to the reach line
+    if (v.norm() < 1e-5f) v = u.unitOrthogonal();
+    v.normalize();
+    const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
+    const Vector3f b2 = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
+    const Vector3f c2 = a + d * u;
+    const Quaternionf upper = Quaternionf::FromTwoVectors(b - a, b2 - a);
+    const Quaternionf lower = Quaternionf::FromTwoVectors(upper * (c - b), c2 - b2) * upper;
+    set_quat(s.q[arm], (upper * quat_of(s.q[arm])).normalized());
+    set_quat(s.q[forearm], (lower * quat_of(s.q[forearm])).normalized());
+    set_quat(s.q[hand], (lower * quat_of(s.q[hand])).normalized());
+    set_vec(s.p[forearm], b2);
+    set_vec(s.p[hand], c2);
+}
+
 
 // Slerp that also extrapolates (alpha > 1) along the same rotation.
 Quaternionf slerp_ext(const Quaternionf& a, Quaternionf b, float alpha) {
@@ -124,6 +165,11 @@ Skeleton initial_skeleton(float user_height_m) {
 }
 
 }  // namespace
+
+void reach_hands(EstimatorWorker::Snapshot& s, const TrackingSample& in) {
+    if (in.flags & kLeftValid) reach_hand(s, kLeftArm, kLeftForeArm, kLeftHand, in.left.position);
+    if (in.flags & kRightValid) reach_hand(s, kRightArm, kRightForeArm, kRightHand, in.right.position);
+}
 
 EstimatorWorker::EstimatorWorker(const TrackingBuffer& input, WorkerOptions options)
     : input_(input), opt_(std::move(options)) {
@@ -284,6 +330,7 @@ void EstimatorWorker::run() {
             last_flags_.store(s.flags, std::memory_order_relaxed);
             last_input_t_.store(s.t, std::memory_order_relaxed);
             if (est->push(s, &frame) && to_snapshot(frame, &snap)) {
+                if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(snap, s);
                 if (smoother) smoother->apply(snap, model_dt);
                 publish(snap, s.flags);
             }

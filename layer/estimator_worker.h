@@ -26,6 +26,8 @@ namespace intentbody::layer {
 struct WorkerOptions {
     std::string model_path;           // .safetensors; "" = no model (inactive)
     bool seated = true;               // seated-intent (true) or standing-direct
+    // standing-direct only: two-bone IK puts the avatar's wrists on the tracked controllers.
+    bool hands_follow_controllers = true;
     float user_height_m = 0.f;        // 0 = the model's skeleton as is
     float smoothing = 0.f;            // 0 = off, (0, 1] = One-Euro, stronger towards 1
     double max_extrapolation_s = 0.05;
@@ -111,5 +113,9 @@ private:
     std::atomic<bool> stop_{false};
     std::thread thread_;
 };
+
+// Standing-direct: moves each tracked hand's wrist onto its controller by two-bone IK (bone lengths
+// and the elbow's plane kept; out of reach: the arm straightens towards it). Used by the worker.
+void reach_hands(EstimatorWorker::Snapshot& s, const TrackingSample& input);
 
 }  // namespace intentbody::layer
