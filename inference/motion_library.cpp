@@ -205,14 +205,13 @@ MotionClip generate_motion(MotionClass c, const MotionParams& prm) {
             if (wr.norm() > reach) wr *= reach / wr.norm();
             tg.set_position(sd == 0 ? kLeftHand : kRightHand, wr * s, shoulder[sd]);
             tg.set_position(elbow[sd], chest * (Vec(sd ? 0.1f : -0.1f, -0.3f, 0.3f) * s), shoulder[sd]);
-            // Feet: planted, lifted while they travel.
-            const float fw = k.one_way && sd != (k.foot[0].x() < 0 ? 0 : 1)
-                                 ? smoothstep(float(t / move) * 1.6f - 0.6f) * a  // the trailing foot follows later
-                                 : w;
-            const float travel = k.foot[sd].norm() > 1e-4f ? 0.07f * std::sin(float(M_PI) * std::clamp(fw / std::max(a, 1e-3f), 0.f, 1.f)) : 0.f;
-            const bool moving = k.one_way ? (fw > 0 && fw < a) : (t > 0 && (t < move || t > move + hold));
-            Vec fp = ankle[sd] + k.foot[sd] * (fw * s);
-            if (moving) fp.y() += travel * s;
+            // Feet: planted, lifted (up to 7 cm) while they travel. In a step the trailing foot
+            // starts later and arrives with the body.
+            const bool trailing = k.one_way && sd != (k.foot[0].x() < 0 ? 0 : 1);
+            const float progress = trailing ? smoothstep(float(t / move) * 1.6f - 0.6f) : std::abs(e);
+            const bool travels = k.foot[sd].norm() > 1e-4f && progress > 0.f && progress < 1.f;
+            Vec fp = ankle[sd] + k.foot[sd] * (progress * a * s);
+            if (travels) fp.y() += 0.07f * s * std::sin(float(M_PI) * progress);
             tg.set_position(foot[sd], fp);
             tg.set_position(knee[sd], Vec(0, -0.4f * s, -0.6f * s), hip[sd]);
             tg.set_world(foot[sd], yaw_quat(k.hips_yaw * w * 0.3f));
