@@ -27,3 +27,20 @@ intentbody_add_test(intentbody_hello_xr_tests
   LIBS IntentBody::inference)
 target_include_directories(intentbody_hello_xr_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
 add_dependencies(intentbody_hello_xr_tests XrApiLayer_intentbody intentbody_mock_runtime)
+
+intentbody_add_test(intentbody_app_pattern_tests
+  SOURCES test_app_patterns.cpp app_harness.cpp process.cpp
+  LIBS IntentBody::inference)
+target_include_directories(intentbody_app_pattern_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
+add_dependencies(intentbody_app_pattern_tests XrApiLayer_intentbody intentbody_mock_runtime intentbody_test_app)
+
+# The layer's code linked in-process (over a fake next layer) to check its per-frame path.
+file(GLOB INTENTBODY_LAYER_ALL_SOURCES CONFIGURE_DEPENDS ${INTENTBODY_LAYER_SRC}/*.cpp)
+intentbody_add_test(intentbody_layer_hot_path_tests
+  SOURCES test_layer_hot_path.cpp process.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
+  LIBS IntentBody::inference OpenXR::headers Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(intentbody_layer_hot_path_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
+target_compile_definitions(intentbody_layer_hot_path_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
+if(NOT MSVC)
+  target_compile_options(intentbody_layer_hot_path_tests PRIVATE -Wno-missing-field-initializers)
+endif()

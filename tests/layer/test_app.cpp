@@ -92,7 +92,16 @@ struct App {
         gi.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
         CHECK(xrGetSystem(instance, &gi, &system));
         XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
+        // With XR_FB_body_tracking enabled, ask for its properties struct too (not in the 1.0.20 headers).
+        struct BodyTrackingProps {
+            XrStructureType type;
+            void* next;
+            XrBool32 supportsBodyTracking;
+        } body{XrStructureType(1000076004), nullptr, XR_FALSE};
+        for (const auto& e : opt.extensions)
+            if (e == "XR_FB_body_tracking") sp.next = &body;
         CHECK(xrGetSystemProperties(instance, system, &sp));
+        if (sp.next) std::fprintf(g_out, "body_tracking_supported %u\n", body.supportsBodyTracking);
         std::fprintf(g_out, "system %s tracking %u %u\n", sp.systemName, sp.trackingProperties.orientationTracking,
                      sp.trackingProperties.positionTracking);
     }
