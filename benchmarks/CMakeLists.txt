@@ -1,7 +1,10 @@
 file(GLOB INTENTBODY_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(INTENTBODY_BENCH_SOURCES)
   add_executable(intentbody_bench ${INTENTBODY_BENCH_SOURCES})
-  target_link_libraries(intentbody_bench PRIVATE IntentBody::inference benchmark::benchmark)
+  target_link_libraries(intentbody_bench PRIVATE IntentBody::inference benchmark::benchmark OpenXR::openxr_loader OpenXR::headers)
+  if(TARGET XrApiLayer_intentbody AND TARGET intentbody_mock_runtime)  # bench_layer_overhead.cpp runs both
+    add_dependencies(intentbody_bench XrApiLayer_intentbody intentbody_mock_runtime)
+  endif()
   target_compile_definitions(intentbody_bench PRIVATE INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}"
     INTENTBODY_BINARY_DIR="${CMAKE_BINARY_DIR}")
 endif()
