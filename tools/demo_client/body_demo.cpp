@@ -62,9 +62,19 @@ bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, con
     } else {
         model_note_ = "model " + path;
     }
+    std::string use_mode = mode;
+    if (use_mode.empty()) {  // the mode the model was trained for, else seated-intent
+        try {
+            use_mode = intentbody::load_model(path).meta.mode;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "demo: cannot read the model (%s); the layer will report the body inactive\n", e.what());
+        }
+        if (use_mode != "standing-direct") use_mode = "seated-intent";
+    }
+    model_note_ += " (" + use_mode + ")";
     std::printf("demo: %s\n", model_note_.c_str());
     const std::string config = (fs::path(out_dir) / "intentbody.json").string();
-    std::ofstream(config) << "{\n  \"model\": \"" << path << "\",\n  \"mode\": \"" << mode
+    std::ofstream(config) << "{\n  \"model\": \"" << path << "\",\n  \"mode\": \"" << use_mode
                           << "\",\n  \"log_level\": \"info\"\n}\n";
     setenv("INTENTBODY_CONFIG", config.c_str(), 1);
     if (!offered(XR_FB_BODY_TRACKING_EXTENSION_NAME)) {

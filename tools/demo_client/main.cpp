@@ -17,7 +17,7 @@
 int main(int argc, char** argv) {
     demo::ClientOptions opt;
     std::string record = "intentbody-demo-recording.csv";
-    std::string body_dir, model, mode = "seated-intent";
+    std::string body_dir, model, mode;  // mode "": the model's own
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--frames" && i + 1 < argc) opt.frames = std::atoi(argv[++i]);
