@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "inference/features.h"
+#include "inference/network.h"
 #include "inference/pose_codec.h"
 
 namespace intentbody {
@@ -19,6 +20,8 @@ static_assert(std::endian::native == std::endian::little, "model files are littl
 using json = nlohmann::json;
 
 constexpr uint64_t kMaxHeaderBytes = 100u << 20;
+constexpr int kCheckFrames = 4;          // reference frames save_model stores with the model
+constexpr double kCheckTolerance = 1e-4;  // relative (to max(|value|, 1)); fp32 reorderings are ~1e-7
 
 [[noreturn]] void fail(const std::string& file, const std::string& what, const std::string& expected,
                        const std::string& found) {
@@ -103,8 +106,9 @@ public:
     }
     void check_all_used() const {
         for (const auto& [tname, t] : tensors_)
-            if (std::find(used_.begin(), used_.end(), tname) == used_.end())
-                fail(name_, "tensor " + tname, "only the model's tensors (docs/formats.md, Model file)", "an unknown tensor");
+            if (tname != "check.input" && tname != "check.pose_output" && tname != "check.root_output")
+                if (std::find(used_.begin(), used_.end(), tname) == used_.end())
+                    fail(name_, "tensor " + tname, "only the model's tensors (docs/formats.md, Model file)", "an unknown tensor");
     }
 
 private:
@@ -331,6 +335,54 @@ void add_net(std::vector<Blob>& out, const std::string& p, const NetworkWeights&
     add(p + ".out_std", {w.out_std.size()}, w.out_std.data(), w.out_std.size());
 }
 
+// Streams kCheckFrames deterministic inputs (spread over each input's normalisation range)
+// through both networks, fp32, as the estimator does: root fed the pose output.
+void compute_check(const Model& m, std::vector<float>& x, std::vector<float>& pose, std::vector<float>& root) {
+    LstmNetwork pn(m.pose), rn(m.root);
+    const int in = pn.input_size(), pd = pn.output_size();
+    x.resize(size_t(kCheckFrames * in));
+    pose.resize(size_t(kCheckFrames * pd));
+    root.resize(size_t(kCheckFrames * kRootDims));
+    for (int t = 0; t < kCheckFrames; ++t) {
+        for (int i = 0; i < in; ++i)
+            x[size_t(t * in + i)] = m.pose.in_mean[i] + m.pose.in_std[i] * float(std::sin(0.7 * t + 1.3 * i));
+        pn.step(&x[size_t(t * in)], &pose[size_t(t * pd)]);
+        rn.step(&pose[size_t(t * pd)], &root[size_t(t * kRootDims)]);
+    }
+}
+
+// Replays the reference frames a file carries (check.input -> check.pose_output, check.root_output),
+// so a wrong export (layout, gate order, normalisation) fails at load, not on an avatar.
+void replay_check(Reader& r, const std::string& file, const Model& m) {
+    if (!r.has("check.input") && !r.has("check.pose_output") && !r.has("check.root_output")) return;
+    if (!r.has("check.input")) fail(file, "tensor check.input", "present with the other check tensors", "missing");
+    const auto* shape = r.shape_of("check.input");
+    const int in = m.pose.input_size(), pd = m.pose.output_size();
+    if (shape->size() != 2 || (*shape)[0] < 1 || (*shape)[0] > 10000 || (*shape)[1] != in)
+        fail(file, "tensor check.input", "shape [T, " + std::to_string(in) + "] with 1 <= T <= 10000", shape_str(*shape));
+    const int64_t T = (*shape)[0];
+    std::vector<float> x(size_t(T * in)), py(size_t(T * pd)), ry(size_t(T * kRootDims));
+    r.read("check.input", {T, in}, x.data());
+    r.read("check.pose_output", {T, pd}, py.data());
+    r.read("check.root_output", {T, kRootDims}, ry.data());
+    LstmNetwork pn(m.pose), rn(m.root);
+    std::vector<float> p(static_cast<size_t>(pd)), q(static_cast<size_t>(kRootDims));
+    for (int64_t t = 0; t < T; ++t) {
+        pn.step(&x[size_t(t * in)], p.data());
+        rn.step(p.data(), q.data());
+        auto cmp = [&](const char* name, const float* ours, const float* stored, int n) {
+            for (int i = 0; i < n; ++i)
+                if (std::abs(double(ours[i]) - stored[i]) > kCheckTolerance * std::max(1.0, std::abs(double(stored[i]))))
+                    fail(file, std::string("tensor ") + name + " [" + std::to_string(t) + ", " + std::to_string(i) + "]",
+                         std::to_string(stored[i]) + " (the output stored with the model)",
+                         std::to_string(ours[i]) + " from its weights: the networks do not reproduce it "
+                         "(wrong export, tensor layout or normalisation?)");
+        };
+        cmp("check.pose_output", p.data(), &py[size_t(t * pd)], pd);
+        cmp("check.root_output", q.data(), &ry[size_t(t * kRootDims)], kRootDims);
+    }
+}
+
 }  // namespace
 
 Model parse_model(const std::string& bytes, const std::string& file) {
@@ -342,6 +394,7 @@ Model parse_model(const std::string& bytes, const std::string& file) {
     read_net(r, file, "pose", in, pd, m.pose);
     read_net(r, file, "root", pd, kRootDims, m.root);
     r.check_all_used();
+    replay_check(r, file, m);
     return m;
 }
 
@@ -351,6 +404,16 @@ std::string serialize_model(const Model& m) {
     std::vector<Blob> blobs;
     add_net(blobs, "pose", m.pose);
     add_net(blobs, "root", m.root);
+    std::vector<float> cx, cp, cr;
+    try {
+        compute_check(m, cx, cp, cr);
+    } catch (const std::invalid_argument& e) {
+        throw ModelError(std::string("model: networks: expected consistent shapes, found ") + e.what());
+    }
+    const int64_t in = m.pose.input_size(), pd = m.pose.output_size();
+    blobs.push_back({"check.input", {kCheckFrames, in}, cx.data(), cx.size()});
+    blobs.push_back({"check.pose_output", {kCheckFrames, pd}, cp.data(), cp.size()});
+    blobs.push_back({"check.root_output", {kCheckFrames, kRootDims}, cr.data(), cr.size()});
     json h;
     try {
         h["__metadata__"] = {{"intentbody", describe(m).dump()}};

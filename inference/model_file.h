@@ -2,6 +2,9 @@
 // with PyTorch tensor names (model.h) and `__metadata__` carrying the model description:
 //   "intentbody": JSON text {format_version, frame_rate_hz, feature_frame, rotation, feature_set,
 //                 mode, skeleton: {names, parents, offsets}, provenance: {...}}
+// Optional tensors check.input [T, in], check.pose_output [T, pose], check.root_output [T, 3]:
+// reference frames replayed at load (the file must reproduce them within 1e-4 relative), so a
+// wrong export fails at load. save_model writes 4 such frames; PyTorch exports may add their own.
 // load_model / save_model (declared in model.h) are implemented in model_file.cpp. Full format
 // in docs/formats.md, section "Model file".
 #pragma once

@@ -125,8 +125,7 @@ TEST(ModelFileCorrupt, UnsupportedDtype) {
 
 TEST(ModelFileCorrupt, OffsetsOutsideData) {
     expect_error(edited([](Parts& p) {
-                     auto& o = p.header["root.out_std"]["data_offsets"];
-                     o[1] = o[1].get<size_t>() + 1000;
+                     p.header["root.out_std"]["data_offsets"] = {p.data.size() - 4, p.data.size() + 8};
                  }),
                  {"tensor root.out_std data_offsets", "data size"});
 }
@@ -183,6 +182,20 @@ TEST(ModelFileCorrupt, ZeroStd) {
                      std::memset(p.data.data() + at, 0, 4);
                  }),
                  {"tensor root.in_std", "values > 0"});
+}
+
+TEST(ModelFileCorrupt, WeightsThatDoNotReproduceTheStoredCheck) {
+    // A finite, well-shaped file whose weights were altered after export (or exported with the
+    // wrong layout): only the replay of the stored reference frames can tell.
+    expect_error(edited([](Parts& p) {
+                     const size_t at = p.header["pose.fc.bias"]["data_offsets"][0].get<size_t>() + 4 * 7;
+                     float v;
+                     std::memcpy(&v, p.data.data() + at, 4);
+                     v += 0.5f;
+                     std::memcpy(p.data.data() + at, &v, 4);
+                 }),
+                 {"tensor check.pose_output [0, 7]", "do not reproduce"});
+    expect_error(edited([](Parts& p) { p.header.erase("check.input"); }), {"tensor check.input", "missing"});
 }
 
 TEST(ModelFileCorrupt, MetadataFields) {

@@ -6,7 +6,8 @@ Builds the pose network (features -> nn.LSTM(H) -> nn.Linear -> pose) and the ro
 weights (splitmix64, mirrored by tests/inference/seeded_model.h), streams T frames through them
 (the root network is fed the pose network's output, as at run time), and writes:
   <name>.golden.safetensors : input [T, in], pose_output [T, pose], root_output [T, 3]
-  <name>.safetensors        : the model itself in the IntentBody model format (unless --no-model)
+  <name>.safetensors        : the model itself in the IntentBody model format (unless --no-model),
+                              with its first 4 frames as check.* reference tensors
 Reference outputs are computed in float64 from the float32 weights, so they are the exact values
 the float32 C++ code approximates.
 
@@ -138,6 +139,10 @@ def main():
             for prefix, net in (("pose", pose.float()), ("root", root.float())):
                 for name, t in net.state_dict().items():
                     tensors[f"{prefix}.{name}"] = t.numpy()
+            # Reference frames the loader replays (inference/model_file.h): PyTorch's own outputs.
+            tensors["check.input"] = x[:4, 0].numpy()
+            tensors["check.pose_output"] = np.stack(pose_out[:4]).astype(np.float32)
+            tensors["check.root_output"] = np.stack(root_out[:4]).astype(np.float32)
             desc = {"format_version": 1, "frame_rate_hz": 30.0, "feature_frame": "body", "rotation": "axis_angle",
                     "feature_set": "paper30", "mode": "",
                     "skeleton": {"names": JOINT_NAMES, "parents": PARENTS, "offsets": OFFSETS},
