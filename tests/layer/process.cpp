@@ -1,5 +1,7 @@
 #include "process.h"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -24,6 +26,20 @@ bool scrubbed(const std::string& key) {
         if (key.rfind(p, 0) == 0) return true;
     return key == "HOME";
 }
+
+// Removes the run directories at exit when every test passed (kept for a look otherwise, or with
+// INTENTBODY_KEEP_TEST_DIRS=1).
+struct TempDirs {
+    std::vector<std::string> dirs;
+    ~TempDirs() {
+        const auto* unit = ::testing::UnitTest::GetInstance();
+        if (std::getenv("INTENTBODY_KEEP_TEST_DIRS") || !unit || !unit->Passed()) return;
+        std::error_code ec;
+        for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+    }
+};
+TempDirs g_temp_dirs;
+
 }  // namespace
 
 std::string make_temp_dir(const std::string& tag) {
@@ -31,7 +47,10 @@ std::string make_temp_dir(const std::string& tag) {
     const auto base = std::filesystem::temp_directory_path();
     for (int i = 0; i < 100; ++i) {
         const auto p = base / ("intentbody-" + tag + "-" + std::to_string(rd()));
-        if (std::filesystem::create_directory(p)) return p.string();
+        if (std::filesystem::create_directory(p)) {
+            g_temp_dirs.dirs.push_back(p.string());
+            return p.string();
+        }
     }
     throw std::runtime_error("cannot create a temp dir");
 }
