@@ -7,7 +7,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "inference/features.h"
 #include "inference/network.h"
@@ -77,27 +76,30 @@ public:
         if (t.shape != expected) fail(name_, "tensor " + tname, "shape " + shape_str(expected), shape_str(t.shape));
         used_.push_back(tname);
         const size_t n = t.bytes / dtype_size(t.dtype);
-        for (size_t i = 0; i < n; ++i) {
-            float v;
-            if (t.dtype == "F32") {
-                std::memcpy(&v, t.data + 4 * i, 4);
-            } else if (t.dtype == "F64") {
+        if (t.dtype == "F32") {
+            std::memcpy(dst, t.data, 4 * n);
+        } else if (t.dtype == "F64") {
+            for (size_t i = 0; i < n; ++i) {
                 double d;
                 std::memcpy(&d, t.data + 8 * i, 8);
-                v = float(d);
-            } else {
+                dst[i] = float(d);
+            }
+        } else {
+            const bool bf16 = t.dtype == "BF16";
+            for (size_t i = 0; i < n; ++i) {
                 uint16_t h;
                 std::memcpy(&h, t.data + 2 * i, 2);
-                if (t.dtype == "BF16") {
+                if (bf16) {
                     const uint32_t u = uint32_t(h) << 16;
-                    std::memcpy(&v, &u, 4);
+                    std::memcpy(&dst[i], &u, 4);
                 } else {
-                    v = half_to_float(h);
+                    dst[i] = half_to_float(h);
                 }
             }
-            if (!std::isfinite(v)) fail(name_, "tensor " + tname, "finite values", std::to_string(v) + " at index " + std::to_string(i));
-            dst[i] = v;
         }
+        for (size_t i = 0; i < n; ++i)
+            if (!std::isfinite(dst[i]))
+                fail(name_, "tensor " + tname, "finite values", std::to_string(dst[i]) + " at index " + std::to_string(i));
     }
     bool has(const std::string& tname) const { return tensors_.count(tname) != 0; }
     const std::vector<int64_t>* shape_of(const std::string& tname) const {
@@ -437,11 +439,14 @@ std::string serialize_model(const Model& m) {
 }
 
 Model load_model(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f) throw ModelError(path + ": file: expected a readable safetensors model, found it cannot be opened");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    return parse_model(ss.str(), path);
+    const std::streamoff size = f.tellg();
+    std::string bytes(size > 0 ? size_t(size) : 0, '\0');  // one read: a stringstream copy was 20x slower
+    f.seekg(0);
+    if (size > 0 && !f.read(bytes.data(), size))
+        throw ModelError(path + ": file: expected " + std::to_string(size) + " readable bytes, found a read error");
+    return parse_model(bytes, path);
 }
 
 void save_model(const std::string& path, const Model& m) {
