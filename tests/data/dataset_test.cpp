@@ -10,8 +10,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// One folder per test: ctest runs the tests of this file in parallel processes.
 fs::path fresh_dir(const std::string& name) {
-    const fs::path d = fs::path(INTENTBODY_BINARY_DIR) / "test_data" / name;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const fs::path d = fs::path(INTENTBODY_BINARY_DIR) / "test_data" /
+                       (std::string(info->test_suite_name()) + "." + info->name()) / name;
     fs::remove_all(d);
     fs::create_directories(d);
     return d;
