@@ -15,9 +15,22 @@
 
 namespace bt_test {
 
+namespace {
+// Removes this process's temp dirs at exit (each test runs in its own process under ctest).
+struct TempDirs {
+    std::vector<std::filesystem::path> made;
+    ~TempDirs() {
+        std::error_code ec;
+        for (const auto& d : made) std::filesystem::remove_all(d, ec);
+    }
+};
+TempDirs g_temp_dirs;
+}  // namespace
+
 std::string temp_dir(const std::string& tag) {
     const auto dir = std::filesystem::temp_directory_path() /
                      ("intentbody-bt-" + std::to_string(::getpid()) + "-" + tag);
+    if (!std::filesystem::exists(dir)) g_temp_dirs.made.push_back(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
 }
