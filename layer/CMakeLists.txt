@@ -39,5 +39,13 @@ configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/insta
 install(TARGETS XrApiLayer_intentbody LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/XrApiLayer_intentbody.json
   DESTINATION ${CMAKE_INSTALL_DATADIR}/openxr/1/api_layers/implicit.d)
-# The default config sits next to the library, where the layer looks first.
-install(FILES ${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The default config sits next to the library, where the layer looks first; its model path is
+# rewritten to the installed models (the source tree's points at ../models/).
+install(DIRECTORY ${INTENTBODY_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/intentbody/models
+  FILES_MATCHING PATTERN "*.safetensors")
+file(RELATIVE_PATH INTENTBODY_INSTALLED_MODELS /prefix/${CMAKE_INSTALL_LIBDIR} /prefix/${CMAKE_INSTALL_DATADIR}/intentbody/models)
+file(READ ${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json INTENTBODY_CONFIG_TEXT)
+string(REPLACE "\"../models/" "\"${INTENTBODY_INSTALLED_MODELS}/" INTENTBODY_CONFIG_TEXT "${INTENTBODY_CONFIG_TEXT}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/install/intentbody.json "${INTENTBODY_CONFIG_TEXT}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/intentbody.json DESTINATION ${CMAKE_INSTALL_LIBDIR})

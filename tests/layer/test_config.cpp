@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "layer/config.h"
 #include "process.h"
@@ -82,6 +83,9 @@ TEST(LayerConfig, ShippedDefaultConfigIsClean) {
     const Config c = intentbody::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
     EXPECT_EQ(c.mode, "seated-intent");
+    // The default config drives the shipped seated model (the path resolves against manifest/).
+    EXPECT_EQ(std::filesystem::path(c.model).filename(), "seated-intent.safetensors");
+    EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
 }
 
 TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
