@@ -1,5 +1,5 @@
 // Every entry point the mock runtime implements (its xrGetInstanceProcAddr table is built from
-// these lists; the 1.0.20 openxr_reflection.h has no function lists).
+// these lists).
 #pragma once
 #include <openxr/openxr.h>
 #ifdef MOCK_HAS_VULKAN
@@ -9,64 +9,12 @@
 // clang-format on
 #endif
 
+#include "layer/xr_functions.h"
 #include "mock_state.h"
 
-#define MOCK_CORE_FUNCTIONS(_)                  \
-    _(xrGetInstanceProcAddr)                    \
-    _(xrEnumerateApiLayerProperties)            \
-    _(xrEnumerateInstanceExtensionProperties)   \
-    _(xrCreateInstance)                         \
-    _(xrDestroyInstance)                        \
-    _(xrGetInstanceProperties)                  \
-    _(xrPollEvent)                              \
-    _(xrResultToString)                         \
-    _(xrStructureTypeToString)                  \
-    _(xrGetSystem)                              \
-    _(xrGetSystemProperties)                    \
-    _(xrEnumerateEnvironmentBlendModes)         \
-    _(xrCreateSession)                          \
-    _(xrDestroySession)                         \
-    _(xrEnumerateReferenceSpaces)               \
-    _(xrCreateReferenceSpace)                   \
-    _(xrGetReferenceSpaceBoundsRect)            \
-    _(xrCreateActionSpace)                      \
-    _(xrLocateSpace)                            \
-    _(xrDestroySpace)                           \
-    _(xrEnumerateViewConfigurations)            \
-    _(xrGetViewConfigurationProperties)         \
-    _(xrEnumerateViewConfigurationViews)        \
-    _(xrEnumerateSwapchainFormats)              \
-    _(xrCreateSwapchain)                        \
-    _(xrDestroySwapchain)                       \
-    _(xrEnumerateSwapchainImages)               \
-    _(xrAcquireSwapchainImage)                  \
-    _(xrWaitSwapchainImage)                     \
-    _(xrReleaseSwapchainImage)                  \
-    _(xrBeginSession)                           \
-    _(xrEndSession)                             \
-    _(xrRequestExitSession)                     \
-    _(xrWaitFrame)                              \
-    _(xrBeginFrame)                             \
-    _(xrEndFrame)                               \
-    _(xrLocateViews)                            \
-    _(xrStringToPath)                           \
-    _(xrPathToString)                           \
-    _(xrCreateActionSet)                        \
-    _(xrDestroyActionSet)                       \
-    _(xrCreateAction)                           \
-    _(xrDestroyAction)                          \
-    _(xrSuggestInteractionProfileBindings)      \
-    _(xrAttachSessionActionSets)                \
-    _(xrGetCurrentInteractionProfile)           \
-    _(xrGetActionStateBoolean)                  \
-    _(xrGetActionStateFloat)                    \
-    _(xrGetActionStateVector2f)                 \
-    _(xrGetActionStatePose)                     \
-    _(xrSyncActions)                            \
-    _(xrEnumerateBoundSourcesForAction)         \
-    _(xrGetInputSourceLocalizedName)            \
-    _(xrApplyHapticFeedback)                    \
-    _(xrStopHapticFeedback)
+// The core list is the one the layer's dispatch table uses (a plain list of OpenXR 1.0 names, no
+// layer logic); a runtime also answers xrCreateInstance.
+#define MOCK_CORE_FUNCTIONS(_) _(xrCreateInstance) INTENTBODY_CORE_FUNCTIONS(_)
 
 #ifdef MOCK_HAS_VULKAN
 #define MOCK_EXTENSION_FUNCTIONS(_)                                     \
