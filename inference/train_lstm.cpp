@@ -5,6 +5,8 @@
 #include <string>
 #include <thread>
 
+#include "inference/fk_grad.h"
+#include "inference/pose_codec.h"
 #include "inference/train_rng.h"
 
 // GCC 12 reports Eigen's AVX-512 packet code in the gate loops as "maybe uninitialized" (a known
@@ -119,17 +121,75 @@ struct LstmTrainer::Worker {
     std::vector<uint8_t> reset;
     Eigen::VectorXf w;
     NetworkWeights grad;
-    double loss_sum = 0.0;
+    double loss_sum = 0.0, fk_sum = 0.0, velocity_sum = 0.0;
+    // Extra loss terms: their own scratch, sized once, so the per-frame loops never allocate.
+    std::unique_ptr<PoseFk> fk;
+    Eigen::VectorXf y_raw, e, gy;
+    Eigen::VectorXf p_pred, p_target, g_pos;
 
-    void run(const NetworkWeights& net, const SequenceChunk& chunk, StreamState& state, double denom,
-             bool need_grad);
+    struct Scales {
+        double denom;           // MSE: weight sum * output dims
+        double frame_weights;   // FK: weight sum over the chunk's frames
+        double pair_weights;    // velocity: weight sum over the chunk's frame pairs
+    };
+    void run(const NetworkWeights& net, const SequenceChunk& chunk, StreamState& state, const ExtraLosses& extra,
+             const Scales& scales, bool need_grad);
+    void fk_term(const NetworkWeights& net, const SequenceChunk& chunk, float weight, double frame_weights,
+                 bool need_grad);
+    void velocity_term(float weight, double pair_weights, bool need_grad);
 };
 
+// Columns are this worker's (t * Bw + b); targets are read raw from the chunk (t * B + b0 + b), so
+// the target positions come from the exact target vectors.
+void LstmTrainer::Worker::fk_term(const NetworkWeights& net, const SequenceChunk& chunk, float weight,
+                                  double frame_weights, bool need_grad) {
+    const int Bw = b1 - b0, N = int(y.cols()), D = int(y.rows()), J = fk->joints();
+    y_raw.resize(D);
+    gy.resize(D);
+    p_pred.resize(3 * J);
+    p_target.resize(3 * J);
+    g_pos.resize(3 * J);
+    const float inv_j = 1.f / float(J);
+    const float g_scale = float(2.0 * weight / (double(J) * std::max(frame_weights, 1e-12)));
+    for (int i = 0; i < N; ++i) {
+        if (w[i] == 0.f) continue;
+        const int src = (i / Bw) * chunk.batch + b0 + i % Bw;
+        fk->forward(chunk.targets.col(src).data(), p_target.data());
+        y_raw = y.col(i).cwiseProduct(net.out_std) + net.out_mean;
+        fk->forward(y_raw.data(), p_pred.data());  // last: backward() uses this one
+        g_pos = p_pred - p_target;
+        fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
+        if (!need_grad) continue;
+        g_pos *= g_scale * w[i];
+        gy.setZero();
+        fk->backward(g_pos.data(), gy.data());
+        dy.col(i) += gy.cwiseProduct(net.out_std);
+    }
+}
+
+void LstmTrainer::Worker::velocity_term(float weight, double pair_weights, bool need_grad) {
+    const int Bw = b1 - b0, N = int(y.cols()), D = int(y.rows());
+    e.resize(D);
+    const float g_scale = float(2.0 * weight / (std::max(pair_weights, 1e-12) * D));
+    for (int i = Bw; i < N; ++i) {
+        const int k = i - Bw;  // the same stream one step earlier
+        const float u = std::min(w[i], w[k]);
+        if (reset[i] || u == 0.f) continue;
+        e = (y.col(i) - y.col(k)) - (yt.col(i) - yt.col(k));
+        velocity_sum += double(u) * double(e.squaredNorm());
+        if (!need_grad) continue;
+        e *= g_scale * u;
+        dy.col(i) += e;
+        dy.col(k) -= e;
+    }
+}
+
 void LstmTrainer::Worker::run(const NetworkWeights& net, const SequenceChunk& chunk, StreamState& state,
-                              double denom, bool need_grad) {
+                              const ExtraLosses& extra, const Scales& scales, bool need_grad) {
     const int T = chunk.steps, B = chunk.batch, Bw = b1 - b0, N = T * Bw;
     const int L = int(net.lstm.size());
-    loss_sum = 0.0;
+    const double denom = scales.denom;
+    loss_sum = fk_sum = velocity_sum = 0.0;
     if (Bw <= 0) return;
     // Gather this worker's columns, normalised.
     x.resize(net.input_size(), N);
@@ -196,10 +256,13 @@ void LstmTrainer::Worker::run(const NetworkWeights& net, const SequenceChunk& ch
     y.colwise() += net.fc.bias;
     dy = y - yt;
     loss_sum = (dy.colwise().squaredNorm().transpose().cast<double>().array() * w.cast<double>().array()).sum();
+    // The extra terms add their gradients to dy once it holds the MSE's.
+    if (need_grad) dy = dy * Eigen::DiagonalMatrix<float, Eigen::Dynamic>((w * float(2.0 / denom)).eval());
+    if (extra.fk_weight > 0.f) fk_term(net, chunk, extra.fk_weight, scales.frame_weights, need_grad);
+    if (extra.velocity_weight > 0.f) velocity_term(extra.velocity_weight, scales.pair_weights, need_grad);
     if (!need_grad) return;
 
     // Backward.
-    dy = dy * Eigen::DiagonalMatrix<float, Eigen::Dynamic>((w * float(2.0 / denom)).eval());
     grad.fc.weight.noalias() = dy * top.transpose();
     grad.fc.bias = dy.rowwise().sum();
     dh.noalias() = net.fc.weight.transpose() * dy;
@@ -262,6 +325,23 @@ LstmTrainer::LstmTrainer(NetworkWeights& net, const AdamOptions& options, int th
 
 LstmTrainer::~LstmTrainer() = default;
 
+void LstmTrainer::set_extra_losses(const ExtraLosses& extra) {
+    if (!(extra.fk_weight >= 0.f) || !(extra.velocity_weight >= 0.f))
+        throw std::invalid_argument("LstmTrainer: fk_weight and velocity_weight must be >= 0 (found " +
+                                    std::to_string(extra.fk_weight) + ", " + std::to_string(extra.velocity_weight) +
+                                    ")");
+    if (extra.fk_weight > 0.f) {
+        const int dims = pose_dims(extra.rotation, extra.skeleton.size());
+        if (extra.skeleton.size() == 0 || dims != net_.output_size())
+            throw std::invalid_argument("LstmTrainer: fk_weight > 0 needs a pose network: its output has " +
+                                        std::to_string(net_.output_size()) + " dimensions, a pose vector of " +
+                                        std::to_string(extra.skeleton.size()) + " joints has " +
+                                        std::to_string(dims));
+        for (auto& w : workers_) w->fk = std::make_unique<PoseFk>(extra.skeleton, extra.rotation);
+    }
+    extra_ = extra;
+}
+
 double LstmTrainer::loss_and_gradient(const SequenceChunk& chunk, StreamState& state, NetworkWeights* out_grad) {
     const int T = chunk.steps, B = chunk.batch;
     if (T <= 0 || B <= 0 || chunk.inputs.rows() != net_.input_size() || chunk.inputs.cols() != T * B ||
@@ -276,6 +356,14 @@ double LstmTrainer::loss_and_gradient(const SequenceChunk& chunk, StreamState& s
         throw std::invalid_argument("LstmTrainer: stream state does not match the network or batch");
     const double wsum = chunk.weight.size() ? double(chunk.weight.cast<double>().sum()) : double(T) * B;
     const double denom = std::max(wsum, 1e-12) * net_.output_size();
+    Worker::Scales scales{denom, wsum, 0.0};
+    if (extra_.velocity_weight > 0.f)  // global, so every worker's gradient has the same scale
+        for (int t = 1; t < T; ++t)
+            for (int b = 0; b < B; ++b) {
+                const int i = t * B + b;
+                if (!chunk.reset.empty() && chunk.reset[size_t(i)]) continue;
+                scales.pair_weights += chunk.weight.size() ? std::min(chunk.weight[i], chunk.weight[i - B]) : 1.f;
+            }
 
     // Column ranges: equal shares, fixed assignment, so the sum order never changes.
     const int n = std::min<int>(int(workers_.size()), B);
@@ -286,15 +374,17 @@ double LstmTrainer::loss_and_gradient(const SequenceChunk& chunk, StreamState& s
     const bool need_grad = out_grad != nullptr;
     std::vector<std::thread> threads;
     for (int i = 1; i < n; ++i)
-        threads.emplace_back([&, i] { workers_[i]->run(net_, chunk, state, denom, need_grad); });
-    workers_[0]->run(net_, chunk, state, denom, need_grad);
+        threads.emplace_back([&, i] { workers_[i]->run(net_, chunk, state, extra_, scales, need_grad); });
+    workers_[0]->run(net_, chunk, state, extra_, scales, need_grad);
     for (auto& t : threads) t.join();
 
-    double loss = 0.0;
+    double loss = 0.0, fk = 0.0, velocity = 0.0;
     outputs_.resize(net_.output_size(), T * B);
     for (int i = 0; i < n; ++i) {
         const Worker& wk = *workers_[i];
         loss += wk.loss_sum;
+        fk += wk.fk_sum;
+        velocity += wk.velocity_sum;
         const int Bw = wk.b1 - wk.b0;
         for (int t = 0; t < T; ++t)
             for (int b = 0; b < Bw; ++b)
@@ -313,7 +403,11 @@ double LstmTrainer::loss_and_gradient(const SequenceChunk& chunk, StreamState& s
             }
         }
     }
-    return loss / denom;
+    terms_.mse = loss / denom;
+    terms_.fk_m2 = extra_.fk_weight > 0.f ? fk / std::max(wsum, 1e-12) : 0.0;
+    terms_.velocity = scales.pair_weights > 0.0 ? velocity / (scales.pair_weights * net_.output_size()) : 0.0;
+    if (extra_.fk_weight == 0.f && extra_.velocity_weight == 0.f) return terms_.mse;
+    return terms_.mse + extra_.fk_weight * terms_.fk_m2 + extra_.velocity_weight * terms_.velocity;
 }
 
 double LstmTrainer::train_step(const SequenceChunk& chunk, StreamState& state) {

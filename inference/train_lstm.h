@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "inference/model.h"
+#include "inference/skeleton.h"
 
 namespace intentbody {
 
@@ -41,6 +42,28 @@ struct AdamOptions {
     float clip_norm = 1.0f;   // global gradient-norm clip; <= 0 disables
 };
 
+// Optional loss terms beside the MSE (docs/training.md). With both weights 0 (the default) the
+// trainer computes exactly the MSE, bit for bit, and none of this code runs.
+//   fk_weight       x the mean over joints of the squared distance (m^2) between the joints placed
+//                   by forward kinematics of the de-normalised output and of the target, Hips at
+//                   the origin (fk_grad.h); for pose networks, whose output is a pose vector of
+//                   `rotation` on `skeleton`.
+//   velocity_weight x the mean squared error of frame-to-frame output differences (normalised
+//                   units) against the targets', over consecutive frames of a stream within one
+//                   chunk (not across a reset, nor across the chunk boundary); a pair weighs the
+//                   smaller of its two frames' weights.
+struct ExtraLosses {
+    float fk_weight = 0.f;
+    float velocity_weight = 0.f;
+    Skeleton skeleton;  // used when fk_weight > 0
+    RotationRep rotation = RotationRep::kAxisAngle;
+};
+
+// The unweighted terms of the last loss: loss = mse + fk_weight * fk_m2 + velocity_weight * velocity.
+struct LossTerms {
+    double mse = 0.0, fk_m2 = 0.0, velocity = 0.0;
+};
+
 // PyTorch's default initialisation (uniform +-1/sqrt(H) for the LSTM, +-1/sqrt(in) for the
 // Linear), from a seed; normalisation stats are identity until set from data.
 NetworkWeights init_network(int input_size, int hidden_size, int layers, int output_size, uint64_t seed);
@@ -58,7 +81,11 @@ public:
     LstmTrainer(const LstmTrainer&) = delete;
     LstmTrainer& operator=(const LstmTrainer&) = delete;
 
-    // Mean squared error (normalised units) over the chunk, and its gradient into `out_grad`
+    // Throws std::invalid_argument for negative weights, or fk_weight > 0 when the network's output
+    // is not a pose vector of `rotation` on `skeleton`.
+    void set_extra_losses(const ExtraLosses& extra);
+
+    // Mean squared error (normalised units) over the chunk, plus the extra terms, and its gradient into `out_grad`
     // (same shapes as the network, overwritten). `state` is the state before the chunk and is
     // advanced to the state after it. `out_grad` may be null (forward only: evaluation).
     double loss_and_gradient(const SequenceChunk& chunk, StreamState& state, NetworkWeights* out_grad);
@@ -68,6 +95,7 @@ public:
 
     // Raw (de-normalised) outputs [out, steps*batch] of the last loss_and_gradient / train_step.
     const Eigen::MatrixXf& last_outputs() const { return outputs_; }
+    const LossTerms& last_loss_terms() const { return terms_; }
     double last_gradient_norm() const { return grad_norm_; }
     long long adam_steps() const { return step_; }
 
@@ -84,6 +112,8 @@ private:
     std::vector<std::unique_ptr<Worker>> workers_;
     NetworkWeights grad_, m_, v_;
     Eigen::MatrixXf outputs_;
+    ExtraLosses extra_;
+    LossTerms terms_;
     double grad_norm_ = 0.0;
     long long step_ = 0;
 };

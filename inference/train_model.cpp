@@ -151,13 +151,14 @@ double validation_loss(LstmTrainer& trainer, const NetworkWeights& net, const st
 void train_network(const char* name, NetworkWeights& net, NetState& st, int iterations, const TrainConfig& cfg,
                    const std::vector<const Eigen::MatrixXf*>& tr_in, const std::vector<const Eigen::MatrixXf*>& tr_out,
                    const std::vector<const Eigen::MatrixXf*>& va_in, const std::vector<const Eigen::MatrixXf*>& va_out,
-                   const Eigen::VectorXf& input_noise, uint64_t seed,
+                   const Eigen::VectorXf& input_noise, const ExtraLosses& extra, uint64_t seed,
                    const std::function<void(int)>& checkpoint,
                    const std::function<void(const TrainProgress&)>& progress) {
     AdamOptions opt;
     opt.learning_rate = cfg.learning_rate;
     opt.clip_norm = cfg.clip_norm;
     LstmTrainer trainer(net, opt, cfg.threads);
+    trainer.set_extra_losses(extra);
     trainer.adam_m() = st.m;
     trainer.adam_v() = st.v;
     trainer.set_adam_steps(st.adam_steps);
@@ -249,9 +250,10 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         return j[key].get<std::string>();
     };
     static const char* known[] = {"hidden", "layers", "rotation", "feature_frame", "feature_set", "frame_rate_hz",
-                                  "mode", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
+                                  "mode", "root_output", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
                                   "root_iterations", "learning_rate", "final_learning_rate", "clip_norm",
-                                  "warmup_frames", "root_input_noise", "validate_every", "threads", "seed"};
+                                  "warmup_frames", "root_input_noise", "fk_weight", "velocity_weight",
+                                  "validate_every", "threads", "seed"};
     for (auto it = j.begin(); it != j.end(); ++it)
         if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return it.key() == k; }) ==
             std::end(known))
@@ -267,6 +269,12 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     }
     get_num("frame_rate_hz", c.frame_rate_hz, 1.0, 1000.0);
     if (j.contains("mode")) c.mode = get_str("mode");
+    if (j.contains("root_output")) {
+        const std::string r = get_str("root_output");
+        if (r == "step") c.root_output = RootOutput::kStep;
+        else if (r == "seat_offset") c.root_output = RootOutput::kSeatOffset;
+        else bad(name, "root_output", "\"step\" or \"seat_offset\"", "\"" + r + "\"");
+    }
     if (j.contains("groups")) {
         if (!j["groups"].is_array()) bad(name, "groups", "an array of group names", j["groups"].dump());
         c.groups.clear();
@@ -285,6 +293,8 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     get_num("clip_norm", c.clip_norm, 0.0, 1e6);
     get_int("warmup_frames", c.warmup_frames, 0);
     get_num("root_input_noise", c.root_input_noise, 0.0, 10.0);
+    get_num("fk_weight", c.fk_weight, 0.0, 1e6);
+    get_num("velocity_weight", c.velocity_weight, 0.0, 1e6);
     get_int("validate_every", c.validate_every, 1);
     get_int("threads", c.threads, 1);
     if (j.contains("seed")) {
@@ -308,6 +318,7 @@ std::string TrainConfig::to_json() const {
               {"feature_set", feature_set},
               {"frame_rate_hz", frame_rate_hz},
               {"mode", mode},
+              {"root_output", root_output == RootOutput::kSeatOffset ? "seat_offset" : "step"},
               {"groups", groups},
               {"validation_fraction", validation_fraction},
               {"batch", batch},
@@ -322,6 +333,9 @@ std::string TrainConfig::to_json() const {
               {"validate_every", validate_every},
               {"threads", threads},
               {"seed", seed}};
+    // Written only when used, so configs without them keep their JSON (and their checkpoints).
+    if (fk_weight != 0.f) j["fk_weight"] = f(fk_weight);
+    if (velocity_weight != 0.f) j["velocity_weight"] = f(velocity_weight);
     return j.dump();
 }
 
@@ -334,6 +348,7 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     model.meta.rotation = cfg.rotation;
     model.meta.feature_set = cfg.feature_set;
     model.meta.mode = cfg.mode;
+    model.meta.root_output = cfg.root_output;
     model.skeleton = default_skeleton();
 
     // Eligible clips, split by clip into training and validation (deterministic shuffle).
@@ -388,7 +403,12 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
         if (!checkpoint_path.empty()) save_checkpoint(checkpoint_path, ckpt_key, ph, ps, rs);
     };
     if (phase == 0) {
-        train_network("pose", model.pose, ps, cfg.pose_iterations, cfg, tr_f, tr_p, va_f, va_p, Eigen::VectorXf(),
+        ExtraLosses extra;
+        extra.fk_weight = cfg.fk_weight;
+        extra.velocity_weight = cfg.velocity_weight;
+        extra.skeleton = model.skeleton;
+        extra.rotation = cfg.rotation;
+        train_network("pose", model.pose, ps, cfg.pose_iterations, cfg, tr_f, tr_p, va_f, va_p, Eigen::VectorXf(), extra,
                       cfg.seed * 7 + 1, [&](int) { save(0); }, progress);
         copy_tensors(ps.current, model.pose);
         phase = 1;
@@ -398,7 +418,7 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     }
     if (phase == 1) {
         const Eigen::VectorXf noise = model.root.in_std * cfg.root_input_noise;
-        train_network("root", model.root, rs, cfg.root_iterations, cfg, tr_p, tr_r, va_p, va_r, noise,
+        train_network("root", model.root, rs, cfg.root_iterations, cfg, tr_p, tr_r, va_p, va_r, noise, ExtraLosses{},
                       cfg.seed * 7 + 2, [&](int) { save(1); }, progress);
         copy_tensors(rs.current, model.root);
         save(2);

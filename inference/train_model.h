@@ -22,6 +22,7 @@ struct TrainConfig {
     std::string feature_set = "paper30";
     double frame_rate_hz = 30.0;
     std::string mode = "seated-intent";  // metadata only
+    RootOutput root_output = RootOutput::kStep;  // "root_output": "step" | "seat_offset" (pose_codec.h)
     // Data
     std::vector<std::string> groups = {"creator"};  // clips of these groups train; empty = all
     double validation_fraction = 0.1;
@@ -35,6 +36,9 @@ struct TrainConfig {
     float clip_norm = 1.0f;
     int warmup_frames = 8;           // frames after a reset that count with weight 0.25
     float root_input_noise = 0.1f;   // noise on the root network's pose input, in pose std units
+    // Optional pose-network loss terms (train_lstm.h ExtraLosses, docs/training.md); 0 = MSE only.
+    float fk_weight = 0.f;           // x mean squared root-relative joint distance, m^2
+    float velocity_weight = 0.f;     // x MSE of frame-to-frame pose-vector differences
     int validate_every = 250;
     int threads = 2;
     uint64_t seed = 1;
