@@ -6,7 +6,7 @@ intentbody_add_test(body_tracking_joint_map_test
 target_include_directories(body_tracking_joint_map_test PRIVATE ${INTENTBODY_SOURCE_DIR})
 
 intentbody_add_test(body_tracking_worker_test
-  SOURCES estimator_worker_test.cpp ${INTENTBODY_SOURCE_DIR}/layer/estimator_worker.cpp
+  SOURCES estimator_worker_test.cpp heap_counter.cpp ${INTENTBODY_SOURCE_DIR}/layer/estimator_worker.cpp
           ${INTENTBODY_SOURCE_DIR}/layer/joint_map.cpp ${INTENTBODY_SOURCE_DIR}/layer/log.cpp
           ${INTENTBODY_SOURCE_DIR}/layer/platform.cpp
   LIBS IntentBody::inference OpenXR::headers ${CMAKE_DL_LIBS})
@@ -34,4 +34,15 @@ if(benchmark_FOUND)
   if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
     add_dependencies(body_tracking_bench intentbody_mock_runtime)
   endif()
+endif()
+
+# No allocation on the app's thread in the per-frame calls, through the loader, the layer and the
+# mock: heap_counter.cpp replaces the C allocator of this executable (and so of every .so in it).
+intentbody_add_test(body_tracking_loader_alloc_test
+  SOURCES loader_alloc_test.cpp heap_counter.cpp xr_app.cpp
+  LIBS IntentBody::inference OpenXR::headers OpenXR::openxr_loader ${CMAKE_DL_LIBS})
+target_include_directories(body_tracking_loader_alloc_test PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(body_tracking_loader_alloc_test XrApiLayer_intentbody)
+if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
+  add_dependencies(body_tracking_loader_alloc_test intentbody_mock_runtime)
 endif()

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <vector>
 
 #include "xr_app.h"
@@ -37,41 +36,6 @@ double now_us() {
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// The app's own action set with a grip pose action for both hands, attached to the session.
-XrActionSet make_app_actions(XrApp& app) {
-    XrActionSetCreateInfo si{XR_TYPE_ACTION_SET_CREATE_INFO};
-    std::strcpy(si.actionSetName, "bench");
-    std::strcpy(si.localizedActionSetName, "bench");
-    XrActionSet set = XR_NULL_HANDLE;
-    xrCreateActionSet(app.instance, &si, &set);
-    XrPath hands[2];
-    xrStringToPath(app.instance, "/user/hand/left", &hands[0]);
-    xrStringToPath(app.instance, "/user/hand/right", &hands[1]);
-    XrActionCreateInfo ai{XR_TYPE_ACTION_CREATE_INFO};
-    std::strcpy(ai.actionName, "grip");
-    std::strcpy(ai.localizedActionName, "grip");
-    ai.actionType = XR_ACTION_TYPE_POSE_INPUT;
-    ai.countSubactionPaths = 2;
-    ai.subactionPaths = hands;
-    XrAction grip = XR_NULL_HANDLE;
-    xrCreateAction(set, &ai, &grip);
-    XrPath profile, bl, br;
-    xrStringToPath(app.instance, "/interaction_profiles/khr/simple_controller", &profile);
-    xrStringToPath(app.instance, "/user/hand/left/input/grip/pose", &bl);
-    xrStringToPath(app.instance, "/user/hand/right/input/grip/pose", &br);
-    XrActionSuggestedBinding b[2] = {{grip, bl}, {grip, br}};
-    XrInteractionProfileSuggestedBinding sb{XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING};
-    sb.interactionProfile = profile;
-    sb.countSuggestedBindings = 2;
-    sb.suggestedBindings = b;
-    xrSuggestInteractionProfileBindings(app.instance, &sb);
-    XrSessionActionSetsAttachInfo at{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
-    at.countActionSets = 1;
-    at.actionSets = &set;
-    xrAttachSessionActionSets(app.session, &at);
-    return set;
-}
-
 std::vector<double> time_sync_actions(bool with_layer, int frames) {
     Env env{"{\"model\": \"" + random_model_file(256) + "\", \"log_level\": \"warn\"}"};
     env.with_layer = with_layer;
@@ -79,14 +43,10 @@ std::vector<double> time_sync_actions(bool with_layer, int frames) {
     XrApp app;
     std::vector<double> us;
     if (app.create_instance({}) != XR_SUCCESS || !app.create_session()) return us;
-    XrActionSet set = make_app_actions(app);
-    XrActiveActionSet active{set, XR_NULL_PATH};
-    XrActionsSyncInfo si{XR_TYPE_ACTIONS_SYNC_INFO};
-    si.countActiveActionSets = 1;
-    si.activeActionSets = &active;
+    if (!app.attach_grip_actions()) return us;
     app.run_frames(frames, [&](XrTime) {
         const double t0 = now_us();
-        xrSyncActions(app.session, &si);
+        xrSyncActions(app.session, &app.sync_info);
         us.push_back(now_us() - t0);
     }, 500);
     return us;
@@ -100,7 +60,7 @@ void BM_LocateBodyJointsFB(benchmark::State& state) {
     XrApp app;
     BodyFns f;
     if (app.create_instance({XR_FB_BODY_TRACKING_EXTENSION_NAME}) != XR_SUCCESS || !app.create_session() ||
-        f.load_fb(app) != XR_SUCCESS) {
+        f.load_fb(app.instance) != XR_SUCCESS) {
         state.SkipWithError("could not start the app through the loader");
         return;
     }

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "xr_app.h"
+#include "loader_fixture.h"
 
 using namespace bt_test;
 
@@ -23,35 +23,13 @@ const char* kFB = XR_FB_BODY_TRACKING_EXTENSION_NAME;
 const char* kMeta = XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME;
 const char* kHTC = XR_HTC_BODY_TRACKING_EXTENSION_NAME;
 
-std::string layer_config(const std::string& model, const std::string& extra = "") {
-    return "{\"model\": \"" + model + "\", \"log_level\": \"info\"" + (extra.empty() ? "" : ", " + extra) + "}";
+using FBLocate = body_client::FBJoints;
+
+bool all_flags(const FBLocate& l, XrSpaceLocationFlags want) {
+    for (const auto& j : l.joints)
+        if (j.locationFlags != want) return false;
+    return true;
 }
-
-bool layer_built() {
-    return std::ifstream(std::string(INTENTBODY_BINARY_DIR) + "/share/openxr/1/api_layers/implicit.d/XrApiLayer_intentbody.json")
-               .good() &&
-           std::ifstream(std::string(INTENTBODY_BINARY_DIR) + "/tests/mock_runtime/mock_runtime.json").good();
-}
-
-#define REQUIRE_LAYER() \
-    if (!layer_built()) GTEST_SKIP() << "layer or mock runtime manifest not built"
-
-struct FBLocate {
-    XrBodyJointsLocateInfoFB info{XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB};
-    std::vector<XrBodyJointLocationFB> joints;
-    XrBodyJointLocationsFB out{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
-    explicit FBLocate(uint32_t n, XrSpace space, XrTime t) : joints(n) {
-        info.baseSpace = space;
-        info.time = t;
-        out.jointCount = n;
-        out.jointLocations = joints.data();
-    }
-    bool all_flags(XrSpaceLocationFlags want) const {
-        for (const auto& j : joints)
-            if (j.locationFlags != want) return false;
-        return true;
-    }
-};
 
 constexpr XrSpaceLocationFlags kValid = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
 
@@ -77,46 +55,49 @@ bool run_until_active(XrApp& app, BodyFns& f, XrBodyTrackerFB t, uint32_t n, FBL
     return active;
 }
 
+// xrGetSystemProperties with `chain` (extension structs) linked in; the chain must come back as it was.
+XrResult get_system_properties(const XrApp& app, void* chain) {
+    XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
+    sp.next = chain;
+    const XrResult r = xrGetSystemProperties(app.instance, app.system, &sp);
+    EXPECT_EQ(sp.next, chain) << "the next chain was not relinked";
+    return r;
+}
+
+// The skeleton of an FB tracker, as many joints as `sk` has.
+XrResult get_skeleton_fb(BodyFns& f, XrBodyTrackerFB t, std::vector<XrBodySkeletonJointFB>& sk) {
+    XrBodySkeletonFB skel{XR_TYPE_BODY_SKELETON_FB};
+    skel.jointCount = uint32_t(sk.size());
+    skel.joints = sk.data();
+    return f.skeleton_fb(t, &skel);
+}
+
+class BodyTrackingLoader : public LoaderTest {};
+
 }  // namespace
 
-TEST(BodyTrackingLoader, LayerAdvertisesTheExtensions) {
-    REQUIRE_LAYER();
+TEST_F(BodyTrackingLoader, LayerAdvertisesTheExtensions) {
     apply_env({}, "advertise");
-    uint32_t n = 0;
-    ASSERT_EQ(xrEnumerateInstanceExtensionProperties(nullptr, 0, &n, nullptr), XR_SUCCESS);
-    std::vector<XrExtensionProperties> props(n, {XR_TYPE_EXTENSION_PROPERTIES});
-    ASSERT_EQ(xrEnumerateInstanceExtensionProperties(nullptr, n, &n, props.data()), XR_SUCCESS);
-    int found = 0;
-    for (const auto& p : props)
-        for (const char* e : {kFB, kMeta, kHTC})
-            if (std::string(p.extensionName) == e) ++found;
-    EXPECT_EQ(found, 3);
+    for (const char* e : {kFB, kMeta, kHTC}) EXPECT_TRUE(body_client::instance_extension_offered(e)) << e;
     // Asked with its own layer name, the layer lists them too.
+    uint32_t n = 0;
     ASSERT_EQ(xrEnumerateInstanceExtensionProperties("XR_APILAYER_INTENTBODY_full_body", 0, &n, nullptr), XR_SUCCESS);
     EXPECT_EQ(n, 3u);
 }
 
-TEST(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "fb-flow");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kFB}), XR_SUCCESS);
+TEST_F(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
+    ASSERT_TRUE(start("fb-flow", {kFB}, false));
     XrSystemBodyTrackingPropertiesFB bt{XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB};
-    XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
-    sp.next = &bt;
-    ASSERT_EQ(xrGetSystemProperties(app.instance, app.system, &sp), XR_SUCCESS);
+    ASSERT_EQ(get_system_properties(app, &bt), XR_SUCCESS);
     EXPECT_EQ(bt.supportsBodyTracking, XR_TRUE);
-    EXPECT_EQ(sp.next, &bt);  // relinked
     ASSERT_TRUE(app.create_session());
-    BodyFns f;
-    ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
     XrBodyTrackerFB t = create_fb(f, app);
 
     // Before the estimator produced anything (no frame has run yet): inactive, no joint flagged.
     FBLocate first(XR_BODY_JOINT_COUNT_FB, app.stage, 1000);
     ASSERT_EQ(f.locate_fb(t, &first.info, &first.out), XR_SUCCESS);
     EXPECT_EQ(first.out.isActive, XR_FALSE);
-    EXPECT_TRUE(first.all_flags(0));
+    EXPECT_TRUE(all_flags(first, 0));
 
     FBLocate first_active(XR_BODY_JOINT_COUNT_FB, app.stage, 0);
     ASSERT_TRUE(run_until_active(app, f, t, XR_BODY_JOINT_COUNT_FB, &first_active));
@@ -127,7 +108,7 @@ TEST(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
     FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, app.last_time);
     ASSERT_EQ(f.locate_fb(t, &l.info, &l.out), XR_SUCCESS);
     EXPECT_EQ(l.out.isActive, XR_TRUE);
-    EXPECT_TRUE(l.all_flags(kValid));
+    EXPECT_TRUE(all_flags(l, kValid));
     EXPECT_EQ(l.out.time, l.info.time);
     EXPECT_GT(l.out.confidence, 0.f);
     EXPECT_LE(l.out.confidence, 1.f);
@@ -151,10 +132,7 @@ TEST(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
                 dist(in_local.joints[XR_BODY_JOINT_HEAD_FB], in_local.joints[XR_BODY_JOINT_HIPS_FB]), 1e-4f);
 
     std::vector<XrBodySkeletonJointFB> sk(XR_BODY_JOINT_COUNT_FB);
-    XrBodySkeletonFB skel{XR_TYPE_BODY_SKELETON_FB};
-    skel.jointCount = XR_BODY_JOINT_COUNT_FB;
-    skel.joints = sk.data();
-    ASSERT_EQ(f.skeleton_fb(t, &skel), XR_SUCCESS);
+    ASSERT_EQ(get_skeleton_fb(f, t, sk), XR_SUCCESS);
     EXPECT_EQ(sk[0].parentJoint, XR_BODY_JOINT_NONE_FB);
     for (int j = 0; j < XR_BODY_JOINT_COUNT_FB; ++j) EXPECT_EQ(sk[j].joint, j);
     EXPECT_EQ(sk[XR_BODY_JOINT_HEAD_FB].parentJoint, XR_BODY_JOINT_NECK_FB);
@@ -165,55 +143,38 @@ TEST(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
     EXPECT_EQ(f.destroy_fb(t), XR_ERROR_HANDLE_INVALID);
 }
 
-TEST(BodyTrackingLoader, MetaFullBodyHasLegs) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "meta-flow");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kFB, kMeta}), XR_SUCCESS);
+TEST_F(BodyTrackingLoader, MetaFullBodyHasLegs) {
+    ASSERT_TRUE(start("meta-flow", {kFB, kMeta}, false));
     XrSystemPropertiesBodyTrackingFullBodyMETA meta{XR_TYPE_SYSTEM_PROPERTIES_BODY_TRACKING_FULL_BODY_META};
     XrSystemBodyTrackingPropertiesFB fb{XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB};
     fb.next = &meta;
-    XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
-    sp.next = &fb;
-    ASSERT_EQ(xrGetSystemProperties(app.instance, app.system, &sp), XR_SUCCESS);
+    ASSERT_EQ(get_system_properties(app, &fb), XR_SUCCESS);
     EXPECT_EQ(meta.supportsFullBodyTracking, XR_TRUE);
     EXPECT_EQ(fb.supportsBodyTracking, XR_TRUE);
     EXPECT_EQ(fb.next, &meta);
     ASSERT_TRUE(app.create_session());
-    BodyFns f;
-    ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
     XrBodyTrackerFB t = create_fb(f, app, XR_BODY_JOINT_SET_FULL_BODY_META);
     FBLocate l(XR_FULL_BODY_JOINT_COUNT_META, app.stage, 0);
     ASSERT_TRUE(run_until_active(app, f, t, XR_FULL_BODY_JOINT_COUNT_META, &l));
-    EXPECT_TRUE(l.all_flags(kValid));
+    EXPECT_TRUE(all_flags(l, kValid));
     // 70 joints is the FB count: the full-body tracker wants 84.
     FBLocate wrong(XR_BODY_JOINT_COUNT_FB, app.stage, l.info.time);
     EXPECT_EQ(f.locate_fb(t, &wrong.info, &wrong.out), XR_ERROR_VALIDATION_FAILURE);
     std::vector<XrBodySkeletonJointFB> sk(XR_FULL_BODY_JOINT_COUNT_META);
-    XrBodySkeletonFB skel{XR_TYPE_BODY_SKELETON_FB};
-    skel.jointCount = XR_FULL_BODY_JOINT_COUNT_META;
-    skel.joints = sk.data();
-    ASSERT_EQ(f.skeleton_fb(t, &skel), XR_SUCCESS);
+    ASSERT_EQ(get_skeleton_fb(f, t, sk), XR_SUCCESS);
     EXPECT_EQ(sk[XR_FULL_BODY_JOINT_LEFT_UPPER_LEG_META].parentJoint, XR_FULL_BODY_JOINT_HIPS_META);
     EXPECT_LT(sk[XR_FULL_BODY_JOINT_LEFT_FOOT_ANKLE_META].pose.position.y, 0.2f);
     EXPECT_EQ(f.destroy_fb(t), XR_SUCCESS);
 }
 
-TEST(BodyTrackingLoader, HTCFlowAndSkeletonGenerations) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "htc-flow");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kHTC}), XR_SUCCESS);
+TEST_F(BodyTrackingLoader, HTCFlowAndSkeletonGenerations) {
+    ASSERT_TRUE(start("htc-flow", {kHTC}, false));
     XrSystemBodyTrackingPropertiesHTC props{XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_HTC};
-    XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
-    sp.next = &props;
-    ASSERT_EQ(xrGetSystemProperties(app.instance, app.system, &sp), XR_SUCCESS);
+    ASSERT_EQ(get_system_properties(app, &props), XR_SUCCESS);
     EXPECT_EQ(props.supportsBodyTracking, XR_TRUE);
     ASSERT_TRUE(app.create_session());
-    BodyFns f;
-    ASSERT_EQ(f.load_htc(app), XR_SUCCESS);
     PFN_xrCreateBodyTrackerFB fb_create = nullptr;
-    EXPECT_EQ(app.get("xrCreateBodyTrackerFB", &fb_create), XR_ERROR_FUNCTION_UNSUPPORTED);  // FB not enabled
+    EXPECT_EQ(BodyFns::get(app.instance, "xrCreateBodyTrackerFB", &fb_create), XR_ERROR_FUNCTION_UNSUPPORTED);  // FB not enabled
 
     XrBodyTrackerCreateInfoHTC ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC};
     ci.bodyJointSet = XR_BODY_JOINT_SET_FULL_HTC;
@@ -253,15 +214,8 @@ TEST(BodyTrackingLoader, HTCFlowAndSkeletonGenerations) {
     EXPECT_EQ(f.destroy_htc(t), XR_ERROR_HANDLE_INVALID);
 }
 
-TEST(BodyTrackingLoader, ValidationErrorsAndNothingWrittenOutsideTheArrays) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "validation-errors");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kFB, kHTC}), XR_SUCCESS);
-    ASSERT_TRUE(app.create_session());
-    BodyFns f;
-    ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
-    ASSERT_EQ(f.load_htc(app), XR_SUCCESS);
+TEST_F(BodyTrackingLoader, ValidationErrorsAndNothingWrittenOutsideTheArrays) {
+    ASSERT_TRUE(start("validation-errors", {kFB, kHTC}));
     XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
     XrBodyTrackerFB t = XR_NULL_HANDLE;
     EXPECT_EQ(f.create_fb(app.session, nullptr, &t), XR_ERROR_VALIDATION_FAILURE);
@@ -340,23 +294,14 @@ TEST(BodyTrackingLoader, ValidationErrorsAndNothingWrittenOutsideTheArrays) {
     EXPECT_EQ(f.destroy_htc(h), XR_SUCCESS);
 }
 
-TEST(BodyTrackingLoader, FunctionsOfExtensionsNotEnabledAreUnsupported) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "not-enabled");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({}), XR_SUCCESS);
-    BodyFns f;
-    EXPECT_EQ(f.load_fb(app), XR_ERROR_FUNCTION_UNSUPPORTED);
-    EXPECT_EQ(f.load_htc(app), XR_ERROR_FUNCTION_UNSUPPORTED);
+TEST_F(BodyTrackingLoader, FunctionsOfExtensionsNotEnabledAreUnsupported) {
+    ASSERT_TRUE(start("not-enabled", {}, false));
+    EXPECT_EQ(f.load_fb(app.instance), XR_ERROR_FUNCTION_UNSUPPORTED);
+    EXPECT_EQ(f.load_htc(app.instance), XR_ERROR_FUNCTION_UNSUPPORTED);
 }
 
-TEST(BodyTrackingLoader, TwoSessionsOneAfterTheOther) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "two-sessions");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kFB}), XR_SUCCESS);
-    BodyFns f;
-    ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
+TEST_F(BodyTrackingLoader, TwoSessionsOneAfterTheOther) {
+    ASSERT_TRUE(start("two-sessions", {kFB}, false));
     for (int round = 0; round < 2; ++round) {
         ASSERT_TRUE(app.create_session()) << round;
         XrBodyTrackerFB t = create_fb(f, app);
@@ -371,15 +316,8 @@ TEST(BodyTrackingLoader, TwoSessionsOneAfterTheOther) {
     }
 }
 
-TEST(BodyTrackingLoader, SeveralTrackersLocatedFromTwoThreads) {
-    REQUIRE_LAYER();
-    apply_env({layer_config(random_model_file())}, "threads");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kFB, kMeta, kHTC}), XR_SUCCESS);
-    ASSERT_TRUE(app.create_session());
-    BodyFns f;
-    ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
-    ASSERT_EQ(f.load_htc(app), XR_SUCCESS);
+TEST_F(BodyTrackingLoader, SeveralTrackersLocatedFromTwoThreads) {
+    ASSERT_TRUE(start("threads", {kFB, kMeta, kHTC}));
     XrBodyTrackerFB a = create_fb(f, app), b = create_fb(f, app, XR_BODY_JOINT_SET_FULL_BODY_META);
     XrBodyTrackerCreateInfoHTC hci{XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC};
     XrBodyTrackerHTC h = XR_NULL_HANDLE;
@@ -420,66 +358,49 @@ TEST(BodyTrackingLoader, SeveralTrackersLocatedFromTwoThreads) {
     EXPECT_EQ(f.destroy_htc(h), XR_SUCCESS);
 }
 
-TEST(BodyTrackingLoader, RuntimeWithTheExtensionIsPassedThroughByDefault) {
-    REQUIRE_LAYER();
+TEST_F(BodyTrackingLoader, RuntimeWithTheExtensionIsPassedThroughByDefault) {
     // The mock advertises XR_FB_body_tracking (and fills its properties) but implements no function.
-    apply_env({layer_config(random_model_file()), R"({"paced": false, "extensions": ["XR_FB_body_tracking"]})"},
-              "passthrough");
+    env.mock_config = R"({"paced": false, "extensions": ["XR_FB_body_tracking"]})";
     {
-        XrApp app;
-        ASSERT_EQ(app.create_instance({kFB}), XR_SUCCESS);
-        BodyFns f;
-        EXPECT_EQ(f.load_fb(app), XR_ERROR_FUNCTION_UNSUPPORTED);  // the runtime's answer, not ours
+        apply_env(env, "passthrough");
+        XrApp passthrough;
+        ASSERT_EQ(passthrough.create_instance({kFB}), XR_SUCCESS);
+        EXPECT_EQ(f.load_fb(passthrough.instance), XR_ERROR_FUNCTION_UNSUPPORTED);  // the runtime's answer, not ours
         XrSystemBodyTrackingPropertiesFB bt{XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB};
-        XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
-        sp.next = &bt;
-        EXPECT_EQ(xrGetSystemProperties(app.instance, app.system, &sp), XR_SUCCESS);  // reached the runtime
+        EXPECT_EQ(get_system_properties(passthrough, &bt), XR_SUCCESS);  // reached the runtime
         EXPECT_EQ(bt.supportsBodyTracking, XR_TRUE);
     }
-    apply_env({layer_config(random_model_file(), "\"override_runtime_body_tracking\": true"),
-               R"({"paced": false, "extensions": ["XR_FB_body_tracking"]})"},
-              "override");
-    XrApp app;
-    ASSERT_EQ(app.create_instance({kFB}), XR_SUCCESS);
-    ASSERT_TRUE(app.create_session());
-    BodyFns f;
-    ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
+    env.layer_config = layer_config(random_model_file(), "\"override_runtime_body_tracking\": true");
+    ASSERT_TRUE(start("override", {kFB}));
     XrBodyTrackerFB t = create_fb(f, app);
     FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, 0);
     EXPECT_TRUE(run_until_active(app, f, t, XR_BODY_JOINT_COUNT_FB, &l));
 }
 
-TEST(BodyTrackingLoader, MissingOrCorruptModelLeavesTheBodyInactiveAndTheAppRunning) {
-    REQUIRE_LAYER();
+TEST_F(BodyTrackingLoader, MissingOrCorruptModelLeavesTheBodyInactiveAndTheAppRunning) {
     const std::string corrupt = temp_dir("corrupt") + "/corrupt.safetensors";
     std::ofstream(corrupt) << "garbage, not a model";
     for (const std::string& model : {std::string("/nonexistent/model.safetensors"), corrupt, std::string()}) {
-        apply_env({layer_config(model)}, "no-model");
-        XrApp app;
-        ASSERT_EQ(app.create_instance({kFB}), XR_SUCCESS);
-        ASSERT_TRUE(app.create_session());
-        BodyFns f;
-        ASSERT_EQ(f.load_fb(app), XR_SUCCESS);
+        env.layer_config = layer_config(model);
+        ASSERT_TRUE(start("no-model", {kFB}));
         XrBodyTrackerFB t = create_fb(f, app);
         int ok = 0, active = 0;
         ASSERT_TRUE(app.run_frames(60, [&](XrTime time) {
             FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, time);
             if (f.locate_fb(t, &l.info, &l.out) == XR_SUCCESS) ++ok;
-            if (l.out.isActive || !l.all_flags(0)) ++active;
+            if (l.out.isActive || !all_flags(l, 0)) ++active;
         }));
         EXPECT_EQ(ok, 60) << model;
         EXPECT_EQ(active, 0) << model;
         EXPECT_EQ(f.destroy_fb(t), XR_SUCCESS);
+        app.destroy_instance();
     }
 }
 
-TEST(BodyTrackingLoader, CoreValidationLayerReportsNoErrors) {
-    REQUIRE_LAYER();
+TEST_F(BodyTrackingLoader, CoreValidationLayerReportsNoErrors) {
     if (!std::ifstream("/usr/share/openxr/1/api_layers/explicit.d/XrApiLayer_core_validation.x86_64-linux-gnu.json").good())
         GTEST_SKIP() << "openxr-layer-corevalidation is not installed";
-    Env env{layer_config(random_model_file())};
     env.validation = true;
-    apply_env(env, "core-validation");
     // The 1.0.20 validation layer prints its findings to stdout: capture it.
     const std::string captured = temp_dir("core-validation") + "/stdout.txt";
     std::fflush(stdout);
@@ -487,26 +408,20 @@ TEST(BodyTrackingLoader, CoreValidationLayerReportsNoErrors) {
     std::FILE* file = std::fopen(captured.c_str(), "w");
     ::dup2(::fileno(file), 1);
     bool active = false;
-    {
-        XrApp app;
-        if (app.create_instance({kFB, kMeta}) == XR_SUCCESS && app.create_session()) {
-            BodyFns f;
-            if (f.load_fb(app) == XR_SUCCESS) {
-                XrSystemBodyTrackingPropertiesFB bt{XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB};
-                XrSystemProperties sp{XR_TYPE_SYSTEM_PROPERTIES};
-                sp.next = &bt;
-                xrGetSystemProperties(app.instance, app.system, &sp);
-                XrBodyTrackerFB t = create_fb(f, app, XR_BODY_JOINT_SET_FULL_BODY_META);
-                FBLocate l(XR_FULL_BODY_JOINT_COUNT_META, app.stage, 0);
-                active = run_until_active(app, f, t, XR_FULL_BODY_JOINT_COUNT_META, &l);
-                app.run_frames(30, [&](XrTime time) {
-                    FBLocate m(XR_FULL_BODY_JOINT_COUNT_META, app.local, time);
-                    f.locate_fb(t, &m.info, &m.out);
-                });
-                f.destroy_fb(t);
-            }
-        }
+    // No ASSERT while stdout is redirected: the app's whole life (to destroy) is captured.
+    if (start("core-validation", {kFB, kMeta})) {
+        XrSystemBodyTrackingPropertiesFB bt{XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB};
+        get_system_properties(app, &bt);
+        XrBodyTrackerFB t = create_fb(f, app, XR_BODY_JOINT_SET_FULL_BODY_META);
+        FBLocate l(XR_FULL_BODY_JOINT_COUNT_META, app.stage, 0);
+        active = run_until_active(app, f, t, XR_FULL_BODY_JOINT_COUNT_META, &l);
+        app.run_frames(30, [&](XrTime time) {
+            FBLocate m(XR_FULL_BODY_JOINT_COUNT_META, app.local, time);
+            f.locate_fb(t, &m.info, &m.out);
+        });
+        f.destroy_fb(t);
     }
+    app.destroy_instance();
     std::fflush(stdout);
     ::dup2(saved, 1);
     ::close(saved);

@@ -41,6 +41,12 @@ std::string random_model_file(int hidden) {
     return path;
 }
 
+bool layer_built() {
+    const std::string bin = INTENTBODY_BINARY_DIR;
+    return std::filesystem::exists(bin + "/share/openxr/1/api_layers/implicit.d/XrApiLayer_intentbody.json") &&
+           std::filesystem::exists(bin + "/tests/mock_runtime/mock_runtime.json");
+}
+
 void apply_env(const Env& env, const std::string& tag) {
     const std::string dir = temp_dir(tag);
     const std::string bin = INTENTBODY_BINARY_DIR;
@@ -147,20 +153,47 @@ void XrApp::destroy_instance() {
     instance = XR_NULL_HANDLE;
 }
 
-XrResult BodyFns::load_fb(XrApp& app) {
-    XrResult r = app.get("xrCreateBodyTrackerFB", &create_fb);
-    if (XR_SUCCEEDED(r)) r = app.get("xrDestroyBodyTrackerFB", &destroy_fb);
-    if (XR_SUCCEEDED(r)) r = app.get("xrLocateBodyJointsFB", &locate_fb);
-    if (XR_SUCCEEDED(r)) r = app.get("xrGetBodySkeletonFB", &skeleton_fb);
-    return r;
+bool XrApp::attach_grip_actions() {
+    XrActionSetCreateInfo si{XR_TYPE_ACTION_SET_CREATE_INFO};
+    std::strcpy(si.actionSetName, "app");
+    std::strcpy(si.localizedActionSetName, "app");
+    if (XR_FAILED(xrCreateActionSet(instance, &si, &action_set))) return false;
+    xrStringToPath(instance, "/user/hand/left", &hand_paths[0]);
+    xrStringToPath(instance, "/user/hand/right", &hand_paths[1]);
+    XrActionCreateInfo ai{XR_TYPE_ACTION_CREATE_INFO};
+    std::strcpy(ai.actionName, "grip");
+    std::strcpy(ai.localizedActionName, "grip");
+    ai.actionType = XR_ACTION_TYPE_POSE_INPUT;
+    ai.countSubactionPaths = 2;
+    ai.subactionPaths = hand_paths;
+    if (XR_FAILED(xrCreateAction(action_set, &ai, &grip))) return false;
+    XrPath profile, bl, br;
+    xrStringToPath(instance, "/interaction_profiles/khr/simple_controller", &profile);
+    xrStringToPath(instance, "/user/hand/left/input/grip/pose", &bl);
+    xrStringToPath(instance, "/user/hand/right/input/grip/pose", &br);
+    XrActionSuggestedBinding b[2] = {{grip, bl}, {grip, br}};
+    XrInteractionProfileSuggestedBinding sb{XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING};
+    sb.interactionProfile = profile;
+    sb.countSuggestedBindings = 2;
+    sb.suggestedBindings = b;
+    if (XR_FAILED(xrSuggestInteractionProfileBindings(instance, &sb))) return false;
+    XrSessionActionSetsAttachInfo at{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
+    at.countActionSets = 1;
+    at.actionSets = &action_set;
+    if (XR_FAILED(xrAttachSessionActionSets(session, &at))) return false;
+    active_set = {action_set, XR_NULL_PATH};
+    sync_info.countActiveActionSets = 1;
+    sync_info.activeActionSets = &active_set;
+    return true;
 }
 
-XrResult BodyFns::load_htc(XrApp& app) {
-    XrResult r = app.get("xrCreateBodyTrackerHTC", &create_htc);
-    if (XR_SUCCEEDED(r)) r = app.get("xrDestroyBodyTrackerHTC", &destroy_htc);
-    if (XR_SUCCEEDED(r)) r = app.get("xrLocateBodyJointsHTC", &locate_htc);
-    if (XR_SUCCEEDED(r)) r = app.get("xrGetBodySkeletonHTC", &skeleton_htc);
-    return r;
+XrSpace XrApp::create_grip_space(int hand) {
+    XrActionSpaceCreateInfo ci{XR_TYPE_ACTION_SPACE_CREATE_INFO};
+    ci.action = grip;
+    ci.subactionPath = hand_paths[hand];
+    ci.poseInActionSpace.orientation.w = 1.f;
+    XrSpace space = XR_NULL_HANDLE;
+    return XR_SUCCEEDED(xrCreateActionSpace(session, &ci, &space)) ? space : XR_NULL_HANDLE;
 }
 
 }  // namespace bt_test

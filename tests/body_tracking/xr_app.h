@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "layer/body_tracking_ext.h"
+#include "tools/demo_client/body_tracking_client.h"
 
 namespace bt_test {
 
@@ -22,6 +22,8 @@ struct Env {
 // Writes the config files into a temp dir and sets the process environment for the next instance.
 void apply_env(const Env& env, const std::string& tag);
 std::string temp_dir(const std::string& tag);
+// The layer's implicit manifest and the mock runtime's manifest are in the build tree.
+bool layer_built();
 // A random model file (hidden units) in the temp dir, written once per process.
 std::string random_model_file(int hidden = 48);
 
@@ -35,35 +37,29 @@ public:
     bool run_frames(int frames, const std::function<void(XrTime)>& each = {}, int sleep_us = 1500);
     void destroy_session();
     void destroy_instance();
-
-    template <typename PFN>
-    XrResult get(const char* name, PFN* out) {
-        return xrGetInstanceProcAddr(instance, name, reinterpret_cast<PFN_xrVoidFunction*>(out));
-    }
+    // The app's own input, like a typical app: an action set with a grip pose action for both
+    // hands (simple controller bindings) attached to the session, synced with `sync_info`.
+    bool attach_grip_actions();
+    // An action space on the grip pose of hand 0 (left) or 1 (right); XR_NULL_HANDLE on failure.
+    XrSpace create_grip_space(int hand);
 
     XrInstance instance = XR_NULL_HANDLE;
     XrSystemId system = XR_NULL_SYSTEM_ID;
     XrSession session = XR_NULL_HANDLE;
     XrSpace stage = XR_NULL_HANDLE, local = XR_NULL_HANDLE, view = XR_NULL_HANDLE;
     XrTime last_time = 0;
+    XrActionSet action_set = XR_NULL_HANDLE;
+    XrAction grip = XR_NULL_HANDLE;
+    XrPath hand_paths[2] = {XR_NULL_PATH, XR_NULL_PATH};
+    XrActiveActionSet active_set{};
+    XrActionsSyncInfo sync_info{XR_TYPE_ACTIONS_SYNC_INFO};
 
 private:
     bool poll_until(XrSessionState wanted, int max_polls);
     XrSessionState state_ = XR_SESSION_STATE_UNKNOWN;
 };
 
-// Function pointers of both extensions, looked up through the loader.
-struct BodyFns {
-    PFN_xrCreateBodyTrackerFB create_fb = nullptr;
-    PFN_xrDestroyBodyTrackerFB destroy_fb = nullptr;
-    PFN_xrLocateBodyJointsFB locate_fb = nullptr;
-    PFN_xrGetBodySkeletonFB skeleton_fb = nullptr;
-    PFN_xrCreateBodyTrackerHTC create_htc = nullptr;
-    PFN_xrDestroyBodyTrackerHTC destroy_htc = nullptr;
-    PFN_xrLocateBodyJointsHTC locate_htc = nullptr;
-    PFN_xrGetBodySkeletonHTC skeleton_htc = nullptr;
-    XrResult load_fb(XrApp& app);
-    XrResult load_htc(XrApp& app);
-};
+// Function pointers of both extensions, looked up through the loader (shared with the demo).
+using BodyFns = body_client::BodyTrackingFns;
 
 }  // namespace bt_test

@@ -368,49 +368,42 @@ XrResult XRAPI_CALL mock_xrSyncActions(XrSession session, const XrActionsSyncInf
     return focused ? XR_SUCCESS : XR_SESSION_NOT_FOCUSED;
 }
 
-XrResult XRAPI_CALL mock_xrGetActionStateBoolean(XrSession session, const XrActionStateGetInfo* info, XrActionStateBoolean* out) {
+namespace {
+
+// The shared body of xrGetActionState*: checks, then `fill(value)` writes the type's state.
+// Every state type carries the same changedSinceLastSync / lastChangeTime / isActive fields.
+template <typename State, typename Fill>
+XrResult get_action_state(const char* fn, XrSession session, const XrActionStateGetInfo* info, XrActionType type,
+                          XrStructureType out_type, State* out, Fill fill) {
     std::lock_guard<std::recursive_mutex> lock(big_lock());
     Session* s = session_of(session);
     XrResult r;
-    Action* a = state_action(__func__, s, info, XR_ACTION_TYPE_BOOLEAN_INPUT, &r);
+    Action* a = state_action(fn, s, info, type, &r);
     if (!a) return r;
-    if (!out || out->type != XR_TYPE_ACTION_STATE_BOOLEAN) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "state");
+    if (!out || out->type != out_type) return reject(fn, XR_ERROR_VALIDATION_FAILURE, "state");
     const ActionValue& v = s->values[{a, info->subactionPath}];
-    out->currentState = v.value > 0.5f;
+    fill(v);
     out->changedSinceLastSync = v.changed;
     out->lastChangeTime = v.last_change;
     out->isActive = v.active;
     return XR_SUCCESS;
+}
+
+}  // namespace
+
+XrResult XRAPI_CALL mock_xrGetActionStateBoolean(XrSession session, const XrActionStateGetInfo* info, XrActionStateBoolean* out) {
+    return get_action_state(__func__, session, info, XR_ACTION_TYPE_BOOLEAN_INPUT, XR_TYPE_ACTION_STATE_BOOLEAN, out,
+                            [&](const ActionValue& v) { out->currentState = v.value > 0.5f; });
 }
 
 XrResult XRAPI_CALL mock_xrGetActionStateFloat(XrSession session, const XrActionStateGetInfo* info, XrActionStateFloat* out) {
-    std::lock_guard<std::recursive_mutex> lock(big_lock());
-    Session* s = session_of(session);
-    XrResult r;
-    Action* a = state_action(__func__, s, info, XR_ACTION_TYPE_FLOAT_INPUT, &r);
-    if (!a) return r;
-    if (!out || out->type != XR_TYPE_ACTION_STATE_FLOAT) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "state");
-    const ActionValue& v = s->values[{a, info->subactionPath}];
-    out->currentState = v.value;
-    out->changedSinceLastSync = v.changed;
-    out->lastChangeTime = v.last_change;
-    out->isActive = v.active;
-    return XR_SUCCESS;
+    return get_action_state(__func__, session, info, XR_ACTION_TYPE_FLOAT_INPUT, XR_TYPE_ACTION_STATE_FLOAT, out,
+                            [&](const ActionValue& v) { out->currentState = v.value; });
 }
 
 XrResult XRAPI_CALL mock_xrGetActionStateVector2f(XrSession session, const XrActionStateGetInfo* info, XrActionStateVector2f* out) {
-    std::lock_guard<std::recursive_mutex> lock(big_lock());
-    Session* s = session_of(session);
-    XrResult r;
-    Action* a = state_action(__func__, s, info, XR_ACTION_TYPE_VECTOR2F_INPUT, &r);
-    if (!a) return r;
-    if (!out || out->type != XR_TYPE_ACTION_STATE_VECTOR2F) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "state");
-    const ActionValue& v = s->values[{a, info->subactionPath}];
-    out->currentState = {v.x, v.y};
-    out->changedSinceLastSync = v.changed;
-    out->lastChangeTime = v.last_change;
-    out->isActive = v.active;
-    return XR_SUCCESS;
+    return get_action_state(__func__, session, info, XR_ACTION_TYPE_VECTOR2F_INPUT, XR_TYPE_ACTION_STATE_VECTOR2F, out,
+                            [&](const ActionValue& v) { out->currentState = {v.x, v.y}; });
 }
 
 XrResult XRAPI_CALL mock_xrGetActionStatePose(XrSession session, const XrActionStateGetInfo* info, XrActionStatePose* out) {

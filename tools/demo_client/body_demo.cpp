@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -17,16 +16,6 @@ namespace demo {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool offered(const char* name) {
-    uint32_t n = 0;
-    if (XR_FAILED(xrEnumerateInstanceExtensionProperties(nullptr, 0, &n, nullptr))) return false;
-    std::vector<XrExtensionProperties> props(n, XrExtensionProperties{XR_TYPE_EXTENSION_PROPERTIES});
-    if (XR_FAILED(xrEnumerateInstanceExtensionProperties(nullptr, n, &n, props.data()))) return false;
-    for (const auto& p : props)
-        if (std::strcmp(p.extensionName, name) == 0) return true;
-    return false;
-}
 
 // The newest models/*.safetensors of the source tree, or "".
 std::string newest_shipped_model() {
@@ -77,12 +66,12 @@ bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, con
     std::ofstream(config) << "{\n  \"model\": \"" << path << "\",\n  \"mode\": \"" << use_mode
                           << "\",\n  \"log_level\": \"info\"\n}\n";
     setenv("INTENTBODY_CONFIG", config.c_str(), 1);
-    if (!offered(XR_FB_BODY_TRACKING_EXTENSION_NAME)) {
+    if (!body_client::instance_extension_offered(XR_FB_BODY_TRACKING_EXTENSION_NAME)) {
         std::fprintf(stderr, "demo: XR_FB_body_tracking is not offered (is the IntentBody layer enabled?)\n");
         return false;
     }
     opt->extensions.push_back(XR_FB_BODY_TRACKING_EXTENSION_NAME);
-    full_body_ = offered(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
+    full_body_ = body_client::instance_extension_offered(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
     if (full_body_) opt->extensions.push_back(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
     joint_count_ = full_body_ ? XR_FULL_BODY_JOINT_COUNT_META : XR_BODY_JOINT_COUNT_FB;
     opt->on_session_begin = [this](XrInstance i, XrSession s) { begin(i, s); };
@@ -93,11 +82,7 @@ bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, con
 
 void BodyDemo::begin(XrInstance instance, XrSession session) {
     session_ = session;
-    auto get = [&](const char* name, auto* fn) {
-        return XR_SUCCEEDED(xrGetInstanceProcAddr(instance, name, reinterpret_cast<PFN_xrVoidFunction*>(fn)));
-    };
-    if (!get("xrCreateBodyTrackerFB", &create_) || !get("xrDestroyBodyTrackerFB", &destroy_) ||
-        !get("xrLocateBodyJointsFB", &locate_) || !get("xrGetBodySkeletonFB", &skeleton_)) {
+    if (XR_FAILED(fns_.load_fb(instance))) {
         std::fprintf(stderr, "demo: the body-tracking functions are not available\n");
         return;
     }
@@ -107,7 +92,7 @@ void BodyDemo::begin(XrInstance instance, XrSession session) {
     xrCreateReferenceSpace(session, &rs, &stage_);
     XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
     ci.bodyJointSet = full_body_ ? XR_BODY_JOINT_SET_FULL_BODY_META : XR_BODY_JOINT_SET_DEFAULT_FB;
-    if (XR_FAILED(create_(session, &ci, &tracker_))) {
+    if (XR_FAILED(fns_.create_fb(session, &ci, &tracker_))) {
         std::fprintf(stderr, "demo: xrCreateBodyTrackerFB failed\n");
         tracker_ = XR_NULL_HANDLE;
         return;
@@ -116,7 +101,7 @@ void BodyDemo::begin(XrInstance instance, XrSession session) {
     XrBodySkeletonFB skel{XR_TYPE_BODY_SKELETON_FB};
     skel.jointCount = joint_count_;
     skel.joints = sk.data();
-    if (XR_SUCCEEDED(skeleton_(tracker_, &skel)))
+    if (XR_SUCCEEDED(fns_.skeleton_fb(tracker_, &skel)))
         for (const auto& j : sk) parents_.push_back(j.parentJoint);
     std::printf("demo: body tracker created (%s, %u joints)\n",
                 full_body_ ? "XR_BODY_JOINT_SET_FULL_BODY_META" : "XR_BODY_JOINT_SET_DEFAULT_FB", joint_count_);
@@ -124,26 +109,16 @@ void BodyDemo::begin(XrInstance instance, XrSession session) {
 
 void BodyDemo::frame(XrTime time) {
     if (tracker_ == XR_NULL_HANDLE) return;
-    Frame f;
-    f.time = time;
-    f.joints.resize(joint_count_);
-    XrBodyJointsLocateInfoFB li{XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB};
-    li.baseSpace = stage_;
-    li.time = time;
-    XrBodyJointLocationsFB out{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
-    out.jointCount = joint_count_;
-    out.jointLocations = f.joints.data();
-    if (XR_FAILED(locate_(tracker_, &li, &out))) {
+    body_client::FBJoints l(joint_count_, stage_, time);
+    if (XR_FAILED(l.locate(fns_.locate_fb, tracker_))) {
         ++failures_;
         return;
     }
-    f.active = out.isActive;
-    f.confidence = out.confidence;
-    frames_.push_back(std::move(f));
+    frames_.push_back({time, l.out.isActive == XR_TRUE, l.out.confidence, std::move(l.joints)});
 }
 
 void BodyDemo::end() {
-    if (tracker_ != XR_NULL_HANDLE) destroy_(tracker_);
+    if (tracker_ != XR_NULL_HANDLE) fns_.destroy_fb(tracker_);
     if (stage_ != XR_NULL_HANDLE) xrDestroySpace(stage_);
     tracker_ = XR_NULL_HANDLE;
     stage_ = XR_NULL_HANDLE;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "body_tracking_client.h"
 #include "headless_client.h"
-#include "layer/body_tracking_ext.h"
 
 namespace demo {
 
@@ -39,10 +39,7 @@ private:
     XrSession session_ = XR_NULL_HANDLE;
     XrSpace stage_ = XR_NULL_HANDLE;
     XrBodyTrackerFB tracker_ = XR_NULL_HANDLE;
-    PFN_xrCreateBodyTrackerFB create_ = nullptr;
-    PFN_xrDestroyBodyTrackerFB destroy_ = nullptr;
-    PFN_xrLocateBodyJointsFB locate_ = nullptr;
-    PFN_xrGetBodySkeletonFB skeleton_ = nullptr;
+    body_client::BodyTrackingFns fns_;
     std::vector<int> parents_;
     std::vector<Frame> frames_;
     int failures_ = 0;
