@@ -12,15 +12,27 @@ intentbody_add_test(body_tracking_worker_test
   LIBS IntentBody::inference OpenXR::headers ${CMAKE_DL_LIBS})
 target_include_directories(body_tracking_worker_test PRIVATE ${INTENTBODY_SOURCE_DIR})
 
-# Through the real loader: needs the layer, its implicit manifest and the mock runtime built first.
+# A target that runs an app (xr_app.cpp) through the real loader: it needs the layer, its implicit
+# manifest and the mock runtime built first.
+function(body_tracking_through_loader target)
+  target_include_directories(${target} PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(${target} XrApiLayer_intentbody)
+  if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
+    add_dependencies(${target} intentbody_mock_runtime)
+  endif()
+endfunction()
+
 intentbody_add_test(body_tracking_loader_test
   SOURCES loader_test.cpp xr_app.cpp
   LIBS IntentBody::inference OpenXR::headers OpenXR::openxr_loader)
-target_include_directories(body_tracking_loader_test PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(body_tracking_loader_test XrApiLayer_intentbody)
-if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
-  add_dependencies(body_tracking_loader_test intentbody_mock_runtime)
-endif()
+body_tracking_through_loader(body_tracking_loader_test)
+
+# No allocation on the app's thread in the per-frame calls, through the loader, the layer and the
+# mock: heap_counter.cpp replaces the C allocator of this executable (and so of every .so in it).
+intentbody_add_test(body_tracking_loader_alloc_test
+  SOURCES loader_alloc_test.cpp heap_counter.cpp xr_app.cpp
+  LIBS IntentBody::inference OpenXR::headers OpenXR::openxr_loader ${CMAKE_DL_LIBS})
+body_tracking_through_loader(body_tracking_loader_alloc_test)
 
 # The app-visible cost benchmark (not a test): build/tests/body_tracking/body_tracking_bench
 find_package(benchmark QUIET)
@@ -28,21 +40,7 @@ if(benchmark_FOUND)
   add_executable(body_tracking_bench bench_body_tracking.cpp xr_app.cpp)
   target_link_libraries(body_tracking_bench PRIVATE benchmark::benchmark IntentBody::inference OpenXR::headers
                         OpenXR::openxr_loader)
-  target_include_directories(body_tracking_bench PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(body_tracking_bench PRIVATE INTENTBODY_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  add_dependencies(body_tracking_bench XrApiLayer_intentbody)
-  if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
-    add_dependencies(body_tracking_bench intentbody_mock_runtime)
-  endif()
+  body_tracking_through_loader(body_tracking_bench)
 endif()
 
-# No allocation on the app's thread in the per-frame calls, through the loader, the layer and the
-# mock: heap_counter.cpp replaces the C allocator of this executable (and so of every .so in it).
-intentbody_add_test(body_tracking_loader_alloc_test
-  SOURCES loader_alloc_test.cpp heap_counter.cpp xr_app.cpp
-  LIBS IntentBody::inference OpenXR::headers OpenXR::openxr_loader ${CMAKE_DL_LIBS})
-target_include_directories(body_tracking_loader_alloc_test PRIVATE ${INTENTBODY_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(body_tracking_loader_alloc_test XrApiLayer_intentbody)
-if(EXISTS ${INTENTBODY_SOURCE_DIR}/tests/mock_runtime/CMakeLists.txt)
-  add_dependencies(body_tracking_loader_alloc_test intentbody_mock_runtime)
-endif()

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "xr_app.h"
@@ -24,10 +25,14 @@ Percentiles percentiles(std::vector<double> v) {
     auto at = [&](double q) { return v[std::min(v.size() - 1, size_t(q * double(v.size())))]; };
     return {at(0.5), at(0.99), v.back()};
 }
+// Counters <prefix>p50_us and <prefix>p99_us.
+void put(benchmark::State& state, const std::string& prefix, const Percentiles& p) {
+    state.counters[prefix + "p50_us"] = p.p50;
+    state.counters[prefix + "p99_us"] = p.p99;
+}
 void report(benchmark::State& state, const std::vector<double>& us) {
     const Percentiles p = percentiles(us);
-    state.counters["p50_us"] = p.p50;
-    state.counters["p99_us"] = p.p99;
+    put(state, "", p);
     state.counters["max_us"] = p.max;
     state.counters["calls"] = double(us.size());
 }
@@ -95,11 +100,8 @@ void BM_LocateBodyJointsFB(benchmark::State& state) {
         active += out.isActive ? 1 : 0;
     }
     report(state, us);
-    const Percentiles sp = percentiles(space_us), warm = percentiles(warm_us);
-    state.counters["warm_p50_us"] = warm.p50;
-    state.counters["warm_p99_us"] = warm.p99;
-    state.counters["xrLocateSpace_p50_us"] = sp.p50;
-    state.counters["xrLocateSpace_p99_us"] = sp.p99;
+    put(state, "warm_", percentiles(warm_us));
+    put(state, "xrLocateSpace_", percentiles(space_us));
     state.counters["active_fraction"] = double(active) / double(us.size());
     f.destroy_fb(tracker);
 }
@@ -116,10 +118,8 @@ void BM_SyncActionsOverhead(benchmark::State& state) {
         return;
     }
     const Percentiles a = percentiles(with), b = percentiles(without);
-    state.counters["with_layer_p50_us"] = a.p50;
-    state.counters["with_layer_p99_us"] = a.p99;
-    state.counters["without_layer_p50_us"] = b.p50;
-    state.counters["without_layer_p99_us"] = b.p99;
+    put(state, "with_layer_", a);
+    put(state, "without_layer_", b);
     state.counters["overhead_p99_us"] = a.p99 - b.p99;
 }
 BENCHMARK(BM_SyncActionsOverhead)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
