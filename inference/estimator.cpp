@@ -45,7 +45,8 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       feat_(size_t(features_.dims())),
       pose_out_(size_t(pose_net_.output_size())),
       root_out_(size_t(kRootDims)),
-      head_joint_(skeleton_.index_of("Head")) {
+      fit_(skeleton_),
+      smoother_(options.smoothing) {
     model_.pose = NetworkWeights{};  // packed into pose_net_ / root_net_; keep one copy only
     model_.root = NetworkWeights{};
     reset();
@@ -61,6 +62,7 @@ void Estimator::restart_state() {
     features_.reset();
     pose_net_.reset();
     root_net_.reset();
+    smoother_.reset();
     have_root_ = false;
 }
 
@@ -89,27 +91,28 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     Eigen::Vector3f step(root_out_[0], root_out_[1], root_out_[2]);
     if (!step.allFinite()) step = Eigen::Vector3f(0.f, hips_.y() / scale_, 0.f);
     step *= scale_;
-    if (!have_root_) {
+    const float rate = float(frame_rate_hz());
+    auto follow = [rate](float time_constant_s) {  // share of the way per model frame
+        return time_constant_s > 0.f ? 1.f - std::exp(-1.f / (rate * time_constant_s)) : 1.f;
+    };
+    if (model_.meta.root_output == RootOutput::kSeatOffset) {
+        hips_ = decode_root_offset(step, seat.origin, seat.yaw);
+        have_root_ = true;
+    } else if (!have_root_) {
         hips_ = Eigen::Vector3f(seat.origin.x(), step.y(), seat.origin.z());
         have_root_ = true;
     } else {
         hips_ = apply_root_step(hips_, step, seat.yaw);
     }
+    out->joint_count = J;
     forward_kinematics(skeleton_, local_.data(), hips_, out->positions.data(), out->orientations.data());
-    if (!opt_.seated && head_joint_ >= 0 && opt_.follow_head_s > 0.f) {
-        // Standing: pull the avatar horizontally so its head drifts to the user's head.
-        const size_t head = size_t(head_joint_);
-        const float alpha = 1.f - std::exp(-1.f / (float(frame_rate_hz()) * opt_.follow_head_s));
-        Eigen::Vector3f err = s.head.position - out->positions[head];
-        err.y() = 0.f;
-        if (err.allFinite()) {
-            hips_ += alpha * err;
-            for (int j = 0; j < J; ++j) out->positions[size_t(j)] += alpha * err;
-        }
+    smoother_.apply(out, 1.f / rate);
+    if (!opt_.seated) {
+        hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
+        if (opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
     }
     out->t = s.t;
     out->valid = true;
-    out->joint_count = J;
 }
 
 Model random_model(int hidden, uint32_t seed, int layers, RotationRep rep, const std::string& feature_set) {

@@ -1,6 +1,7 @@
 // The streaming estimator: app-rate tracking samples in, full-body frames out at the model rate.
 //   resampler -> features -> pose network -> decode rotations -> root network (on the predicted
-//   pose vector) -> accumulate the root -> forward kinematics, scaled to the user.
+//   pose vector) -> accumulate the root -> forward kinematics, scaled to the user -> smoothing ->
+//   fitting to the tracked head and hands (standing direct; body_fit.h).
 // The layer's worker and the evaluator both drive exactly this class.
 #pragma once
 #include <Eigen/Core>
@@ -9,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "inference/body_fit.h"
 #include "inference/features.h"
 #include "inference/model.h"
 #include "inference/network.h"
@@ -17,24 +19,20 @@
 
 namespace intentbody {
 
-inline constexpr int kMaxBodyJoints = 25;
-
-// One estimated body. World = the base space of the input samples (metres, +Y up, floor y = 0).
-struct BodyFrame {
-    double t = 0.0;  // model-grid time, same clock as the input samples
-    bool valid = false;
-    int joint_count = 0;
-    std::array<Eigen::Vector3f, kMaxBodyJoints> positions;
-    std::array<Eigen::Quaternionf, kMaxBodyJoints> orientations;  // world orientations
-};
-
 struct EstimatorOptions {
     float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion
-    // true (seated intent): the avatar starts at the seat origin and moves only by the root
-    // network. false (standing): the Hips' horizontal position also follows the head's floor
-    // projection with time constant follow_head_s, so a user walking in the room is followed.
+    // true (seated intent): the avatar starts at the seat and moves only by the root network (a
+    // "seat_offset" model places it relative to the seat every frame, so it cannot drift away;
+    // a "step" model sums its steps; pose_codec.h).
+    // false (standing direct): the avatar's head follows the headset (tracker mounts of skeleton.h),
+    // by moving the whole body: fully every frame when head_follow_s = 0, else as a first-order
+    // follow with that time constant; heights too when head_follow_vertical; and the wrists are
+    // put on the controllers by two-bone IK when hands_follow_controllers.
     bool seated = true;
-    float follow_head_s = 0.5f;
+    float head_follow_s = 0.f;
+    bool head_follow_vertical = true;
+    bool hands_follow_controllers = true;
+    float smoothing = 0.5f;  // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1
     WeightStorage storage = WeightStorage::kFloat32;
     ResamplerOptions resampler;
 };
@@ -72,7 +70,8 @@ private:
     FeatureBuilder features_;
     LstmNetwork pose_net_, root_net_;
     std::vector<float> feat_, pose_out_, root_out_;
-    int head_joint_ = -1;  // "Head" in the skeleton, for the standing head follow
+    FitJoints fit_;
+    BodySmoother smoother_;
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     bool have_root_ = false;
     Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();

@@ -40,12 +40,15 @@ struct NetworkWeights {
 
 enum class FeatureFrame { kBodyRelative, kRoom };      // metadata "feature_frame": "body" | "room"
 enum class RotationRep { kAxisAngle, kSixD };          // metadata "rotation": "axis_angle" | "6d"
+// What the root network's (x, z) mean (pose_codec.h); metadata "root_output", absent = "step".
+enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"
 
 struct ModelMetadata {
     int format_version = 1;
     double frame_rate_hz = 30.0;
     FeatureFrame feature_frame = FeatureFrame::kBodyRelative;
     RotationRep rotation = RotationRep::kAxisAngle;
+    RootOutput root_output = RootOutput::kStep;
     std::string feature_set = "paper30";  // which input features (see features.h)
     std::string mode;                     // "seated-intent" | "standing-direct" | "" (unspecified)
     std::string provenance_json = "{}";   // training command, data, seed, date (free-form JSON object)

@@ -218,6 +218,11 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     m.meta.feature_set = field<std::string>(d, file, "feature_set", "\"paper30\" or \"paper30+ori\"");
     if (feature_dims(m.meta.feature_set) < 0)
         fail(file, "__metadata__.intentbody.feature_set", "\"paper30\" or \"paper30+ori\"", "\"" + m.meta.feature_set + "\"");
+    const auto ro = d.contains("root_output") ? field<std::string>(d, file, "root_output", "\"step\" or \"seat_offset\"")
+                                              : std::string("step");
+    if (ro == "step") m.meta.root_output = RootOutput::kStep;
+    else if (ro == "seat_offset") m.meta.root_output = RootOutput::kSeatOffset;
+    else fail(file, "__metadata__.intentbody.root_output", "\"step\" or \"seat_offset\"", "\"" + ro + "\"");
     m.meta.mode = d.contains("mode") ? field<std::string>(d, file, "mode", "a string") : "";
     if (d.contains("provenance")) {
         if (!d["provenance"].is_object()) fail(file, "__metadata__.intentbody.provenance", "a JSON object", d["provenance"].dump());
@@ -254,6 +259,7 @@ json describe(const Model& m) {
     d["feature_frame"] = m.meta.feature_frame == FeatureFrame::kRoom ? "room" : "body";
     d["rotation"] = m.meta.rotation == RotationRep::kSixD ? "6d" : "axis_angle";
     d["feature_set"] = m.meta.feature_set;
+    d["root_output"] = m.meta.root_output == RootOutput::kSeatOffset ? "seat_offset" : "step";
     d["mode"] = m.meta.mode;
     d["provenance"] = json::parse(m.meta.provenance_json.empty() ? "{}" : m.meta.provenance_json);
     json offsets = json::array();

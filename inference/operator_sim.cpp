@@ -50,9 +50,6 @@ Vec clamp_norm(const Vec& v, float limit) {
 
 }  // namespace
 
-Vec hmd_offset() { return Vec(0.f, 0.08f, -0.07f); }
-Vec grip_offset(bool left) { return Vec(left ? -0.07f : 0.07f, -0.01f, 0.f); }
-
 const std::vector<OperatorStyle>& default_operators() {
     static const std::vector<OperatorStyle> ops = [] {
         std::vector<OperatorStyle> v;

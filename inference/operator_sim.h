@@ -1,9 +1,9 @@
 // Simulated operators: turn a target motion into the head/hand tracking an operator would produce
 // while expressing it (docs/operator-model.md). A simulation for bootstrapping and benchmarks, not
 // a model of real people.
-//  - direct: the operator performs the motion; head and hands are the target's own (HMD point
-//    ~10 cm above and in front of the head joint, controller grip in the palm) plus tracking noise
-//    and latency.
+//  - direct: the operator performs the motion; head and hands are the target's own (the tracker
+//    mounts of skeleton.h: HMD point ~10 cm above and in front of the head joint, controller grip
+//    in the palm) plus tracking noise and latency.
 //  - seated: the operator sits (seat 0.40-0.50 m) and expresses the motion in a personal style:
 //    gains and limits on torso lean and head travel, arm mimicry, lower-body motion suggested by
 //    the hands and by leaning, reaction delay, tempo, tremor, noise, body size.
@@ -52,10 +52,5 @@ struct SimOptions {
 // y = 0, the operator (seated: the seat) at the origin facing -Z. Comments name operator and mode.
 Recording simulate_operator(const MotionClip& target, const OperatorStyle& style, OperatorMode mode,
                             const SimOptions& options = {});
-
-// HMD point in the head joint's frame, and the controller grip in the wrist's frame (palm), for
-// the avatar at its default size (scale with the body).
-Eigen::Vector3f hmd_offset();
-Eigen::Vector3f grip_offset(bool left);
 
 }  // namespace intentbody

@@ -49,4 +49,14 @@ Eigen::Vector3f apply_root_step(const Eigen::Vector3f& prev, const Eigen::Vector
     return {prev.x() + d.x(), step.y(), prev.z() + d.z()};
 }
 
+Eigen::Vector3f encode_root_offset(const Eigen::Vector3f& hips, const Eigen::Vector3f& origin, float body_yaw) {
+    const Eigen::Vector3f local = yaw_quat(-body_yaw) * Eigen::Vector3f(hips.x() - origin.x(), 0.f, hips.z() - origin.z());
+    return {local.x(), hips.y(), local.z()};
+}
+
+Eigen::Vector3f decode_root_offset(const Eigen::Vector3f& offset, const Eigen::Vector3f& origin, float body_yaw) {
+    const Eigen::Vector3f d = yaw_quat(body_yaw) * Eigen::Vector3f(offset.x(), 0.f, offset.z());
+    return {origin.x() + d.x(), offset.y(), origin.z() + d.z()};
+}
+
 }  // namespace intentbody

@@ -6,9 +6,13 @@
 // is expressed relative to the body heading frame: hips_in_vector = yaw_quat(-body_yaw) * hips_world,
 // so the pose does not depend on which way the user's seat faces. Other joints are local rotations.
 //
-// Root vector (root network output, 3 per model frame): (dx, y, dz). dx, dz = horizontal Hips
-// displacement since the previous model frame, expressed in the body heading frame (x right,
-// z backward, as OpenXR); y = absolute Hips height above the floor.
+// Root vector (root network output, 3 per model frame), by the model's root_output:
+//  - "step": (dx, y, dz). dx, dz = horizontal Hips displacement since the previous model frame,
+//    expressed in the body heading frame (x right, z backward, as OpenXR); the estimator sums them.
+//  - "seat_offset": (x, y, z). x, z = where the Hips are relative to the body frame's origin (the
+//    seat), in the body heading frame; nothing is summed, so nothing drifts. For seated intent,
+//    where every intended motion happens around the seat.
+// In both, y = absolute Hips height above the floor.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -38,5 +42,9 @@ Eigen::Vector3f encode_root_step(const Eigen::Vector3f& prev_hips_pos, const Eig
 // The next Hips world position from the previous one and a (dx, y, dz) step.
 Eigen::Vector3f apply_root_step(const Eigen::Vector3f& prev_hips_pos, const Eigen::Vector3f& step,
                                 float body_yaw);
+// (x, y, z) of the Hips relative to the body frame at `origin` (on the floor) with heading body_yaw,
+// and back.
+Eigen::Vector3f encode_root_offset(const Eigen::Vector3f& hips_pos, const Eigen::Vector3f& origin, float body_yaw);
+Eigen::Vector3f decode_root_offset(const Eigen::Vector3f& offset, const Eigen::Vector3f& origin, float body_yaw);
 
 }  // namespace intentbody

@@ -48,4 +48,12 @@ void forward_kinematics(const Skeleton& skeleton, const Eigen::Quaternionf* loca
 // Rest-pose world positions (all local rotations identity, root at its rest offset).
 std::vector<Eigen::Vector3f> rest_positions(const Skeleton& skeleton);
 
+// Where the trackers sit on the avatar (at the default 1.75 m size; scale with the body): the HMD
+// pose point in the Head joint's frame (~10 cm above and in front of it, between the eyes) and
+// each controller's grip point in its wrist's frame (in the palm); a controller's orientation is
+// its wrist's. One convention for everything that relates tracked points to joints (the operator
+// simulator, the estimator's head and hand fitting).
+inline Eigen::Vector3f hmd_offset() { return {0.f, 0.08f, -0.07f}; }
+inline Eigen::Vector3f grip_offset(bool left) { return {left ? -0.07f : 0.07f, -0.01f, 0.f}; }
+
 }  // namespace intentbody

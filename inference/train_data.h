@@ -6,8 +6,9 @@
 //   features[k]  the pose network's input (features.h)
 //   pose[k]      the target pose at that time, encoded by pose_codec (Hips relative to the seat
 //                frame's yaw at k, as the estimator decodes it)
-//   root[k]      the target root step (dx, y, dz) from frame k-1 to k in the seat frame at k
-//                (frame 0: dx = dz = 0), as the estimator applies it
+//   root[k]      root_output "step": the target root step (dx, y, dz) from frame k-1 to k in the
+//                seat frame at k (frame 0: dx = dz = 0), as the estimator applies it;
+//                "seat_offset": the target Hips relative to the seat frame at k
 // Target time: the target clip's time 0 is the recording's first sample.
 //
 // Where the target is in the room: in direct mode the user performs the motion, so the target is

@@ -250,7 +250,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         return j[key].get<std::string>();
     };
     static const char* known[] = {"hidden", "layers", "rotation", "feature_frame", "feature_set", "frame_rate_hz",
-                                  "mode", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
+                                  "mode", "root_output", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
                                   "root_iterations", "learning_rate", "final_learning_rate", "clip_norm",
                                   "warmup_frames", "root_input_noise", "fk_weight", "velocity_weight",
                                   "validate_every", "threads", "seed"};
@@ -269,6 +269,12 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     }
     get_num("frame_rate_hz", c.frame_rate_hz, 1.0, 1000.0);
     if (j.contains("mode")) c.mode = get_str("mode");
+    if (j.contains("root_output")) {
+        const std::string r = get_str("root_output");
+        if (r == "step") c.root_output = RootOutput::kStep;
+        else if (r == "seat_offset") c.root_output = RootOutput::kSeatOffset;
+        else bad(name, "root_output", "\"step\" or \"seat_offset\"", "\"" + r + "\"");
+    }
     if (j.contains("groups")) {
         if (!j["groups"].is_array()) bad(name, "groups", "an array of group names", j["groups"].dump());
         c.groups.clear();
@@ -312,6 +318,7 @@ std::string TrainConfig::to_json() const {
               {"feature_set", feature_set},
               {"frame_rate_hz", frame_rate_hz},
               {"mode", mode},
+              {"root_output", root_output == RootOutput::kSeatOffset ? "seat_offset" : "step"},
               {"groups", groups},
               {"validation_fraction", validation_fraction},
               {"batch", batch},
@@ -341,6 +348,7 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     model.meta.rotation = cfg.rotation;
     model.meta.feature_set = cfg.feature_set;
     model.meta.mode = cfg.mode;
+    model.meta.root_output = cfg.root_output;
     model.skeleton = default_skeleton();
 
     // Eligible clips, split by clip into training and validation (deterministic shuffle).

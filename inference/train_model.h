@@ -22,6 +22,7 @@ struct TrainConfig {
     std::string feature_set = "paper30";
     double frame_rate_hz = 30.0;
     std::string mode = "seated-intent";  // metadata only
+    RootOutput root_output = RootOutput::kStep;  // "root_output": "step" | "seat_offset" (pose_codec.h)
     // Data
     std::vector<std::string> groups = {"creator"};  // clips of these groups train; empty = all
     double validation_fraction = 0.1;

@@ -16,76 +16,6 @@ namespace {
 using Eigen::Quaternionf;
 using Eigen::Vector3f;
 
-// One-Euro filter (Casiez et al. 2012) on one scalar channel: a low-pass whose cutoff rises with
-// the signal's speed, so slow motion is smoothed and fast motion is not lagged.
-class OneEuro {
-public:
-    void configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {
-        min_cutoff_ = min_cutoff_hz;
-        beta_ = beta;
-        d_cutoff_ = d_cutoff_hz;
-    }
-    float filter(float x, float dt) {
-        if (!started_ || !(dt > 0.f)) {
-            started_ = true;
-            x_ = x;
-            dx_ = 0.f;
-            return x;
-        }
-        const float dx = (x - x_) / dt;
-        dx_ += alpha(d_cutoff_, dt) * (dx - dx_);
-        const float cutoff = min_cutoff_ + beta_ * std::fabs(dx_);
-        x_ += alpha(cutoff, dt) * (x - x_);
-        return x_;
-    }
-
-private:
-    static float alpha(float cutoff, float dt) {
-        const float tau = 1.f / (2.f * 3.14159265f * cutoff);
-        return 1.f / (1.f + tau / dt);
-    }
-    float min_cutoff_ = 1.f, beta_ = 0.f, d_cutoff_ = 1.f;
-    bool started_ = false;
-    float x_ = 0.f, dx_ = 0.f;
-};
-
-// Smooths a whole body: 3 channels per joint position, 4 per orientation (sign-aligned to the
-// previous output, renormalised). smoothing in (0, 1] maps to a minimum cutoff of 8 Hz * 0.05^s
-// (s = 0.5: 1.8 Hz, s = 1: 0.4 Hz) with speed coefficient beta = 0.5.
-class BodySmoother {
-public:
-    explicit BodySmoother(float smoothing) {
-        const float min_cutoff = 8.f * std::pow(0.05f, smoothing);
-        for (auto& f : p_) f.configure(min_cutoff, 0.5f, 1.f);
-        for (auto& f : q_) f.configure(min_cutoff, 0.5f, 1.f);
-    }
-    void apply(EstimatorWorker::Snapshot& s, float dt) {
-        for (int j = 0; j < kNumAvatarJoints; ++j) {
-            for (int c = 0; c < 3; ++c) s.p[j][c] = p_[3 * j + c].filter(s.p[j][c], dt);
-            float* q = s.q[j];
-            if (have_prev_ && q[0] * prev_q_[j][0] + q[1] * prev_q_[j][1] + q[2] * prev_q_[j][2] + q[3] * prev_q_[j][3] < 0.f)
-                for (int c = 0; c < 4; ++c) q[c] = -q[c];
-            float n = 0.f;
-            for (int c = 0; c < 4; ++c) {
-                q[c] = q_[4 * j + c].filter(q[c], dt);
-                n += q[c] * q[c];
-            }
-            n = std::sqrt(n);
-            for (int c = 0; c < 4; ++c) {
-                q[c] = n > 1e-6f ? q[c] / n : (c == 3 ? 1.f : 0.f);
-                prev_q_[j][c] = q[c];
-            }
-        }
-        have_prev_ = true;
-    }
-
-private:
-    std::array<OneEuro, 3 * kNumAvatarJoints> p_;
-    std::array<OneEuro, 4 * kNumAvatarJoints> q_;
-    float prev_q_[kNumAvatarJoints][4] = {};
-    bool have_prev_ = false;
-};
-
 bool to_snapshot(const BodyFrame& f, EstimatorWorker::Snapshot* out) {
     if (!f.valid || f.joint_count != kNumAvatarJoints) return false;
     out->t = f.t;
@@ -103,47 +33,6 @@ bool to_snapshot(const BodyFrame& f, EstimatorWorker::Snapshot* out) {
 }
 
 Quaternionf quat_of(const float* q) { return Quaternionf(q[3], q[0], q[1], q[2]); }
-void set_quat(float* out, const Quaternionf& q) {
-    out[0] = q.x();
-    out[1] = q.y();
-    out[2] = q.z();
-    out[3] = q.w();
-}
-Vector3f vec_of(const float* p) { return Vector3f(p[0], p[1], p[2]); }
-void set_vec(float* out, const Vector3f& p) {
-    out[0] = p.x();
-    out[1] = p.y();
-    out[2] = p.z();
-}
-
-// Standing-direct: the user's hands are where the avatar's hands must be. Two-bone IK on each arm
-// (upper arm, forearm) moves the wrist onto the tracked controller, keeping the elbow in the
-// plane the estimator chose and the bone lengths; the hand turns with the forearm. Out-of-reach
-// targets are approached along the same line (the arm straightens). No allocation.
-void reach_hand(EstimatorWorker::Snapshot& s, int arm, int forearm, int hand, const Vector3f& target) {
-    const Vector3f a = vec_of(s.p[arm]), b = vec_of(s.p[forearm]), c = vec_of(s.p[hand]);
-    const float l1 = (b - a).norm(), l2 = (c - b).norm();
-    Vector3f to_target = target - a;
-    float d = to_target.norm();
-    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return;
-    const Vector3f u = to_target / d;
-    d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
-    Vector3f v = (b - a) - u * u.dot(b - a);  // elbow direction, orthogonal to the reach line
-    if (v.norm() < 1e-5f) v = u.unitOrthogonal();
-    v.normalize();
-    const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
-    const Vector3f b2 = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
-    const Vector3f c2 = a + d * u;
-    const Quaternionf upper = Quaternionf::FromTwoVectors(b - a, b2 - a);
-    const Quaternionf lower = Quaternionf::FromTwoVectors(upper * (c - b), c2 - b2) * upper;
-    set_quat(s.q[arm], (upper * quat_of(s.q[arm])).normalized());
-    set_quat(s.q[forearm], (lower * quat_of(s.q[forearm])).normalized());
-    set_quat(s.q[hand], (lower * quat_of(s.q[hand])).normalized());
-    set_vec(s.p[forearm], b2);
-    set_vec(s.p[hand], c2);
-}
-
-
 // Slerp that also extrapolates (alpha > 1) along the same rotation.
 Quaternionf slerp_ext(const Quaternionf& a, Quaternionf b, float alpha) {
     if (a.dot(b) < 0.f) b.coeffs() = -b.coeffs();
@@ -165,11 +54,6 @@ Skeleton initial_skeleton(float user_height_m) {
 }
 
 }  // namespace
-
-void reach_hands(EstimatorWorker::Snapshot& s, const TrackingSample& in) {
-    if (in.flags & kLeftValid) reach_hand(s, kLeftArm, kLeftForeArm, kLeftHand, in.left.position);
-    if (in.flags & kRightValid) reach_hand(s, kRightArm, kRightForeArm, kRightHand, in.right.position);
-}
 
 EstimatorWorker::EstimatorWorker(const TrackingBuffer& input, WorkerOptions options)
     : input_(input), opt_(std::move(options)) {
@@ -280,6 +164,8 @@ void EstimatorWorker::run() {
         EstimatorOptions eo;
         eo.user_height_m = opt_.user_height_m;
         eo.seated = opt_.seated;
+        eo.hands_follow_controllers = opt_.hands_follow_controllers;
+        eo.smoothing = std::min(opt_.smoothing, 1.f);
         hidden = model.pose.hidden_size();
         est = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {
@@ -299,9 +185,6 @@ void EstimatorWorker::run() {
             hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct");
     status_.store(Status::kActive, std::memory_order_release);
 
-    std::unique_ptr<BodySmoother> smoother;
-    if (opt_.smoothing > 0.f) smoother = std::make_unique<BodySmoother>(std::min(opt_.smoothing, 1.f));
-    const float model_dt = float(1.0 / est->frame_rate_hz());
     const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));
     LogLimiter skip_log(3);
     uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
@@ -329,11 +212,7 @@ void EstimatorWorker::run() {
             if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
             last_flags_.store(s.flags, std::memory_order_relaxed);
             last_input_t_.store(s.t, std::memory_order_relaxed);
-            if (est->push(s, &frame) && to_snapshot(frame, &snap)) {
-                if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(snap, s);
-                if (smoother) smoother->apply(snap, model_dt);
-                publish(snap, s.flags);
-            }
+            if (est->push(s, &frame) && to_snapshot(frame, &snap)) publish(snap, s.flags);
         }
         consumed_.store(cursor, std::memory_order_release);
     }

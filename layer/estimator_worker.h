@@ -1,6 +1,7 @@
 // The estimator off the app's threads. One worker per session: a thread reads the session's
-// tracking buffer, runs the Estimator (inference/estimator.h), optionally smooths the output
-// (One-Euro filter) and publishes the latest two body frames in a seqlock. locate() - called from
+// tracking buffer, runs the Estimator (inference/estimator.h; it also smooths the body and, in
+// standing-direct mode, fits head and hands to the tracked points) and publishes the latest two
+// body frames in a seqlock. locate() - called from
 // any app thread, any number at once - copies them without locks or allocation and interpolates,
 // or extrapolates up to max_extrapolation_s, to the requested time.
 // A missing or corrupt model leaves the worker inactive (one clear log line); locate() then
@@ -26,8 +27,8 @@ namespace intentbody::layer {
 struct WorkerOptions {
     std::string model_path;           // .safetensors; "" = no model (inactive)
     bool seated = true;               // seated-intent (true) or standing-direct
-    // standing-direct only: two-bone IK puts the avatar's wrists on the tracked controllers.
-    bool hands_follow_controllers = true;
+    // EstimatorOptions (inference/estimator.h) of the same names:
+    bool hands_follow_controllers = true;  // standing-direct only: wrists on the controllers
     float user_height_m = 0.f;        // 0 = the model's skeleton as is
     float smoothing = 0.f;            // 0 = off, (0, 1] = One-Euro, stronger towards 1
     double max_extrapolation_s = 0.05;
@@ -113,9 +114,5 @@ private:
     std::atomic<bool> stop_{false};
     std::thread thread_;
 };
-
-// Standing-direct: moves each tracked hand's wrist onto its controller by two-bone IK (bone lengths
-// and the elbow's plane kept; out of reach: the arm straightens towards it). Used by the worker.
-void reach_hands(EstimatorWorker::Snapshot& s, const TrackingSample& input);
 
 }  // namespace intentbody::layer

@@ -3,7 +3,11 @@
 // the creator group vs the others, per motion class and per operator, MPJRE, jitter and foot
 // sliding (inference/eval.h). --baseline evaluates the model's mean pose instead (its networks'
 // output fixed at the training mean), the trivial reference a model must beat.
+// The estimator's post-processing (EstimatorOptions, inference/estimator.h) defaults to what the
+// layer runs; --smoothing S, --head-follow SECONDS, --head-follow-vertical
+// and --no-hand-ik change it, to tune it.
 #include <cstdio>
+#include <stdexcept>
 
 #include "cli.h"
 #include "inference/eval.h"
@@ -14,22 +18,47 @@ namespace {
 
 using namespace intentbody;
 
+float number_option(const cli::Args& args, const std::string& name, float fallback, float lo, float hi) {
+    const std::string v = cli::option(args, name);
+    if (v.empty()) return fallback;
+    size_t used = 0;
+    float x = 0.f;
+    try {
+        x = std::stof(v, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != v.size() || !(x >= lo && x <= hi))
+        throw std::invalid_argument(name + ": expected a number in [" + std::to_string(lo) + ", " +
+                                    std::to_string(hi) + "], found '" + v + "'");
+    return x;
+}
+
 int run_eval(const cli::Args& args) {
     const std::string model_path = cli::option(args, "--model"), data = cli::option(args, "--data");
     if (model_path.empty() || data.empty()) {
         std::fprintf(stderr, "usage: intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N] [--json] "
-                             "[--baseline]\n");
+                             "[--baseline] [--smoothing S] [--head-follow SECONDS] "
+                             "[--head-follow-vertical] [--no-hand-ik]\n");
         return 2;
     }
     Model model = load_model(model_path);
     if (cli::flag(args, "--baseline")) model = mean_pose_model(model);
     const auto clips = load_clips(data);
-    const EvalReport rep = evaluate(model, clips);
+    EvalOptions eo;
+    EstimatorOptions& est = eo.estimator;
+    est.smoothing = number_option(args, "--smoothing", est.smoothing, 0.f, 1.f);
+    est.head_follow_s = number_option(args, "--head-follow", est.head_follow_s, 0.f, 1e6f);
+    if (cli::flag(args, "--head-follow-vertical")) est.head_follow_vertical = true;
+    if (cli::flag(args, "--no-hand-ik")) est.hands_follow_controllers = false;
+    const EvalReport rep = evaluate(model, clips, eo);
     if (cli::flag(args, "--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
-        std::printf("model %s%s, data %s (%zu clips)\n\n%s", model_path.c_str(),
-                    cli::flag(args, "--baseline") ? " (mean-pose baseline)" : "", data.c_str(), clips.size(),
+        std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s\n\n%s",
+                    model_path.c_str(), cli::flag(args, "--baseline") ? " (mean-pose baseline)" : "", data.c_str(),
+                    clips.size(), est.smoothing, est.head_follow_s,
+                    est.head_follow_vertical ? " (vertical too)" : "", est.hands_follow_controllers ? "" : ", no hand IK",
                     report_table(rep).c_str());
     }
     return 0;

@@ -277,8 +277,10 @@ TEST(EstimatorWorker, StandingDirectPutsTheHandsOnTheControllers) {
     ASSERT_TRUE(buf.latest(&last));
     const Skeleton& s = w.rig().avatar;
     int reached = 0;
-    for (auto [hand, fore, arm, target] : {std::tuple{kLeftHand, kLeftForeArm, kLeftArm, last.left.position},
-                                           std::tuple{kRightHand, kRightForeArm, kRightArm, last.right.position}}) {
+    const float scale = s.height() / default_skeleton().height();
+    for (auto [hand, fore, arm, target] :
+         {std::tuple{kLeftHand, kLeftForeArm, kLeftArm, wrist_target(last.left, true, scale)},
+          std::tuple{kRightHand, kRightForeArm, kRightArm, wrist_target(last.right, false, scale)}}) {
         const float reach = s.offsets[fore].norm() + s.offsets[hand].norm();
         if ((target - p.p[arm]).norm() < reach - 0.01f) {
             EXPECT_LT((p.p[hand] - target).norm(), 0.03f) << "hand " << hand;
@@ -291,35 +293,4 @@ TEST(EstimatorWorker, StandingDirectPutsTheHandsOnTheControllers) {
         EXPECT_NEAR((p.p[hand] - p.p[fore]).norm(), s.offsets[hand].norm(), 1e-3f);
     }
     (void)reached;  // with a random model the scripted controllers may be out of reach
-}
-
-TEST(EstimatorWorker, ReachHandsPutsWristsOnReachableControllers) {
-    const Skeleton& s = default_skeleton();
-    std::array<Quaternionf, kNumAvatarJoints> local;
-    local.fill(Quaternionf::Identity());
-    local[kLeftArm] = quat_from_axis_angle(Vector3f(0.f, 0.f, 1.2f));    // arm down-ish
-    local[kLeftForeArm] = quat_from_axis_angle(Vector3f(0.f, 0.6f, 0.f));  // elbow bent
-    std::array<Vector3f, kNumAvatarJoints> p;
-    std::array<Quaternionf, kNumAvatarJoints> q;
-    forward_kinematics(s, local.data(), s.offsets[0], p.data(), q.data());
-    EstimatorWorker::Snapshot snap;
-    for (int j = 0; j < kNumAvatarJoints; ++j) {
-        for (int c = 0; c < 3; ++c) snap.p[j][c] = p[j][c];
-        snap.q[j][0] = q[j].x(), snap.q[j][1] = q[j].y(), snap.q[j][2] = q[j].z(), snap.q[j][3] = q[j].w();
-    }
-    TrackingSample in;
-    in.flags = kAllValid;
-    in.left.position = p[kLeftArm] + Vector3f(-0.1f, -0.2f, -0.3f);   // 0.37 m away: reachable
-    in.right.position = p[kRightArm] + Vector3f(2.f, 0.f, 0.f);      // far out: not reachable
-    reach_hands(snap, in);
-    auto P = [&](int j) { return Vector3f(snap.p[j][0], snap.p[j][1], snap.p[j][2]); };
-    EXPECT_LT((P(kLeftHand) - in.left.position).norm(), 1e-3f);
-    EXPECT_NEAR((P(kLeftForeArm) - P(kLeftArm)).norm(), s.offsets[kLeftForeArm].norm(), 1e-4f);
-    EXPECT_NEAR((P(kLeftHand) - P(kLeftForeArm)).norm(), s.offsets[kLeftHand].norm(), 1e-4f);
-    // Orientations follow the bones: the forearm's rest direction (-X), rotated, points at the wrist.
-    const Quaternionf qf(snap.q[kLeftForeArm][3], snap.q[kLeftForeArm][0], snap.q[kLeftForeArm][1], snap.q[kLeftForeArm][2]);
-    EXPECT_LT(((qf * Vector3f(-1.f, 0.f, 0.f)) - (P(kLeftHand) - P(kLeftForeArm)).normalized()).norm(), 1e-3f);
-    const float reach = s.offsets[kRightForeArm].norm() + s.offsets[kRightHand].norm();
-    EXPECT_NEAR((P(kRightHand) - P(kRightArm)).norm(), reach, 2e-3f);
-    EXPECT_GT(P(kRightHand).x(), p[kRightHand].x() - 1e-3f);  // straightened towards +X
 }

@@ -80,7 +80,11 @@ TEST(Estimator, StreamingEqualsOfflinePipeline) {
 
 TEST(Estimator, ScalesToUserHeight) {
     const Model m = random_model(16, 3);
-    Estimator tall(m), small(m, EstimatorOptions{1.50f});
+    EstimatorOptions o;
+    o.smoothing = 0.f;  // One-Euro adapts to speed, which scales with the body
+    EstimatorOptions os = o;
+    os.user_height_m = 1.50f;
+    Estimator tall(m, o), small(m, os);
     EXPECT_NEAR(small.skeleton().height(), 1.50f, 1e-5);
     BodyFrame a, b;
     for (int k = 0; k < 30; ++k) {
@@ -120,6 +124,51 @@ TEST(Estimator, SeatedStaysAtSeatStandingFollowsHead) {
     EXPECT_NEAR(a.positions[kHips].x(), 0.f, 0.06f);
     // Standing: the avatar's head is pulled under the user's head.
     EXPECT_NEAR(b.positions[kHead].x(), 1.f, 0.1f);
+}
+
+TEST(Estimator, SeatOffsetModelPlacesTheHipsRelativeToTheSeat) {
+    // A "seat_offset" root network that always says "0.3 m to the right of the seat, 0.9 m high":
+    // the Hips are there every frame (nothing is summed), wherever the frame started.
+    Model m = still_root_model(16, 5);
+    m.meta.root_output = RootOutput::kSeatOffset;
+    m.root.out_mean = Eigen::Vector3f(0.3f, 0.9f, 0.f);
+    EstimatorOptions o;
+    o.smoothing = 0.f;
+    Estimator est(m, o);
+    BodyFrame f;
+    for (int k = 0; k <= 900; ++k) est.push(seated_sample(k / 90.0, 2.f), &f);  // 10 s seated at x = 2
+    // Seat origin = the head's floor projection (x ~ 2, z ~ -0.1), facing -Z: right is +X.
+    EXPECT_NEAR(f.positions[kHips].x(), 2.3f, 0.06f);
+    EXPECT_NEAR(f.positions[kHips].y(), 0.9f, 1e-5f);
+    EXPECT_NEAR(f.positions[kHips].z(), -0.1f, 0.06f);
+}
+
+TEST(Estimator, StandingFitsHeadAndHandsToTheTrackedPoints) {
+    // Standing direct: whatever the network says, the avatar's Head joint sits under the headset
+    // (tracker mounts, skeleton.h) and reachable wrists on their controllers.
+    EstimatorOptions o;
+    o.seated = false;
+    Estimator est(random_model(16, 9), o);
+    BodyFrame f;
+    int checked = 0;
+    for (int k = 0; k <= 180; ++k) {
+        TrackingSample s = seated_sample(k / 90.0, 0.5f);
+        s.head.position.y() = 1.65f;
+        s.left.position = Eigen::Vector3f(0.2f, 1.3f, -0.35f);  // near the left shoulder
+        if (!est.push(s, &f)) continue;
+        // The frame is at the model time; compare with the sample the estimator resampled there.
+        TrackingSample at = seated_sample(f.t, 0.5f);
+        at.head.position.y() = 1.65f;
+        EXPECT_LT((f.positions[kHead] - head_joint_target(at.head, 1.f)).norm(), 0.02f) << f.t;
+        const Eigen::Vector3f goal = wrist_target(s.left, true, 1.f);
+        const float reach = (f.positions[kLeftForeArm] - f.positions[kLeftArm]).norm() +
+                            (f.positions[kLeftHand] - f.positions[kLeftForeArm]).norm();
+        if ((goal - f.positions[kLeftArm]).norm() < reach - 0.01f) {
+            EXPECT_LT((f.positions[kLeftHand] - goal).norm(), 0.01f);
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 10);
 }
 
 TEST(Estimator, HoldsOneCopyOfTheWeights) {

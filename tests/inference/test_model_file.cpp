@@ -61,6 +61,7 @@ TEST(ModelFile, SaveLoadRoundTrip) {
     Model m = random_model(8, 2, 2, RotationRep::kSixD, "paper30+ori");
     m.meta.frame_rate_hz = 60.0;
     m.meta.mode = "seated-intent";
+    m.meta.root_output = RootOutput::kSeatOffset;
     m.meta.feature_frame = FeatureFrame::kRoom;
     m.meta.provenance_json = R"({"command":"train","seed":4})";
     const std::string path = std::string(INTENTBODY_BINARY_DIR) + "/model_roundtrip.safetensors";
@@ -71,6 +72,7 @@ TEST(ModelFile, SaveLoadRoundTrip) {
     EXPECT_EQ(r.meta.feature_set, "paper30+ori");
     EXPECT_EQ(r.meta.feature_frame, FeatureFrame::kRoom);
     EXPECT_EQ(r.meta.mode, "seated-intent");
+    EXPECT_EQ(r.meta.root_output, RootOutput::kSeatOffset);
     EXPECT_EQ(json::parse(r.meta.provenance_json)["seed"], 4);
     EXPECT_EQ(r.skeleton.names, m.skeleton.names);
     EXPECT_EQ(r.skeleton.offsets, m.skeleton.offsets);
@@ -211,6 +213,7 @@ TEST(ModelFileCorrupt, MetadataFields) {
         {"rotation", "quaternion", "rotation: expected \"axis_angle\" or \"6d\", found \"quaternion\""},
         {"feature_frame", "world", "feature_frame"},
         {"feature_set", "paper54", "feature_set"},
+        {"root_output", "velocity", "root_output: expected \"step\" or \"seat_offset\", found \"velocity\""},
         {"provenance", "text", "provenance"},
     };
     for (const Case& c : cases) {

@@ -48,6 +48,19 @@ TEST(PoseCodec, RootStepInBodyFrame) {
     EXPECT_NEAR(moved.x(), 0.1f, 1e-6);
 }
 
+TEST(PoseCodec, RootOffsetFromTheSeat) {
+    const float yaw = -0.7f;
+    const Eigen::Vector3f seat(0.5f, 0.f, -1.f), hips(0.8f, 0.6f, -1.4f);
+    const Eigen::Vector3f off = encode_root_offset(hips, seat, yaw);
+    EXPECT_FLOAT_EQ(off.y(), 0.6f);
+    EXPECT_NEAR(std::hypot(off.x(), off.z()), 0.5f, 1e-6);
+    EXPECT_LT((decode_root_offset(off, seat, yaw) - hips).norm(), 1e-6);
+    // Facing -Z (yaw 0), hips 0.2 m to the user's right are x = +0.2; turned to face +X, the same
+    // offset lies towards +Z.
+    EXPECT_NEAR(encode_root_offset({0.2f, 1.f, 0.f}, {0.f, 0.f, 0.f}, 0.f).x(), 0.2f, 1e-7);
+    EXPECT_NEAR(decode_root_offset({0.2f, 1.f, 0.f}, {0.f, 0.f, 0.f}, -float(M_PI / 2)).z(), 0.2f, 1e-6);
+}
+
 TEST(PoseCodec, HipsHeadingFrame) {
     const Eigen::Quaternionf hips = yaw_quat(0.7f) * Eigen::Quaternionf(Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitX()));
     const Eigen::Quaternionf local = hips_in_body_frame(hips, 0.7f);

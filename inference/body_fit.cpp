@@ -1,0 +1,134 @@
+#include "inference/body_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace intentbody {
+
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+FitJoints::FitJoints(const Skeleton& s) {
+    head = s.index_of("Head");
+    const char* arms[2] = {"LeftArm", "RightArm"};
+    const char* forearms[2] = {"LeftForeArm", "RightForeArm"};
+    const char* hands[2] = {"LeftHand", "RightHand"};
+    for (int k = 0; k < 2; ++k) {
+        arm[k] = s.index_of(arms[k]);
+        forearm[k] = s.index_of(forearms[k]);
+        hand[k] = s.index_of(hands[k]);
+        // The chain must be arm -> forearm -> hand for two-bone IK.
+        if (arm[k] < 0 || forearm[k] < 0 || hand[k] < 0 || s.parents[size_t(forearm[k])] != arm[k] ||
+            s.parents[size_t(hand[k])] != forearm[k])
+            arm[k] = forearm[k] = hand[k] = -1;
+    }
+}
+
+Vector3f head_joint_target(const Pose& hmd, float scale) {
+    return hmd.position - hmd.orientation * (hmd_offset() * scale);
+}
+
+Vector3f wrist_target(const Pose& c, bool left, float scale) {
+    return c.position - c.orientation * (grip_offset(left) * scale);
+}
+
+Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool vertical, const FitJoints& j,
+                     BodyFrame* body) {
+    if (j.head < 0 || j.head >= body->joint_count || !(in.flags & kHeadValid)) return Vector3f::Zero();
+    Vector3f d = (head_joint_target(in.head, scale) - body->positions[size_t(j.head)]) * amount;
+    if (!vertical) d.y() = 0.f;
+    if (!d.allFinite()) return Vector3f::Zero();
+    for (int k = 0; k < body->joint_count; ++k) body->positions[size_t(k)] += d;
+    return d;
+}
+
+namespace {
+
+void reach_hand(BodyFrame* s, int arm, int forearm, int hand, const Vector3f& target) {
+    auto& P = s->positions;
+    auto& Q = s->orientations;
+    const Vector3f a = P[size_t(arm)], b = P[size_t(forearm)], c = P[size_t(hand)];
+    const float l1 = (b - a).norm(), l2 = (c - b).norm();
+    const Vector3f to_target = target - a;
+    float d = to_target.norm();
+    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return;
+    const Vector3f u = to_target / d;
+    d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
+    Vector3f v = (b - a) - u * u.dot(b - a);  // elbow direction, orthogonal to the reach line
+    if (v.norm() < 1e-5f) v = u.unitOrthogonal();
+    v.normalize();
+    const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
+    const Vector3f b2 = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
+    const Vector3f c2 = a + d * u;
+    const Quaternionf upper = Quaternionf::FromTwoVectors(b - a, b2 - a);
+    const Quaternionf lower = Quaternionf::FromTwoVectors(upper * (c - b), c2 - b2) * upper;
+    Q[size_t(arm)] = (upper * Q[size_t(arm)]).normalized();
+    Q[size_t(forearm)] = (lower * Q[size_t(forearm)]).normalized();
+    Q[size_t(hand)] = (lower * Q[size_t(hand)]).normalized();
+    P[size_t(forearm)] = b2;
+    P[size_t(hand)] = c2;
+}
+
+}  // namespace
+
+void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body) {
+    const Pose* c[2] = {&in.left, &in.right};
+    const uint32_t valid[2] = {kLeftValid, kRightValid};
+    for (int k = 0; k < 2; ++k)
+        if ((in.flags & valid[k]) && j.hand[k] >= 0 && j.hand[k] < body->joint_count)
+            reach_hand(body, j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale));
+}
+
+void OneEuro::configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {
+    min_cutoff_ = min_cutoff_hz;
+    beta_ = beta;
+    d_cutoff_ = d_cutoff_hz;
+    started_ = false;
+}
+
+float OneEuro::filter(float x, float dt) {
+    auto alpha = [dt](float cutoff) {
+        const float tau = 1.f / (2.f * 3.14159265f * cutoff);
+        return 1.f / (1.f + tau / dt);
+    };
+    if (!started_ || !(dt > 0.f)) {
+        started_ = true;
+        x_ = x;
+        dx_ = 0.f;
+        return x;
+    }
+    const float dx = (x - x_) / dt;
+    dx_ += alpha(d_cutoff_) * (dx - dx_);
+    x_ += alpha(min_cutoff_ + beta_ * std::fabs(dx_)) * (x - x_);
+    return x_;
+}
+
+BodySmoother::BodySmoother(float strength) : enabled_(strength > 0.f) {
+    const float min_cutoff = 8.f * std::pow(0.05f, std::min(strength, 1.f));
+    for (auto& f : p_) f.configure(min_cutoff, 0.5f, 1.f);
+    for (auto& f : q_) f.configure(min_cutoff, 0.5f, 1.f);
+}
+
+void BodySmoother::reset() {
+    for (auto& f : p_) f.reset();
+    for (auto& f : q_) f.reset();
+    have_prev_ = false;
+}
+
+void BodySmoother::apply(BodyFrame* body, float dt) {
+    if (!enabled_) return;
+    for (int j = 0; j < body->joint_count; ++j) {
+        const size_t J = size_t(j);
+        Vector3f& p = body->positions[J];
+        for (int c = 0; c < 3; ++c) p[c] = p_[3 * J + size_t(c)].filter(p[c], dt);
+        Quaternionf q = body->orientations[J];
+        if (have_prev_ && q.dot(prev_q_[J]) < 0.f) q.coeffs() = -q.coeffs();
+        for (int c = 0; c < 4; ++c) q.coeffs()[c] = q_[4 * J + size_t(c)].filter(q.coeffs()[c], dt);
+        const float n = q.norm();
+        q = n > 1e-6f ? Quaternionf(q.coeffs() / n) : Quaternionf::Identity();
+        body->orientations[J] = prev_q_[J] = q;
+    }
+    have_prev_ = true;
+}
+
+}  // namespace intentbody
