@@ -2,8 +2,8 @@
 // an app that uses all three body-tracking joint sets runs its frame loop, and every allocation
 // made on the app's thread during each per-frame call is counted (heap_counter.h replaces the C
 // allocator, so allocations in the loader, the layer and the runtime are all seen). After a
-// warm-up (the worker loads the model; the loader, the layer and the runtime set up lazily) not a
-// single allocation is allowed over the counted frames.
+// warm-up (the worker loads the model; the loader, the layer and the runtime set up lazily) no
+// allocation is allowed over the counted frames but the mock runtime's own (see kRuntimeObject).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -29,7 +29,7 @@ void* volatile g_sink = nullptr;
 // it is test code that allocates freely: in xrSyncActions (its input state, bound-path strings),
 // xrLocateSpace on action spaces and xrEndFrame. Its own allocations are counted and printed but
 // not held against the calls; every other allocation (the layer's, the loader's) must be zero.
-// The layer's calls down into the runtime therefore count as the runtime's, which is right.
+// What the runtime allocates when the layer calls down into it is the runtime's cost, and counts so.
 const char* const kRuntimeObject = "intentbody_mock_runtime";
 
 // The per-frame calls of the app, each with its own count.
@@ -56,10 +56,12 @@ XrResult counted(Counts* counts, Call call, F&& f) {
     region.stop();
     if (region.allocations() > 0) {
         counts->allocations[call] += region.allocations();
+        long runtime = 0;
         for (const auto& o : region.by_object()) {
             counts->by_object[call][o.object] += o.allocations;
-            if (o.object.find(kRuntimeObject) == std::string::npos) counts->not_runtime[call] += o.allocations;
+            if (o.object.find(kRuntimeObject) != std::string::npos) runtime += o.allocations;
         }
+        counts->not_runtime[call] += region.allocations() - runtime;
         if (counts->sites[call].empty()) counts->sites[call] = region.sites();
     }
     return r;
@@ -81,6 +83,7 @@ TEST(HeapCounter, SeesEveryKindOfAllocationOnThisThreadOnly) {
     heap_counter::Region region;
     phase = 1;
     while (phase.load() != 2) std::this_thread::yield();
+    other.join();
     EXPECT_EQ(region.allocations(), 0);
     {
         std::vector<int> v(100);
@@ -105,7 +108,6 @@ TEST(HeapCounter, SeesEveryKindOfAllocationOnThisThreadOnly) {
     ASSERT_EQ(objects.size(), 1u);  // all made by this test's own code
     EXPECT_EQ(objects[0].object, program_invocation_short_name);
     EXPECT_EQ(objects[0].allocations, 6);
-    other.join();
 }
 
 TEST_F(BodyTrackingHotPath, PerFrameCallsDoNotAllocateOnTheAppThread) {
