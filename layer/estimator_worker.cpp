@@ -166,6 +166,7 @@ void EstimatorWorker::run() {
         eo.seated = opt_.seated;
         eo.hands_follow_controllers = opt_.hands_follow_controllers;
         eo.smoothing = std::min(opt_.smoothing, 1.f);
+        eo.storage = opt_.storage;
         hidden = model.pose.hidden_size();
         est = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {
@@ -181,8 +182,8 @@ void EstimatorWorker::run() {
         rigs_.push_back(std::make_unique<BodyRig>(est->skeleton(), rig().generation + 1));
         rig_.store(rigs_.back().get(), std::memory_order_release);
     }
-    IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s)", opt_.model_path.c_str(),
-            hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct");
+    IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights)", opt_.model_path.c_str(),
+            hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct", storage_name(opt_.storage));
     status_.store(Status::kActive, std::memory_order_release);
 
     const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));
