@@ -1,6 +1,7 @@
 // A tiny direct-mode dataset made here, independent of the data pipeline: three parametric
 // motions on the default avatar (raise an arm, squat, lean), and the headset/controller samples a
-// user performing them would produce (the avatar's own head pose and hand positions, at 72 Hz).
+// user performing them would produce (the avatar's own head and hand poses, trackers at the
+// mounts of inference/skeleton.h, at 72 Hz).
 #pragma once
 #include <cmath>
 #include <string>
@@ -53,10 +54,11 @@ inline Recording perform(const MotionClip& clip, TrainRng& rng) {
         forward_kinematics(clip.skeleton, local.data(), root, wp.data(), wq.data());
         TrackingSample s;
         s.t = t;
-        s.head.position = wp[kHead];  // the headset at the head joint, as the estimator assumes
+        // The trackers where the avatar wears them (tracker mounts, inference/skeleton.h).
         s.head.orientation = wq[kHead];
-        s.left.position = wp[kLeftHand];
-        s.right.position = wp[kRightHand];
+        s.head.position = wp[kHead] + wq[kHead] * hmd_offset();
+        s.left.position = wp[kLeftHand] + wq[kLeftHand] * grip_offset(true);
+        s.right.position = wp[kRightHand] + wq[kRightHand] * grip_offset(false);
         s.left.orientation = wq[kLeftHand];
         s.right.orientation = wq[kRightHand];
         for (Pose* p : {&s.head, &s.left, &s.right})

@@ -35,8 +35,10 @@ TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
     const TrainResult r = train_model(train, tiny_config(), "", "{\"command\":\"test\"}");
     EXPECT_GT(r.training_clips, 8);
     EXPECT_GT(r.validation_clips, 0);
-    const EvalReport model = evaluate(r.model, test);
-    const EvalReport base = evaluate(mean_pose_model(r.model), test);
+    EvalOptions raw;  // what the networks learned, without the output smoothing's lag
+    raw.estimator.smoothing = 0.f;
+    const EvalReport model = evaluate(r.model, test, raw);
+    const EvalReport base = evaluate(mean_pose_model(r.model), test, raw);
     std::printf("toy held-out MPJPE: model %.2f cm, mean pose %.2f cm; MPJRE %.2f vs %.2f deg\n", model.overall.mpjpe_cm,
                 base.overall.mpjpe_cm, model.overall.mpjre_deg, base.overall.mpjre_deg);
     EXPECT_LT(model.overall.mpjpe_cm, 0.3 * base.overall.mpjpe_cm);
@@ -57,7 +59,7 @@ TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
     const auto prov = nlohmann::json::parse(back.meta.provenance_json);
     EXPECT_EQ(prov["command"], "test");
     EXPECT_EQ(prov["config"]["hidden"], 32);
-    EXPECT_NEAR(evaluate(back, test).overall.mpjpe_cm, model.overall.mpjpe_cm, 1e-3);
+    EXPECT_NEAR(evaluate(back, test, raw).overall.mpjpe_cm, model.overall.mpjpe_cm, 1e-3);
     std::filesystem::remove(path);
 }
 
