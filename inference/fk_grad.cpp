@@ -1,8 +1,6 @@
 #include "inference/fk_grad.h"
 
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "inference/pose_codec.h"
 #include "inference/rotation.h"
