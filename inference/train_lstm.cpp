@@ -118,6 +118,7 @@ struct LstmTrainer::Worker {
     int b0 = 0, b1 = 0;
     std::vector<LayerCache> layers;
     Eigen::MatrixXf x, yt, y, dy, dh, dh_below, dh_next, dc_next, dht, dct;
+    Eigen::ArrayXXf i_act;  // the input gate's activation, kept while its slot is overwritten
     std::vector<uint8_t> reset;
     Eigen::VectorXf w;
     NetworkWeights grad;
@@ -287,7 +288,7 @@ void LstmTrainer::Worker::run(const NetworkWeights& net, const SequenceChunk& ch
             // (and gates not yet overwritten).
             go = dht.array() * tc * go * (1.f - go);
             gf = dct.array() * cp * gf * (1.f - gf);
-            const Eigen::ArrayXXf i_act = gi;
+            i_act = gi;  // a member: sized once, not an allocation per time step
             gi = dct.array() * gg * i_act * (1.f - i_act);
             gg = dct.array() * i_act * (1.f - gg.square());
             dh_next.noalias() = W.w_hh.transpose() * G;
