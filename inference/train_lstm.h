@@ -1,7 +1,8 @@
 // Training of one network of the method (normalise -> stacked LSTM -> Linear, inference/model.h)
 // by truncated backpropagation through time, MSE loss in normalised output units (optionally plus
-// FK-position and velocity terms, ExtraLosses below), gradient-norm clipping and Adam. The same NetworkWeights the estimator streams with are trained in place, so
-// there is no conversion between a "training" and an "inference" model.
+// FK-position and velocity terms, ExtraLosses below), gradient-norm clipping and Adam. The same
+// NetworkWeights the estimator streams with are trained in place, so there is no conversion
+// between a "training" and an "inference" model.
 //
 // Data layout: a chunk of `steps` frames for `batch` parallel streams, column t * batch + b holds
 // stream b at step t. Streams carry their recurrent state from one chunk to the next (truncated
@@ -87,7 +88,8 @@ public:
 
     // Mean squared error (normalised units) over the chunk plus the extra terms (if set), and its
     // gradient into `out_grad` (same shapes as the network, overwritten). `state` is the state
-    // before the chunk and is advanced to the state after it. `out_grad` may be null (forward only: evaluation).
+    // before the chunk and is advanced to the state after it. `out_grad` may be null (forward
+    // only: evaluation).
     double loss_and_gradient(const SequenceChunk& chunk, StreamState& state, NetworkWeights* out_grad);
 
     // One optimisation step: loss_and_gradient, clip, Adam update. Returns the loss before the step.
