@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include "inference/skeleton.h"
+#include "inference/tracking.h"
 #include "loader_fixture.h"
 
 using namespace bt_test;
@@ -141,6 +143,60 @@ TEST_F(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
     ASSERT_EQ(f.destroy_fb(t), XR_SUCCESS);
     EXPECT_EQ(f.locate_fb(t, &l.info, &l.out), XR_ERROR_HANDLE_INVALID);
     EXPECT_EQ(f.destroy_fb(t), XR_ERROR_HANDLE_INVALID);
+}
+
+TEST_F(BodyTrackingLoader, StandingDirectHeadAndWristsAgreeWithTheTracking) {
+    // standing-direct: the located HEAD and wrist joints are where the headset and the controllers
+    // say (minus the tracker mounts of inference/skeleton.h, scaled to the user), whatever the
+    // (random) model estimates.
+    env.layer_config = layer_config(random_model_file(), "\"mode\": \"standing-direct\", \"user_height_m\": 1.75");
+    ASSERT_TRUE(start("direct-fit", {kFB}));
+    ASSERT_TRUE(app.attach_grip_actions());
+    const XrSpace grips[2] = {app.create_grip_space(0), app.create_grip_space(1)};
+    ASSERT_NE(grips[0], XR_NULL_HANDLE);
+    XrBodyTrackerFB t = create_fb(f, app);
+    FBLocate first(XR_BODY_JOINT_COUNT_FB, app.stage, 0);
+    ASSERT_TRUE(run_until_active(app, f, t, XR_BODY_JOINT_COUNT_FB, &first));
+    auto pose_of = [](const XrPosef& p) {
+        intentbody::Pose out;
+        out.position = Eigen::Vector3f(p.position.x, p.position.y, p.position.z);
+        out.orientation = Eigen::Quaternionf(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+        return out;
+    };
+    auto at = [](const XrBodyJointLocationFB& j) {
+        return Eigen::Vector3f(j.pose.position.x, j.pose.position.y, j.pose.position.z);
+    };
+    int checked = 0, wrists_on = 0, wrists_checked = 0;
+    for (int round = 0; round < 10; ++round) {
+        ASSERT_TRUE(app.run_frames(9, [&](XrTime) { xrSyncActions(app.session, &app.sync_info); }));
+        std::this_thread::sleep_for(std::chrono::milliseconds(60));  // the worker catches up
+        // Far in the past: the older of the two published frames, exactly as estimated, at its own time.
+        FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, app.last_time - 500'000'000);
+        ASSERT_EQ(f.locate_fb(t, &l.info, &l.out), XR_SUCCESS);
+        ASSERT_EQ(l.out.isActive, XR_TRUE);
+        XrSpaceLocation head{XR_TYPE_SPACE_LOCATION};
+        ASSERT_EQ(xrLocateSpace(app.view, app.stage, l.out.time, &head), XR_SUCCESS);
+        const Eigen::Vector3f head_goal = pose_of(head.pose).position -
+                                          pose_of(head.pose).orientation * intentbody::hmd_offset();
+        EXPECT_LT((at(l.joints[XR_BODY_JOINT_HEAD_FB]) - head_goal).norm(), 0.01f) << "round " << round;
+        ++checked;
+        const int wrist_joint[2] = {XR_BODY_JOINT_LEFT_HAND_WRIST_FB, XR_BODY_JOINT_RIGHT_HAND_WRIST_FB};
+        const int shoulder_joint[2] = {XR_BODY_JOINT_LEFT_ARM_UPPER_FB, XR_BODY_JOINT_RIGHT_ARM_UPPER_FB};
+        for (int h = 0; h < 2; ++h) {
+            XrSpaceLocation g{XR_TYPE_SPACE_LOCATION};
+            ASSERT_EQ(xrLocateSpace(grips[h], app.stage, l.out.time, &g), XR_SUCCESS);
+            const intentbody::Pose grip = pose_of(g.pose);
+            const Eigen::Vector3f goal = grip.position - grip.orientation * intentbody::grip_offset(h == 0);
+            // Reachable from the shoulder (arm ~0.55 m): the wrist must be on it.
+            if ((goal - at(l.joints[shoulder_joint[h]])).norm() > 0.45f) continue;
+            ++wrists_checked;
+            wrists_on += (at(l.joints[wrist_joint[h]]) - goal).norm() < 0.015f;
+        }
+    }
+    EXPECT_EQ(checked, 10);
+    EXPECT_GT(wrists_checked, 5);
+    EXPECT_EQ(wrists_on, wrists_checked);
+    ASSERT_EQ(f.destroy_fb(t), XR_SUCCESS);
 }
 
 TEST_F(BodyTrackingLoader, MetaFullBodyHasLegs) {
