@@ -13,7 +13,21 @@ FitJoints::FitJoints(const Skeleton& s) {
     const char* arms[2] = {"LeftArm", "RightArm"};
     const char* forearms[2] = {"LeftForeArm", "RightForeArm"};
     const char* hands[2] = {"LeftHand", "RightHand"};
+    const char* up_legs[2] = {"LeftUpLeg", "RightUpLeg"};
+    const char* legs[2] = {"LeftLeg", "RightLeg"};
+    const char* feet[2] = {"LeftFoot", "RightFoot"};
+    const char* toes[2] = {"LeftToeBase", "RightToeBase"};
+    const char* toe_ends[2] = {"LeftToe_End", "RightToe_End"};
     for (int k = 0; k < 2; ++k) {
+        up_leg[k] = s.index_of(up_legs[k]);
+        leg[k] = s.index_of(legs[k]);
+        foot[k] = s.index_of(feet[k]);
+        toe[k] = s.index_of(toes[k]);
+        toe_end[k] = s.index_of(toe_ends[k]);
+        if (up_leg[k] < 0 || leg[k] < 0 || foot[k] < 0 || toe[k] < 0 || s.parents[size_t(leg[k])] != up_leg[k] ||
+            s.parents[size_t(foot[k])] != leg[k] || s.parents[size_t(toe[k])] != foot[k])
+            up_leg[k] = leg[k] = foot[k] = toe[k] = -1;
+        if (toe[k] < 0 || (toe_end[k] >= 0 && s.parents[size_t(toe_end[k])] != toe[k])) toe_end[k] = -1;
         arm[k] = s.index_of(arms[k]);
         forearm[k] = s.index_of(forearms[k]);
         hand[k] = s.index_of(hands[k]);
@@ -44,29 +58,40 @@ Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool v
 
 namespace {
 
-void reach_hand(BodyFrame* s, int arm, int forearm, int hand, const Vector3f& target) {
-    auto& P = s->positions;
-    auto& Q = s->orientations;
-    const Vector3f a = P[size_t(arm)], b = P[size_t(forearm)], c = P[size_t(hand)];
+// Two-bone IK: moves joint c (child of b, child of a) to `target`, keeping |ab|, |bc| and the plane
+// of the bend; returns the new b and c and the rotations applied to the bones ab and bc.
+struct TwoBone {
+    Vector3f b, c;
+    Quaternionf upper, lower;
+};
+bool two_bone(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, TwoBone* out) {
     const float l1 = (b - a).norm(), l2 = (c - b).norm();
     const Vector3f to_target = target - a;
     float d = to_target.norm();
-    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return;
+    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return false;
     const Vector3f u = to_target / d;
     d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
-    Vector3f v = (b - a) - u * u.dot(b - a);  // elbow direction, orthogonal to the reach line
+    Vector3f v = (b - a) - u * u.dot(b - a);  // bend direction, orthogonal to the reach line
     if (v.norm() < 1e-5f) v = u.unitOrthogonal();
     v.normalize();
     const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
-    const Vector3f b2 = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
-    const Vector3f c2 = a + d * u;
-    const Quaternionf upper = Quaternionf::FromTwoVectors(b - a, b2 - a);
-    const Quaternionf lower = Quaternionf::FromTwoVectors(upper * (c - b), c2 - b2) * upper;
-    Q[size_t(arm)] = (upper * Q[size_t(arm)]).normalized();
-    Q[size_t(forearm)] = (lower * Q[size_t(forearm)]).normalized();
-    Q[size_t(hand)] = (lower * Q[size_t(hand)]).normalized();
-    P[size_t(forearm)] = b2;
-    P[size_t(hand)] = c2;
+    out->b = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
+    out->c = a + d * u;
+    out->upper = Quaternionf::FromTwoVectors(b - a, out->b - a);
+    out->lower = Quaternionf::FromTwoVectors(out->upper * (c - b), out->c - out->b) * out->upper;
+    return true;
+}
+
+void reach_hand(BodyFrame* s, int arm, int forearm, int hand, const Vector3f& target) {
+    auto& P = s->positions;
+    auto& Q = s->orientations;
+    TwoBone r;
+    if (!two_bone(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, &r)) return;
+    Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
+    Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
+    Q[size_t(hand)] = (r.lower * Q[size_t(hand)]).normalized();  // the hand turns with the forearm
+    P[size_t(forearm)] = r.b;
+    P[size_t(hand)] = r.c;
 }
 
 }  // namespace
@@ -77,6 +102,56 @@ void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, Body
     for (int k = 0; k < 2; ++k)
         if ((in.flags & valid[k]) && j.hand[k] >= 0 && j.hand[k] < body->joint_count)
             reach_hand(body, j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale));
+}
+
+void FootLock::reset() {
+    for (Foot& f : feet_) f = Foot{};
+}
+
+void FootLock::apply(const FitJoints& j, float scale, float dt, BodyFrame* body) {
+    auto& P = body->positions;
+    auto& Q = body->orientations;
+    const float ease = dt > 0.f && opt_.release_s > 0.f ? dt / opt_.release_s : 1.f;
+    for (int k = 0; k < 2; ++k) {
+        Foot& f = feet_[k];
+        if (j.toe[k] < 0 || j.toe[k] >= body->joint_count) continue;
+        const Vector3f toe = P[size_t(j.toe[k])];
+        const float speed = f.have_prev && dt > 0.f ? Vector3f(toe - f.prev_toe).cwiseProduct(Vector3f(1, 0, 1)).norm() / dt
+                                                    : 0.f;
+        f.prev_toe = toe;
+        f.have_prev = true;
+        const bool contact = toe.y() < opt_.contact_height_m * scale && speed < opt_.contact_speed_m_s;
+        Vector3f want = Vector3f::Zero();
+        if (f.pinned) {
+            want = f.pin - toe;
+            want.y() = 0.f;
+            if (!(toe.y() < opt_.contact_height_m * scale) || want.norm() > opt_.release_m * scale) f.pinned = false;
+        }
+        if (!f.pinned && contact && f.weight <= 0.f) {  // a new contact, once the last one has eased out
+            f.pinned = true;
+            f.pin = toe;
+            want = Vector3f::Zero();
+        }
+        if (f.pinned) {
+            f.weight = 1.f;
+            f.offset = want;
+        } else {
+            f.weight = std::max(0.f, f.weight - ease);
+        }
+        const Vector3f d = f.offset * f.weight;
+        if (!(d.squaredNorm() > 1e-10f) || !d.allFinite()) continue;
+        // Thigh and shin bend so the ankle moves by d; the foot keeps its orientation and moves along.
+        const int hip = j.up_leg[k], knee = j.leg[k], ankle = j.foot[k];
+        TwoBone r;
+        if (!two_bone(P[size_t(hip)], P[size_t(knee)], P[size_t(ankle)], P[size_t(ankle)] + d, &r)) continue;
+        const Vector3f moved = r.c - P[size_t(ankle)];
+        Q[size_t(hip)] = (r.upper * Q[size_t(hip)]).normalized();
+        Q[size_t(knee)] = (r.lower * Q[size_t(knee)]).normalized();
+        P[size_t(knee)] = r.b;
+        P[size_t(ankle)] = r.c;
+        P[size_t(j.toe[k])] += moved;
+        if (j.toe_end[k] >= 0) P[size_t(j.toe_end[k])] += moved;
+    }
 }
 
 void OneEuro::configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {

@@ -1,6 +1,7 @@
 // What the estimator does to a body after forward kinematics, so the layer and the evaluator see
-// the same body: fitting it to the tracked points (standing-direct: the avatar's head under the
-// headset, its wrists on the controllers) and smoothing it (One-Euro). All in the input samples'
+// the same body: smoothing it (One-Euro), fitting it to the tracked points (standing-direct: the
+// avatar's head under the headset, its wrists on the controllers) and to the floor (planted feet
+// stay put). All in the input samples'
 // world (base space); tracker mounts as in skeleton.h. No allocation anywhere here.
 #pragma once
 #include <Eigen/Core>
@@ -28,6 +29,8 @@ struct BodyFrame {
 struct FitJoints {
     int head = -1;
     int arm[2] = {-1, -1}, forearm[2] = {-1, -1}, hand[2] = {-1, -1};  // [0] left, [1] right
+    int up_leg[2] = {-1, -1}, leg[2] = {-1, -1}, foot[2] = {-1, -1}, toe[2] = {-1, -1};
+    int toe_end[2] = {-1, -1};  // optional
     explicit FitJoints(const Skeleton& s);
 };
 
@@ -46,6 +49,33 @@ Eigen::Vector3f anchor_head(const TrackingSample& in, float scale, float amount,
 // lengths and the elbow in the plane the estimator chose; out of reach, the arm straightens
 // towards it; the hand turns with the forearm.
 void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body);
+
+// Keeps feet that touch the floor where they touched it (no foot skating). A foot is in contact
+// while its toe joint is below contact_height_m and moves slower than contact_speed_m_s; then the
+// toe's horizontal position is pinned and two-bone IK on the leg (thigh, shin) moves the ankle by
+// the same horizontal offset, the foot keeping its orientation. A pin is let go when contact ends or
+// the leg would have to stretch more than release_m, easing out over release_s.
+class FootLock {
+public:
+    struct Options {
+        float contact_height_m = 0.05f, contact_speed_m_s = 0.25f, release_m = 0.12f, release_s = 0.2f;
+    };
+    FootLock() = default;
+    explicit FootLock(Options o) : opt_(o) {}
+    void reset();
+    void apply(const FitJoints& j, float scale, float dt, BodyFrame* body);
+
+private:
+    Options opt_;
+    struct Foot {
+        bool pinned = false;
+        float weight = 0.f;                                 // 1 pinned, easing to 0 after release
+        Eigen::Vector3f pin = Eigen::Vector3f::Zero();      // pinned toe position (x, z used)
+        Eigen::Vector3f offset = Eigen::Vector3f::Zero();   // last horizontal correction, for easing out
+        Eigen::Vector3f prev_toe = Eigen::Vector3f::Zero(); // estimated toe, previous frame
+        bool have_prev = false;
+    } feet_[2];
+};
 
 // One-Euro filter (Casiez et al. 2012) on one scalar: a low-pass whose cutoff rises with the
 // signal's speed, so slow motion is smoothed and fast motion is not lagged.

@@ -63,6 +63,7 @@ void Estimator::restart_state() {
     pose_net_.reset();
     root_net_.reset();
     smoother_.reset();
+    foot_lock_.reset();
     have_root_ = false;
 }
 
@@ -107,10 +108,9 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     out->joint_count = J;
     forward_kinematics(skeleton_, local_.data(), hips_, out->positions.data(), out->orientations.data());
     smoother_.apply(out, 1.f / rate);
-    if (!opt_.seated) {
-        hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
-        if (opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
-    }
+    if (!opt_.seated) hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
+    if (opt_.foot_lock) foot_lock_.apply(fit_, scale_, 1.f / rate, out);
+    if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
     out->t = s.t;
     out->valid = true;
 }

@@ -1,7 +1,8 @@
 // The streaming estimator: app-rate tracking samples in, full-body frames out at the model rate.
 //   resampler -> features -> pose network -> decode rotations -> root network (on the predicted
 //   pose vector) -> accumulate the root -> forward kinematics, scaled to the user -> smoothing ->
-//   fitting to the tracked head and hands (standing direct; body_fit.h).
+//   fitting to the tracked head (standing direct), the floor (foot lock) and the tracked hands
+//   (standing direct); body_fit.h.
 // The layer's worker and the evaluator both drive exactly this class.
 #pragma once
 #include <Eigen/Core>
@@ -33,6 +34,7 @@ struct EstimatorOptions {
     bool head_follow_vertical = true;
     bool hands_follow_controllers = true;
     float smoothing = 0.5f;  // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1
+    bool foot_lock = true;   // feet on the floor stay where they touched it (body_fit.h FootLock)
     WeightStorage storage = WeightStorage::kFloat32;
     ResamplerOptions resampler;
 };
@@ -72,6 +74,7 @@ private:
     std::vector<float> feat_, pose_out_, root_out_;
     FitJoints fit_;
     BodySmoother smoother_;
+    FootLock foot_lock_;
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     bool have_root_ = false;
     Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();

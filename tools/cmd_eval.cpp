@@ -4,8 +4,8 @@
 // sliding (inference/eval.h). --baseline evaluates the model's mean pose instead (its networks'
 // output fixed at the training mean), the trivial reference a model must beat.
 // The estimator's post-processing (EstimatorOptions, inference/estimator.h) defaults to what the
-// layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal
-// and --no-hand-ik change it, to tune it.
+// layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik and
+// --no-foot-lock change it, to tune it.
 #include <cstdio>
 #include <stdexcept>
 
@@ -39,7 +39,7 @@ int run_eval(const cli::Args& args) {
     if (model_path.empty() || data.empty()) {
         std::fprintf(stderr, "usage: intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N] [--json] "
                              "[--baseline] [--smoothing S] [--head-follow SECONDS] "
-                             "[--head-follow-horizontal] [--no-hand-ik]\n");
+                             "[--head-follow-horizontal] [--no-hand-ik] [--no-foot-lock]\n");
         return 2;
     }
     Model model = load_model(model_path);
@@ -51,14 +51,16 @@ int run_eval(const cli::Args& args) {
     est.head_follow_s = number_option(args, "--head-follow", est.head_follow_s, 0.f, 1e6f);
     if (cli::flag(args, "--head-follow-horizontal")) est.head_follow_vertical = false;
     if (cli::flag(args, "--no-hand-ik")) est.hands_follow_controllers = false;
+    if (cli::flag(args, "--no-foot-lock")) est.foot_lock = false;
     const EvalReport rep = evaluate(model, clips, eo);
     if (cli::flag(args, "--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
-        std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s\n\n%s",
+        std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s%s\n\n%s",
                     model_path.c_str(), cli::flag(args, "--baseline") ? " (mean-pose baseline)" : "", data.c_str(),
                     clips.size(), est.smoothing, est.head_follow_s,
                     est.head_follow_vertical ? "" : " (horizontal only)", est.hands_follow_controllers ? "" : ", no hand IK",
+                    est.foot_lock ? "" : ", no foot lock",
                     report_table(rep).c_str());
     }
     return 0;

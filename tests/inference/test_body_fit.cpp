@@ -140,3 +140,46 @@ TEST(BodyFit, SmootherCutsNoiseAndHoldsStillBodies) {
     }
     EXPECT_FALSE(BodySmoother(0.f).enabled());
 }
+
+TEST(BodyFit, FootLockKeepsAPlantedFootWhereItTouched) {
+    // A standing body whose root slides 0.5 cm per frame (15 cm/s at 30 Hz): the feet, on the
+    // floor, are pinned, the legs bend to keep them there (bone lengths kept); beyond release_m the
+    // pin is let go, the foot eases back to the estimate and is pinned anew there; a raised foot is
+    // never pinned.
+    const Skeleton& s = default_skeleton();
+    const FitJoints j(s);
+    std::array<Quaternionf, kNumAvatarJoints> local;
+    local.fill(Quaternionf::Identity());
+    local[kLeftUpLeg] = quat_from_axis_angle(Vector3f(0.3f, 0.f, 0.f));  // knee a little bent
+    local[kLeftLeg] = quat_from_axis_angle(Vector3f(-0.6f, 0.f, 0.f));
+    local[kLeftFoot] = quat_from_axis_angle(Vector3f(0.3f, 0.f, 0.f));
+    FootLock lock;
+    const float dt = 1.f / 30.f;
+    Vector3f pin = Vector3f::Zero();
+    bool released = false;
+    for (int k = 0; k < 40; ++k) {
+        BodyFrame f;
+        f.valid = true;
+        f.joint_count = s.size();
+        Vector3f root = s.offsets[0];
+        root.y() -= 0.02f;  // the bent leg's toe just above the floor
+        root.x() += 0.005f * float(k);
+        forward_kinematics(s, local.data(), root, f.positions.data(), f.orientations.data());
+        f.positions[kRightToeBase].y() = 0.2f;  // the right foot is in the air
+        const Vector3f estimated_right = f.positions[kRightToeBase];
+        const Vector3f estimated = f.positions[kLeftToeBase];
+        ASSERT_LT(estimated.y(), 0.05f);
+        lock.apply(j, 1.f, dt, &f);
+        EXPECT_EQ(f.positions[kRightToeBase], estimated_right);
+        if (k == 0) pin = f.positions[kLeftToeBase];
+        const float moved = 0.005f * float(k);
+        if (moved < 0.11f) {  // pinned
+            EXPECT_LT(Vector3f(f.positions[kLeftToeBase] - pin).cwiseProduct(Vector3f(1, 0, 1)).norm(), 2e-3f) << k;
+            EXPECT_NEAR((f.positions[kLeftLeg] - f.positions[kLeftUpLeg]).norm(), s.offsets[kLeftLeg].norm(), 1e-4f);
+            EXPECT_NEAR((f.positions[kLeftFoot] - f.positions[kLeftLeg]).norm(), s.offsets[kLeftFoot].norm(), 1e-4f);
+        } else if (moved > 0.125f && (f.positions[kLeftToeBase] - estimated).norm() < 1e-3f) {
+            released = true;  // let go, eased out, and pinned again where the estimate is now
+        }
+    }
+    EXPECT_TRUE(released);
+}
