@@ -77,14 +77,14 @@ Config parse_config(const std::string& text, const std::string& name, const std:
     }
     const Reader r{doc, name, out_messages};
     static const char* kKeys[] = {"record", "log_level", "log_file", "model", "mode", "user_height_m",
-                                  "weights", "smoothing", "extensions", "override_runtime_body_tracking"};
+                                  "weights", "smoothing", "foot_lock", "extensions", "override_runtime_body_tracking"};
     for (auto it = doc.begin(); it != doc.end(); ++it) {
         bool known = false;
         for (const char* k : kKeys) known = known || it.key() == k;
         if (!known && it.key().rfind("_", 0) != 0 && out_messages)  // "_comment"-style keys are allowed
             out_messages->push_back(name + ": unknown key \"" + it.key() +
                                     "\" ignored (known: record, log_level, log_file, model, mode, user_height_m, "
-                                    "weights, smoothing, extensions, override_runtime_body_tracking)");
+                                    "weights, smoothing, foot_lock, extensions, override_runtime_body_tracking)");
     }
     r.string("record", &cfg.record);
     r.string("log_file", &cfg.log_file);
@@ -104,6 +104,7 @@ Config parse_config(const std::string& text, const std::string& name, const std:
         else r.bad("weights", "one of the strings \"fp32\", \"bf16\", \"int8\"", *v);
     }
     r.number("smoothing", 0.0, 1.0, &cfg.smoothing);
+    r.boolean("foot_lock", &cfg.foot_lock);
     r.boolean("override_runtime_body_tracking", &cfg.override_runtime_body_tracking);
     if (const json* v = r.get("extensions")) {
         bool ok = v->is_array();

@@ -167,6 +167,7 @@ void EstimatorWorker::run() {
         eo.hands_follow_controllers = opt_.hands_follow_controllers;
         eo.smoothing = std::min(opt_.smoothing, 1.f);
         eo.storage = opt_.storage;
+        eo.foot_lock = opt_.foot_lock;
         hidden = model.pose.hidden_size();
         est = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {

@@ -33,6 +33,7 @@ struct WorkerOptions {
     float user_height_m = 0.f;        // 0 = the model's skeleton as is
     float smoothing = 0.f;            // 0 = off, (0, 1] = One-Euro, stronger towards 1
     WeightStorage storage = WeightStorage::kFloat32;
+    bool foot_lock = true;
     double max_extrapolation_s = 0.05;
     double stale_after_s = 0.5;       // no input newer than this before the requested time: inactive
     double max_backlog_s = 0.2;       // behind by more than this: skip to the newest input

@@ -24,7 +24,7 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     std::vector<std::string> msgs;
     const Config c = parse_config(R"({
         "record": "rec.csv", "log_level": "debug", "log_file": "/tmp/x.log", "model": "../models/m.safetensors",
-        "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8",
+        "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8", "foot_lock": false,
         "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
                                   "cfg.json", "/etc/ib", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
@@ -36,6 +36,7 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_DOUBLE_EQ(c.user_height_m, 1.82);
     EXPECT_DOUBLE_EQ(c.smoothing, 0.25);
     EXPECT_EQ(c.weights, "int8");
+    EXPECT_FALSE(c.foot_lock);
     ASSERT_EQ(c.extensions.size(), 1u);
     EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
     EXPECT_TRUE(c.override_runtime_body_tracking);
@@ -46,9 +47,9 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     const Config d;
     const Config c = parse_config(R"({"record": 3, "log_level": "loud", "mode": "flying", "user_height_m": "tall",
         "smoothing": 2, "extensions": ["XR_FOO"], "override_runtime_body_tracking": "yes", "model": [],
-        "weights": "fp16"})",
+        "weights": "fp16", "foot_lock": 1})",
                                   "bad.json", "/x", &msgs);
-    EXPECT_EQ(msgs.size(), 9u);
+    EXPECT_EQ(msgs.size(), 10u);
     EXPECT_TRUE(any_contains(msgs, "bad.json: key \"record\" must be a string (found 3)"));
     EXPECT_TRUE(any_contains(msgs, "key \"log_level\" must be one of the strings"));
     EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be the string \"seated-intent\" or \"standing-direct\""));
@@ -58,6 +59,7 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_TRUE(any_contains(msgs, "key \"override_runtime_body_tracking\" must be true or false"));
     EXPECT_TRUE(any_contains(msgs, "key \"model\" must be a string"));
     EXPECT_TRUE(any_contains(msgs, "key \"weights\" must be one of the strings \"fp32\", \"bf16\", \"int8\""));
+    EXPECT_TRUE(any_contains(msgs, "key \"foot_lock\" must be true or false"));
     EXPECT_EQ(c.record, "");
     EXPECT_EQ(c.log_level, d.log_level);
     EXPECT_EQ(c.mode, d.mode);
