@@ -17,8 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "inference/estimator.h"
+#include "bench_models.h"
 #include "bench_motion.h"
+#include "inference/estimator.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -120,15 +121,7 @@ BENCHMARK(BM_Frame)->Apply(frame_args);
 // INTENTBODY_BENCH_MODEL=a.safetensors[,b.safetensors...] adds BM_ModelFile/<path>/<storage>: the
 // same frame on a model file, e.g. the weights benchmarks/peers/run_peers exports for its peers.
 static const bool kModelFileBenchmarks = [] {
-    const char* env = std::getenv("INTENTBODY_BENCH_MODEL");
-    if (!env) return false;
-    std::string list = env;
-    for (size_t at = 0; at <= list.size();) {
-        const size_t end = std::min(list.find(',', at), list.size());
-        const std::string path = list.substr(at, end - at);
-        at = end + 1;
-        if (path.empty()) continue;
-        auto model = std::make_shared<Model>(load_model(path));
+    for (const auto& [path, model] : bench_model_files()) {
         for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
             benchmark::RegisterBenchmark(("BM_ModelFile/" + path + "/" + storage_name(st)).c_str(),
                                          [model, st](benchmark::State& s) { run_frames(s, *model, st); })

@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "bench_models.h"
 #include "bench_motion.h"
 #include "inference/estimator.h"
 #include "inference/model_file.h"
@@ -64,15 +65,7 @@ BENCHMARK(BM_StorageAccuracy)
     ->Unit(benchmark::kMillisecond);
 
 static const bool kModelFileAccuracy = [] {
-    const char* env = std::getenv("INTENTBODY_BENCH_MODEL");
-    if (!env) return false;
-    const std::string list = env;
-    for (size_t at = 0; at <= list.size();) {
-        const size_t end = std::min(list.find(',', at), list.size());
-        const std::string path = list.substr(at, end - at);
-        at = end + 1;
-        if (path.empty()) continue;
-        auto model = std::make_shared<Model>(load_model(path));
+    for (const auto& [path, model] : bench_model_files()) {
         for (WeightStorage st : {WeightStorage::kBFloat16, WeightStorage::kInt8})
             benchmark::RegisterBenchmark(("BM_StorageAccuracyFile/" + path + "/" + storage_name(st)).c_str(),
                                          [model, st](benchmark::State& s) { compare(s, *model, st); })
