@@ -22,6 +22,8 @@ void accumulate(EvalMetrics& into, const EvalMetrics& m) {
     mix(into.mpjre_deg, m.mpjre_deg);
     mix(into.mpjve_cm_s, m.mpjve_cm_s);
     mix(into.hand_error_cm, m.hand_error_cm);
+    mix(into.upper_body_cm, m.upper_body_cm);
+    mix(into.lower_body_cm, m.lower_body_cm);
     mix(into.jitter, m.jitter);
     mix(into.jitter_gt, m.jitter_gt);
     mix(into.foot_sliding_cm_s, m.foot_sliding_cm_s);
@@ -38,6 +40,8 @@ nlohmann::json metrics_json(const EvalMetrics& m) {
             {"mpjre_deg", m.mpjre_deg},
             {"mpjve_cm_s", m.mpjve_cm_s},
             {"hand_error_cm", m.hand_error_cm},
+            {"upper_body_cm", m.upper_body_cm},
+            {"lower_body_cm", m.lower_body_cm},
             {"jitter", m.jitter},
             {"jitter_gt", m.jitter_gt},
             {"foot_sliding_cm_s", m.foot_sliding_cm_s},
@@ -105,6 +109,10 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     m.mpjre_deg = mpjre_deg(pred, gt);
     m.mpjve_cm_s = pred.frames > 1 ? mpjve_cm_s(pred, gt) : 0.0;
     m.hand_error_cm = joint_error_cm(pred, gt, {kLeftHand, kRightHand});
+    std::vector<int> upper, lower;
+    for (int j = 0; j < J; ++j) (j == kHips || j >= kLeftUpLeg ? lower : upper).push_back(j);
+    m.upper_body_cm = joint_error_cm(pred, gt, upper);
+    m.lower_body_cm = joint_error_cm(pred, gt, lower);
     m.jitter = pred.frames > 3 ? intentbody::jitter(pred) : 0.0;
     m.jitter_gt = gt.frames > 3 ? intentbody::jitter(gt) : 0.0;
     const std::vector<int> feet = {kLeftToeBase, kRightToeBase};
@@ -179,18 +187,18 @@ std::string report_table(const EvalReport& r) {
     for (const auto& g : groups) add(" %10.2f", r.by_group.at(g).mpjpe_cm);
     add(" %10.2f\n\n", r.overall.mpjpe_cm);
 
-    add("%-12s %8s %6s %8s %8s %8s %8s %9s %9s %8s %8s\n", "group", "frames", "clips", "MPJPE", "rootrel", "MPJRE",
-        "hands", "jitter", "jitterGT", "slide", "slideGT");
+    add("%-12s %8s %6s %8s %8s %8s %8s %8s %8s %9s %9s %8s %8s\n", "group", "frames", "clips", "MPJPE", "rootrel",
+        "upper", "lower", "MPJRE", "hands", "jitter", "jitterGT", "slide", "slideGT");
     auto row = [&](const std::string& name, const EvalMetrics& m) {
-        add("%-12s %8lld %6d %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %8.2f %8.2f\n", name.c_str(), m.frames, m.clips,
-            m.mpjpe_cm, m.mpjpe_root_relative_cm, m.mpjre_deg, m.hand_error_cm, m.jitter, m.jitter_gt,
+        add("%-12s %8lld %6d %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %8.2f %8.2f\n", name.c_str(), m.frames,
+            m.clips, m.mpjpe_cm, m.mpjpe_root_relative_cm, m.upper_body_cm, m.lower_body_cm, m.mpjre_deg, m.hand_error_cm, m.jitter, m.jitter_gt,
             m.foot_sliding_cm_s, m.foot_sliding_gt_cm_s);
     };
     for (const auto& [g, m] : r.by_group) row(g, m);
     row("all", r.overall);
     add("\nper operator\n");
     for (const auto& [op, m] : r.by_operator) row(op, m);
-    add("\n(cm; MPJRE deg; jitter m/s^3; foot sliding cm/s; GT = the target's own value)\n");
+    add("\n(cm; upper = Spine to the hands, lower = Hips and legs; MPJRE deg; jitter m/s^3; foot sliding cm/s; GT = the target's own value)\n");
     return out;
 }
 

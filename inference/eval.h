@@ -24,6 +24,7 @@ struct EvalMetrics {
     long long frames = 0;
     int clips = 0;
     double mpjpe_cm = 0, mpjpe_root_relative_cm = 0, mpjre_deg = 0, mpjve_cm_s = 0, hand_error_cm = 0;
+    double upper_body_cm = 0, lower_body_cm = 0;  // MPJPE of Spine..hands / of Hips and legs
     double jitter = 0, jitter_gt = 0;                   // m/s^3
     double foot_sliding_cm_s = 0, foot_sliding_gt_cm_s = 0;
 };

@@ -47,8 +47,14 @@ TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
     EXPECT_EQ(model.by_group.count("heldout"), 1u);
     EXPECT_EQ(model.overall.clips, 6);
 
+    // The body-part split covers the 25 joints: 14 upper (Spine to the hands), 11 lower (Hips, legs).
+    EXPECT_NEAR(model.overall.mpjpe_cm, (14 * model.overall.upper_body_cm + 11 * model.overall.lower_body_cm) / 25,
+                1e-6 * model.overall.mpjpe_cm);
+    EXPECT_GT(model.overall.lower_body_cm, 0.0);
+
     const auto j = nlohmann::json::parse(report_json(model));
-    for (const char* k : {"mpjpe_cm", "mpjre_deg", "jitter", "groups", "per_clip"}) EXPECT_TRUE(j.contains(k)) << k;
+    for (const char* k : {"mpjpe_cm", "mpjre_deg", "jitter", "groups", "per_clip", "upper_body_cm", "lower_body_cm"})
+        EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_EQ(j["per_clip"].size(), 6u);
     EXPECT_NE(report_table(model).find("squat"), std::string::npos);
 
@@ -61,6 +67,19 @@ TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
     EXPECT_EQ(prov["config"]["hidden"], 32);
     EXPECT_NEAR(evaluate(back, test, raw).overall.mpjpe_cm, model.overall.mpjpe_cm, 1e-3);
     std::filesystem::remove(path);
+}
+
+TEST(TrainEval, InputNoiseIsDeterministicAndChangesTraining) {
+    const auto train = toy::dataset(2, 11, "A", "creator");
+    TrainConfig c = tiny_config();
+    c.pose_iterations = 20;
+    c.root_iterations = 0;
+    const Model plain = train_model(train, c, "", "{}").model;
+    c.input_noise = 0.3f;
+    const Model a = train_model(train, c, "", "{}").model;
+    const Model b = train_model(train, c, "", "{}").model;
+    EXPECT_EQ(a.pose.fc.weight, b.pose.fc.weight);  // same seed, same noise
+    EXPECT_GT((a.pose.fc.weight - plain.pose.fc.weight).norm(), 1e-4f);
 }
 
 TEST(TrainEval, CheckpointResumesAndRefusesAnotherConfig) {
