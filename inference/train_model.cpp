@@ -252,7 +252,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     static const char* known[] = {"hidden", "layers", "rotation", "feature_frame", "feature_set", "frame_rate_hz",
                                   "mode", "root_output", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
                                   "root_iterations", "learning_rate", "final_learning_rate", "clip_norm",
-                                  "warmup_frames", "root_input_noise", "fk_weight", "velocity_weight",
+                                  "warmup_frames", "root_input_noise", "input_noise", "fk_weight", "velocity_weight",
                                   "validate_every", "threads", "seed"};
     for (auto it = j.begin(); it != j.end(); ++it)
         if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return it.key() == k; }) ==
@@ -293,6 +293,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     get_num("clip_norm", c.clip_norm, 0.0, 1e6);
     get_int("warmup_frames", c.warmup_frames, 0);
     get_num("root_input_noise", c.root_input_noise, 0.0, 10.0);
+    get_num("input_noise", c.input_noise, 0.0, 10.0);
     get_num("fk_weight", c.fk_weight, 0.0, 1e6);
     get_num("velocity_weight", c.velocity_weight, 0.0, 1e6);
     get_int("validate_every", c.validate_every, 1);
@@ -336,6 +337,7 @@ std::string TrainConfig::to_json() const {
     // Written only when used, so configs without them keep their JSON (and their checkpoints).
     if (fk_weight != 0.f) j["fk_weight"] = f(fk_weight);
     if (velocity_weight != 0.f) j["velocity_weight"] = f(velocity_weight);
+    if (input_noise != 0.f) j["input_noise"] = f(input_noise);
     return j.dump();
 }
 
@@ -408,7 +410,9 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
         extra.velocity_weight = cfg.velocity_weight;
         extra.skeleton = model.skeleton;
         extra.rotation = cfg.rotation;
-        train_network("pose", model.pose, ps, cfg.pose_iterations, cfg, tr_f, tr_p, va_f, va_p, Eigen::VectorXf(), extra,
+        const Eigen::VectorXf noise = model.pose.in_std * cfg.input_noise;
+        train_network("pose", model.pose, ps, cfg.pose_iterations, cfg, tr_f, tr_p, va_f, va_p,
+                      cfg.input_noise > 0 ? noise : Eigen::VectorXf(), extra,
                       cfg.seed * 7 + 1, [&](int) { save(0); }, progress);
         copy_tensors(ps.current, model.pose);
         phase = 1;

@@ -48,8 +48,12 @@ void expect_gradient_matches(RotationRep rep, const ExtraLosses& ex, uint64_t se
     NetworkWeights grad = zeros_like(net);
     StreamState s = s0;
     trainer.loss_and_gradient(chunk, s, &grad);
-    if (ex.fk_weight > 0) EXPECT_GT(trainer.last_loss_terms().fk_m2, 1e-3);
-    if (ex.velocity_weight > 0) EXPECT_GT(trainer.last_loss_terms().velocity, 1e-3);
+    if (ex.fk_weight > 0) {
+        EXPECT_GT(trainer.last_loss_terms().fk_m2, 1e-3);
+    }
+    if (ex.velocity_weight > 0) {
+        EXPECT_GT(trainer.last_loss_terms().velocity, 1e-3);
+    }
     auto loss_at = [&] {
         StreamState st = s0;
         return trainer.loss_and_gradient(chunk, st, nullptr);
@@ -241,6 +245,12 @@ TEST(TrainExtraLoss, ConfigKeys) {
     const TrainConfig zero = TrainConfig::from_json(R"({"fk_weight": 0, "velocity_weight": 0})", "z");
     EXPECT_EQ(zero.to_json(), TrainConfig{}.to_json());
     EXPECT_EQ(TrainConfig{}.to_json().find("fk_weight"), std::string::npos);
+    // The pose network's input noise: same rule (absent while 0), range-checked.
+    const TrainConfig noisy = TrainConfig::from_json(R"({"input_noise": 0.2})", "n");
+    EXPECT_EQ(noisy.input_noise, 0.2f);
+    EXPECT_EQ(TrainConfig::from_json(noisy.to_json(), "n2").input_noise, 0.2f);
+    EXPECT_EQ(TrainConfig::from_json(R"({"input_noise": 0})", "n0").to_json(), TrainConfig{}.to_json());
+    EXPECT_NE(config_error(R"({"input_noise": 11})").find("input_noise: expected a number in [0"), std::string::npos);
 
     std::string e = config_error(R"({"fk_weight": -1})");
     EXPECT_NE(e.find("cfg.json: fk_weight: expected a number in [0"), std::string::npos) << e;
