@@ -57,7 +57,7 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
     if (!started_) {
         for (int k = 0; k < 3; ++k)
             for (int a = 0; a < 3; ++a) hist_[k][a] = p[k];
-        if (frame_ == FeatureFrame::kBodyRelative) {
+        if (frame_ != FeatureFrame::kRoom) {
             seat_.origin = Eigen::Vector3f(p[0].x(), 0.f, p[0].z());
             seat_.yaw = std::isfinite(head_heading) ? head_heading : 0.f;
         }
@@ -68,8 +68,10 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
             hist_[k][1] = hist_[k][0];
             hist_[k][0] = p[k];
         }
-        if (frame_ == FeatureFrame::kBodyRelative) {
-            const float alpha = float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS)));
+        if (frame_ != FeatureFrame::kRoom) {
+            // "body" follows with time constant kSeatTimeConstantS, "head" at once.
+            const float alpha =
+                frame_ == FeatureFrame::kHead ? 1.f : float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS)));
             const Eigen::Vector3f target(p[0].x(), 0.f, p[0].z());
             if (target.allFinite()) seat_.origin += alpha * (target - seat_.origin);
             if (std::isfinite(head_heading))

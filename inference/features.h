@@ -19,8 +19,10 @@
 // both low-pass filtered with time constant kSeatTimeConstantS (yaw unwrapped), starting at the
 // first sample after reset(). Positions are p_body = R_y(-yaw) (p_room - origin); heights stay
 // absolute (floor y = 0), so sitting vs standing shows; leaning and turning the head show up as
-// offsets because the frame follows only slowly. Feature frame "room": the raw base-space values
-// of the paper (no origin or yaw removed).
+// offsets because the frame follows only slowly. Feature frame "head": the same frame without the
+// lag (origin = the head's floor point, yaw = its heading, every frame), for a user who walks:
+// the hands and the head's tilt are then relative to the head wherever it goes. Feature frame
+// "room": the raw base-space values of the paper (no origin or yaw removed).
 #pragma once
 #include <Eigen/Core>
 #include <string>

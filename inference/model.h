@@ -38,7 +38,17 @@ struct NetworkWeights {
     int output_size() const { return int(fc.bias.size()); }
 };
 
-enum class FeatureFrame { kBodyRelative, kRoom };      // metadata "feature_frame": "body" | "room"
+// metadata "feature_frame": "body" (follows the seat slowly) | "room" | "head" (follows the head at once)
+enum class FeatureFrame { kBodyRelative, kRoom, kHead };
+inline constexpr const char* kFeatureFrameChoices = "\"body\", \"room\" or \"head\"";
+inline const char* feature_frame_name(FeatureFrame f) {
+    return f == FeatureFrame::kRoom ? "room" : f == FeatureFrame::kHead ? "head" : "body";
+}
+inline bool parse_feature_frame(const std::string& s, FeatureFrame* out) {
+    for (FeatureFrame f : {FeatureFrame::kBodyRelative, FeatureFrame::kRoom, FeatureFrame::kHead})
+        if (s == feature_frame_name(f)) return *out = f, true;
+    return false;
+}
 enum class RotationRep { kAxisAngle, kSixD };          // metadata "rotation": "axis_angle" | "6d"
 // What the root network's (x, z) mean (pose_codec.h); metadata "root_output", absent = "step".
 enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"

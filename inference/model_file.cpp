@@ -207,10 +207,9 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     m.meta.frame_rate_hz = field<double>(d, file, "frame_rate_hz", "a number > 0");
     if (!(m.meta.frame_rate_hz > 0.0) || !std::isfinite(m.meta.frame_rate_hz) || m.meta.frame_rate_hz > 1000.0)
         fail(file, "__metadata__.intentbody.frame_rate_hz", "a number in (0, 1000]", std::to_string(m.meta.frame_rate_hz));
-    const auto ff = field<std::string>(d, file, "feature_frame", "\"body\" or \"room\"");
-    if (ff == "body") m.meta.feature_frame = FeatureFrame::kBodyRelative;
-    else if (ff == "room") m.meta.feature_frame = FeatureFrame::kRoom;
-    else fail(file, "__metadata__.intentbody.feature_frame", "\"body\" or \"room\"", "\"" + ff + "\"");
+    const auto ff = field<std::string>(d, file, "feature_frame", kFeatureFrameChoices);
+    if (!parse_feature_frame(ff, &m.meta.feature_frame))
+        fail(file, "__metadata__.intentbody.feature_frame", kFeatureFrameChoices, "\"" + ff + "\"");
     const auto rot = field<std::string>(d, file, "rotation", "\"axis_angle\" or \"6d\"");
     if (rot == "axis_angle") m.meta.rotation = RotationRep::kAxisAngle;
     else if (rot == "6d") m.meta.rotation = RotationRep::kSixD;
@@ -256,7 +255,7 @@ json describe(const Model& m) {
     json d;
     d["format_version"] = 1;
     d["frame_rate_hz"] = m.meta.frame_rate_hz;
-    d["feature_frame"] = m.meta.feature_frame == FeatureFrame::kRoom ? "room" : "body";
+    d["feature_frame"] = feature_frame_name(m.meta.feature_frame);
     d["rotation"] = m.meta.rotation == RotationRep::kSixD ? "6d" : "axis_angle";
     d["feature_set"] = m.meta.feature_set;
     d["root_output"] = m.meta.root_output == RootOutput::kSeatOffset ? "seat_offset" : "step";

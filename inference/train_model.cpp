@@ -217,9 +217,9 @@ RotationRep parse_rotation(const std::string& s, const std::string& name) {
     bad(name, "rotation", "\"axis_angle\" or \"6d\"", "\"" + s + "\"");
 }
 FeatureFrame parse_frame(const std::string& s, const std::string& name) {
-    if (s == "body") return FeatureFrame::kBodyRelative;
-    if (s == "room") return FeatureFrame::kRoom;
-    bad(name, "feature_frame", "\"body\" or \"room\"", "\"" + s + "\"");
+    FeatureFrame f;
+    if (!parse_feature_frame(s, &f)) bad(name, "feature_frame", kFeatureFrameChoices, "\"" + s + "\"");
+    return f;
 }
 
 }  // namespace
@@ -315,7 +315,7 @@ std::string TrainConfig::to_json() const {
     json j = {{"hidden", hidden},
               {"layers", layers},
               {"rotation", rotation == RotationRep::kSixD ? "6d" : "axis_angle"},
-              {"feature_frame", feature_frame == FeatureFrame::kRoom ? "room" : "body"},
+              {"feature_frame", feature_frame_name(feature_frame)},
               {"feature_set", feature_set},
               {"frame_rate_hz", frame_rate_hz},
               {"mode", mode},

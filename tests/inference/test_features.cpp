@@ -111,6 +111,37 @@ TEST(Features, SeatFollowsSlowlyNotInstantly) {
     EXPECT_NEAR(fb.seat_frame().yaw, 1.5f, 0.02f);
 }
 
+TEST(Features, HeadFrameFollowsTheHeadAtOnce) {
+    // A user walking and turning: in the "head" frame the head stays at the origin (its height
+    // only), the hands keep their offsets from it, and the yaw is the head's heading every frame.
+    ModelMetadata meta;
+    meta.feature_frame = FeatureFrame::kHead;
+    FeatureBuilder head(meta);
+    ModelMetadata body_meta;
+    FeatureBuilder body(body_meta);
+    float f[30], fbody[30];
+    for (int k = 0; k < 90; ++k) {
+        const float yaw = 0.02f * float(k);
+        const Eigen::Vector3f at(1.2f * float(k) / 30.f, 0.f, -0.5f * float(k) / 30.f);  // walking
+        TrackingSample s;
+        s.t = k / 30.0;
+        s.flags = kAllValid;
+        s.head = {at + Eigen::Vector3f(0, 1.6f, 0), yaw_quat(yaw)};
+        s.left = {at + yaw_quat(yaw) * Eigen::Vector3f(-0.25f, 1.0f, -0.1f), yaw_quat(yaw)};
+        s.right = {at + yaw_quat(yaw) * Eigen::Vector3f(0.25f, 1.0f, -0.1f), yaw_quat(yaw)};
+        head.push(s, f);
+        body.push(s, fbody);
+        EXPECT_NEAR(head.seat_frame().yaw, yaw, 1e-5f) << k;
+        EXPECT_NEAR(f[3], 0.f, 1e-4f) << k;   // head x
+        EXPECT_NEAR(f[4], 1.6f, 1e-4f) << k;  // head height
+        EXPECT_NEAR(f[5], 0.f, 1e-4f) << k;   // head z
+        EXPECT_NEAR(f[6], -0.25f, 1e-4f) << k;  // left hand x, relative to the head
+        EXPECT_NEAR(f[8], -0.1f, 1e-4f) << k;   // left hand z
+        EXPECT_NEAR(f[1], 0.f, 1e-4f) << k;     // no head rotation relative to the frame
+    }
+    EXPECT_GT(std::hypot(fbody[3], fbody[5]), 1.0f);  // the seat-following frame lags the walker by metres
+}
+
 TEST(Features, OrientationSetAndNonFinite) {
     ModelMetadata meta;
     meta.feature_set = "paper30+ori";

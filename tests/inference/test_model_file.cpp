@@ -71,6 +71,11 @@ TEST(ModelFile, SaveLoadRoundTrip) {
     EXPECT_EQ(r.meta.rotation, RotationRep::kSixD);
     EXPECT_EQ(r.meta.feature_set, "paper30+ori");
     EXPECT_EQ(r.meta.feature_frame, FeatureFrame::kRoom);
+    for (FeatureFrame f : {FeatureFrame::kBodyRelative, FeatureFrame::kHead}) {  // every frame survives the file
+        m.meta.feature_frame = f;
+        save_model(path, m);
+        EXPECT_EQ(load_model(path).meta.feature_frame, f);
+    }
     EXPECT_EQ(r.meta.mode, "seated-intent");
     EXPECT_EQ(r.meta.root_output, RootOutput::kSeatOffset);
     EXPECT_EQ(json::parse(r.meta.provenance_json)["seed"], 4);
@@ -211,7 +216,7 @@ TEST(ModelFileCorrupt, MetadataFields) {
         {"frame_rate_hz", -30.0, "frame_rate_hz"},
         {"frame_rate_hz", "fast", "frame_rate_hz"},
         {"rotation", "quaternion", "rotation: expected \"axis_angle\" or \"6d\", found \"quaternion\""},
-        {"feature_frame", "world", "feature_frame"},
+        {"feature_frame", "world", "feature_frame: expected \"body\", \"room\" or \"head\", found \"world\""},
         {"feature_set", "paper54", "feature_set"},
         {"root_output", "velocity", "root_output: expected \"step\" or \"seat_offset\", found \"velocity\""},
         {"provenance", "text", "provenance"},
