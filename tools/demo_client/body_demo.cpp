@@ -11,6 +11,7 @@
 #include "inference/estimator.h"
 #include "inference/model.h"
 #include "inference/recording.h"
+#include "sheet_svg.h"
 
 namespace demo {
 namespace {
@@ -32,10 +33,6 @@ std::string newest_shipped_model() {
     }
     return best;
 }
-
-struct P2 {
-    float x, y;
-};
 
 }  // namespace
 
@@ -187,71 +184,49 @@ bool BodyDemo::finish(const std::string& recording_path) {
     };
 
     // The sheet: 8 evenly spaced frames, front view (x, y) above side view (-z, y).
-    std::vector<size_t> picks;
     std::vector<size_t> pool;
     for (size_t k = 0; k < frames_.size(); ++k)
         if (frames_[k].active) pool.push_back(k);
     if (pool.empty())
         for (size_t k = 0; k < frames_.size(); ++k) pool.push_back(k);
-    const int n = int(std::min<size_t>(8, pool.size()));
-    for (int i = 0; i < n; ++i) picks.push_back(pool[size_t((double(i) + 0.5) * double(pool.size()) / n)]);
-    const float W = 170.f, H = 250.f, S = 105.f, top = 40.f;
-    const std::string svg = (fs::path(out_dir_) / "body_sheet.svg").string();
-    std::FILE* f = std::fopen(svg.c_str(), "w");
-    if (!f) return false;
-    std::fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\">\n",
-                 W * n + 20, top + 2 * H + 60);
-    std::fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
-    std::fprintf(f, "<text x=\"10\" y=\"20\" font-size=\"14\">IntentBody demo: XR_FB_body_tracking%s through loader + layer + "
-                    "mock runtime; %s</text>\n",
-                 full_body_ ? " + full body" : "", model_note_.c_str());
-    std::fprintf(f, "<text x=\"10\" y=\"34\" font-size=\"11\" fill=\"#444\">front view (top) and side view (bottom, "
-                    "forward to the right). Avatar: blue = left, red = right. Tracked: green = head, orange = hands.</text>\n");
-    for (int i = 0; i < n; ++i) {
-        const Frame& fr = frames_[picks[size_t(i)]];
+    intentbody::sheet::Sheet sheet;
+    sheet.title = std::string("IntentBody demo: XR_FB_body_tracking") + (full_body_ ? " + full body" : "") +
+                  " through loader + layer + mock runtime; " + model_note_;
+    sheet.subtitle = intentbody::sheet::kLegend;
+    auto v3 = [](const XrVector3f& p) { return Eigen::Vector3f(p.x, p.y, p.z); };
+    for (size_t pick : intentbody::sheet::evenly_spaced(pool.size(), 8)) {
+        const Frame& fr = frames_[pool[pick]];
+        intentbody::sheet::Frame out;
         const auto& root = fr.joints[XR_BODY_JOINT_ROOT_FB].pose.position;
-        intentbody::TrackingSample tracked;
-        const bool have_tracked = tracked_at(fr.time, &tracked);
-        for (int view = 0; view < 2; ++view) {
-            const float ox = 10.f + W * i + W / 2, oy = top + H * (view + 1) - 10.f;
-            auto proj = [&](float x, float y, float z) {
-                const float h = view == 0 ? x - root.x : -(z - root.z);
-                return P2{ox + S * h, oy - S * y};
-            };
-            std::fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"#ddd\"/>\n",
-                         10.f + W * i, top + H * view, W, H);
-            std::fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#999\"/>\n", 10.f + W * i + 5, oy,
-                         10.f + W * (i + 1) - 5, oy);
-            for (uint32_t j = 0; j < joint_count_ && j < parents_.size(); ++j) {
-                const int p = parents_[j];
-                if (p < 0) continue;
-                const auto& a = fr.joints[j].pose.position;
-                const auto& b = fr.joints[size_t(p)].pose.position;
-                const P2 pa = proj(a.x, a.y, a.z), pb = proj(b.x, b.y, b.z);
-                const bool left = a.x < root.x - 0.03f && (j >= 8 && j <= 12 || (j >= 18 && j <= 43) || (j >= 70 && j <= 76));
-                const bool right = (j >= 13 && j <= 17) || (j >= 44 && j <= 69) || (j >= 77 && j <= 83);
-                std::fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"%s\"/>\n",
-                             pa.x, pa.y, pb.x, pb.y, left ? "#2b6cd6" : right ? "#d63a2b" : "#333",
-                             (j >= 18 && j <= 69) ? "0.7" : "2");
-            }
-            const auto& head = fr.joints[XR_BODY_JOINT_HEAD_FB].pose.position;
-            const P2 ph = proj(head.x, head.y, head.z);
-            std::fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"none\" stroke=\"#333\"/>\n", ph.x, ph.y);
-            if (have_tracked) {
-                const intentbody::Pose* pts[3] = {&tracked.head, &tracked.left, &tracked.right};
-                for (int k = 0; k < 3; ++k) {
-                    if (!(tracked.flags & (1u << k))) continue;  // not tracked at that time
-                    const P2 q = proj(pts[k]->position.x(), pts[k]->position.y(), pts[k]->position.z());
-                    std::fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\" fill-opacity=\"0.7\"/>\n", q.x, q.y,
-                                 k == 0 ? "#2ca02c" : "#ff9f1c");
-                }
-            }
+        out.centre = v3(root);
+        for (uint32_t j = 0; j < joint_count_ && j < parents_.size(); ++j) {
+            const int p = parents_[j];
+            if (p < 0) continue;
+            const auto& a = fr.joints[j].pose.position;
+            const bool left = a.x < root.x - 0.03f && ((j >= 8 && j <= 12) || (j >= 18 && j <= 43) || (j >= 70 && j <= 76));
+            const bool right = (j >= 13 && j <= 17) || (j >= 44 && j <= 69) || (j >= 77 && j <= 83);
+            out.bones.push_back({v3(a), v3(fr.joints[size_t(p)].pose.position),
+                                 left    ? intentbody::sheet::Side::kLeft
+                                 : right ? intentbody::sheet::Side::kRight
+                                         : intentbody::sheet::Side::kCentre,
+                                 j >= 18 && j <= 69});
         }
-        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">t = %.2f s %s</text>\n", 14.f + W * i,
-                     top + 2 * H + 16, double(fr.time - frames_.front().time) * 1e-9, fr.active ? "" : "(inactive)");
+        out.has_head = true;
+        out.head = v3(fr.joints[XR_BODY_JOINT_HEAD_FB].pose.position);
+        out.has_tracked = tracked_at(fr.time, &out.tracked);
+        char label[64];
+        std::snprintf(label, sizeof label, "t = %.2f s %s", double(fr.time - frames_.front().time) * 1e-9,
+                      fr.active ? "" : "(inactive)");
+        out.label = label;
+        sheet.frames.push_back(std::move(out));
     }
-    std::fprintf(f, "</svg>\n");
-    std::fclose(f);
+    const std::string svg = (fs::path(out_dir_) / "body_sheet.svg").string();
+    try {
+        intentbody::sheet::write_svg(svg, sheet);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "demo: %s\n", e.what());
+        return false;
+    }
     std::printf("demo: joints per frame: %s and %s\n", csv.c_str(), json.c_str());
     std::printf("demo: picture: %s\n", svg.c_str());
     return true;
