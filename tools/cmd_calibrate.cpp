@@ -1,0 +1,62 @@
+// intentbody calibrate --recording REC.csv [--config CONFIG.json] [--json]
+// The user's height from a recording of them standing upright and still, looking ahead
+// (inference/calibration.h); --config writes it to a layer config file as "user_height_m".
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "cli.h"
+#include "inference/calibration.h"
+
+namespace {
+
+using namespace intentbody;
+
+const char* kUsage =
+    "usage: intentbody calibrate --recording REC.csv [--config CONFIG.json] [--json]\n"
+    "  Measures your height for the layer's user_height_m. Run any app with the layer recording\n"
+    "  (INTENTBODY_RECORD=REC.csv, or \"record\" in the config) and stand upright and still, looking\n"
+    "  straight ahead, for a few seconds (3 or more); pass that recording. The stillest 1.5 s gives\n"
+    "  the headset height.\n"
+    "  --config: set \"user_height_m\" in that layer config file (created when missing; other keys kept).\n"
+    "  --json: print the result as a JSON object.\n";
+
+int run_calibrate(const cli::Args& args) {
+    const std::string rec_path = cli::option(args, "--recording"), config = cli::option(args, "--config");
+    if (rec_path.empty() || (cli::flag(args, "--config") && config.empty())) {
+        std::fprintf(stderr, "%s", kUsage);
+        return 2;
+    }
+    const Recording rec = read_recording(rec_path);
+    const CalibrationResult r = calibrate_height(rec, rec_path);  // throws: main prints it, exit code 1
+    if (!config.empty()) write_config_user_height(config, r.user_height_m);
+    const double height = std::round(r.user_height_m * 1000.0) / 1000.0;  // as written to the config
+    if (cli::flag(args, "--json")) {
+        nlohmann::ordered_json j = {{"recording", rec_path},
+                                    {"user_height_m", height},
+                                    {"hmd_height_m", r.hmd_height_m},
+                                    {"window_start_s", r.window_start_s},
+                                    {"window_end_s", r.window_end_s},
+                                    {"window_samples", r.window_samples},
+                                    {"head_height_spread_m", r.head_height_spread_m},
+                                    {"head_motion_rms_m", r.head_motion_rms_m},
+                                    {"tilt_deg", r.tilt_deg},
+                                    {"head_tracked_samples", r.head_tracked_samples},
+                                    {"total_samples", r.total_samples}};
+        if (!config.empty()) j["config"] = config;
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        std::printf("%s: user height %.3f m (headset at %.3f m)\n", rec_path.c_str(), height, r.hmd_height_m);
+        std::printf("  stillest window t = %.2f-%.2f s (%d samples): head height spread %.1f cm, head motion %.1f cm "
+                    "RMS, tilt %.0f deg\n",
+                    r.window_start_s, r.window_end_s, r.window_samples, r.head_height_spread_m * 100,
+                    r.head_motion_rms_m * 100, r.tilt_deg);
+        if (!config.empty()) std::printf("  wrote \"user_height_m\": %.3f to %s\n", height, config.c_str());
+    }
+    return 0;
+}
+
+INTENTBODY_COMMAND("calibrate", "measure the user's height from a standing recording", run_calibrate);
+
+}  // namespace
