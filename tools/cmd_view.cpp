@@ -1,0 +1,189 @@
+// intentbody view (--bvh FILE.bvh | --recording REC.csv [--model M.safetensors] [--mode MODE] [--height M])
+//                 --out SHEET.svg [--frames N]
+// Draws N evenly spaced frames, front and side view, as an SVG sheet (sheet_svg.h, the picture
+// intentbody-demo draws): a BVH as the 25-joint avatar (any rig the retargeter reads); a recording
+// as its tracked head and hands, and with --model also the body the estimator produces from it
+// (Estimator::push on every sample, as the layer and `intentbody eval` run it).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "cli.h"
+#include "inference/estimator.h"
+#include "inference/model.h"
+#include "inference/recording.h"
+#include "inference/retarget.h"
+#include "sheet_svg.h"
+
+namespace {
+
+using namespace intentbody;
+
+const char* kUsage =
+    "usage: intentbody view --bvh FILE.bvh --out SHEET.svg [--frames N]\n"
+    "       intentbody view --recording REC.csv [--model M.safetensors [--mode seated-intent|standing-direct]\n"
+    "                       [--height M]] --out SHEET.svg [--frames N]\n"
+    "  Draws N (default 8) evenly spaced frames, front view above side view, as an SVG sheet.\n"
+    "  --bvh: the motion retargeted to the 25-joint avatar (the avatar's own BVH or a built-in rig).\n"
+    "  --recording: the tracked head (green) and hands (orange); with --model also the body the\n"
+    "  estimator produces from the recording (--mode: default the model's own; --height: the user's\n"
+    "  height in metres, default 1.70 as the layer's config).\n";
+
+std::string fmt(const char* format, double a, double b = 0, double c = 0) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, format, a, b, c);
+    return buf;
+}
+
+// Bones of a body on `skeleton` (joint positions `p`), coloured by the joint names' side.
+void add_body(const Skeleton& skeleton, const Eigen::Vector3f* p, sheet::Frame* out) {
+    for (int j = 0; j < skeleton.size(); ++j) {
+        const int parent = skeleton.parents[size_t(j)];
+        if (parent < 0) continue;
+        const std::string& name = skeleton.names[size_t(j)];
+        const sheet::Side side = name.rfind("Left", 0) == 0    ? sheet::Side::kLeft
+                                 : name.rfind("Right", 0) == 0 ? sheet::Side::kRight
+                                                               : sheet::Side::kCentre;
+        out->bones.push_back({p[j], p[parent], side, false});
+    }
+    const int head = skeleton.index_of("Head"), hips = skeleton.index_of("Hips");
+    out->has_head = head >= 0;
+    if (head >= 0) out->head = p[head];
+    out->centre = p[hips >= 0 ? hips : 0];
+}
+
+sheet::Sheet bvh_sheet(const std::string& path, int n) {
+    const Bvh bvh = read_bvh(path);
+    const JointMap* map = is_avatar_bvh(bvh) ? nullptr : detect_joint_map(bvh);
+    const MotionClip clip = load_target_bvh(path, map);  // throws naming the file for an unknown rig
+    if (clip.num_frames() == 0) throw std::runtime_error(path + ": no frames; expected a BVH with motion");
+    sheet::Sheet s;
+    s.title = "IntentBody view: " + path + " (" + (map ? "rig " + map->name : std::string("avatar BVH")) + ", " +
+              std::to_string(clip.num_frames()) + fmt(" frames at %.1f fps) on the 25-joint avatar", clip.fps);
+    s.subtitle = sheet::kLegend;
+    std::vector<Eigen::Vector3f> p(size_t(clip.num_joints()));
+    std::vector<Eigen::Quaternionf> q(size_t(clip.num_joints()));
+    for (size_t f : sheet::evenly_spaced(size_t(clip.num_frames()), n)) {
+        clip_pose(clip, int(f), p.data(), q.data());
+        sheet::Frame fr;
+        add_body(clip.skeleton, p.data(), &fr);
+        fr.label = fmt("t = %.2f s (frame %.0f)", double(f) / clip.fps, double(f));
+        s.frames.push_back(std::move(fr));
+    }
+    return s;
+}
+
+// The sample nearest to `t` within 50 ms, as the demo matches recording and frames.
+const TrackingSample* sample_near(const std::vector<TrackingSample>& samples, double t) {
+    auto it = std::lower_bound(samples.begin(), samples.end(), t,
+                               [](const TrackingSample& s, double v) { return s.t < v; });
+    if (it == samples.end() || (it != samples.begin() && t - (it - 1)->t < it->t - t)) --it;
+    return std::abs(it->t - t) <= 0.05 ? &*it : nullptr;
+}
+
+sheet::Sheet recording_sheet(const std::string& path, const std::string& model_path, const std::string& mode_arg,
+                             float height, int n) {
+    const Recording rec = read_recording(path);
+    if (rec.samples.empty()) throw std::runtime_error(path + ": no samples; expected a recording with head/hand samples");
+    const double t0 = rec.samples.front().t;
+    sheet::Sheet s;
+    s.title = "IntentBody view: " + path + " (" + std::to_string(rec.samples.size()) +
+              fmt(" samples, %.1f s)", rec.samples.back().t - t0);
+    s.subtitle = sheet::kLegend;
+    if (model_path.empty()) {
+        s.title += ", tracked points only";
+        for (size_t k : sheet::evenly_spaced(rec.samples.size(), n)) {
+            sheet::Frame fr;
+            fr.centre = rec.samples[k].head.position;
+            fr.has_tracked = true;
+            fr.tracked = rec.samples[k];
+            fr.label = fmt("t = %.2f s", rec.samples[k].t - t0);
+            s.frames.push_back(std::move(fr));
+        }
+        return s;
+    }
+    Model model = load_model(model_path);
+    std::string mode = mode_arg.empty() ? model.meta.mode : mode_arg;
+    if (mode != "standing-direct") mode = "seated-intent";
+    EstimatorOptions eo;  // the layer's defaults, as eval runs it
+    eo.seated = mode == "seated-intent";
+    eo.user_height_m = height;
+    std::unique_ptr<Estimator> est;
+    try {
+        est = std::make_unique<Estimator>(std::move(model), eo);
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(model_path + ": " + e.what());
+    }
+    const Skeleton& sk = est->skeleton();
+    const size_t J = size_t(sk.size());
+    std::vector<double> times;
+    std::vector<Eigen::Vector3f> positions;  // J per produced frame
+    BodyFrame frame;
+    for (const TrackingSample& x : rec.samples) {
+        if (!est->push(x, &frame) || !frame.valid) continue;
+        times.push_back(frame.t);
+        positions.insert(positions.end(), frame.positions.begin(), frame.positions.begin() + J);
+    }
+    if (times.empty())
+        throw std::runtime_error(path + ": the estimator produced no body frame from " +
+                                 std::to_string(rec.samples.size()) + " samples; expected a longer recording");
+    s.title += "; model " + model_path + " (" + mode + fmt(", user height %.2f m)", height);
+    for (size_t k : sheet::evenly_spaced(times.size(), n)) {
+        sheet::Frame fr;
+        add_body(sk, positions.data() + k * J, &fr);
+        if (const TrackingSample* x = sample_near(rec.samples, times[k])) {
+            fr.has_tracked = true;
+            fr.tracked = *x;
+        }
+        fr.label = fmt("t = %.2f s", times[k] - t0);
+        s.frames.push_back(std::move(fr));
+    }
+    return s;
+}
+
+int usage() {
+    std::fprintf(stderr, "%s", kUsage);
+    return 2;
+}
+
+int run_view(const cli::Args& args) {
+    const std::string bvh = cli::option(args, "--bvh"), rec = cli::option(args, "--recording"),
+                      out = cli::option(args, "--out"), model = cli::option(args, "--model"),
+                      mode = cli::option(args, "--mode"), frames = cli::option(args, "--frames", "8"),
+                      height = cli::option(args, "--height", "1.70");
+    if (out.empty() || bvh.empty() == rec.empty() || (!bvh.empty() && (!model.empty() || !mode.empty())) ||
+        (model.empty() && (!mode.empty() || cli::flag(args, "--height"))))
+        return usage();
+    if (!mode.empty() && mode != "seated-intent" && mode != "standing-direct") {
+        std::fprintf(stderr, "intentbody view: --mode is '%s', expected seated-intent or standing-direct\n", mode.c_str());
+        return 2;
+    }
+    int n = 0;
+    float h = 0.f;
+    try {
+        size_t used = 0;
+        n = std::stoi(frames, &used);
+        if (used != frames.size()) n = 0;
+        h = std::stof(height, &used);
+        if (used != height.size()) h = 0.f;
+    } catch (const std::exception&) {
+    }
+    if (n < 1 || n > 100) {
+        std::fprintf(stderr, "intentbody view: --frames is '%s', expected a whole number 1..100\n", frames.c_str());
+        return 2;
+    }
+    if (!(h >= 0.5f && h <= 3.0f)) {
+        std::fprintf(stderr, "intentbody view: --height is '%s', expected metres in 0.5..3.0\n", height.c_str());
+        return 2;
+    }
+    const sheet::Sheet s = bvh.empty() ? recording_sheet(rec, model, mode, h, n) : bvh_sheet(bvh, n);
+    sheet::write_svg(out, s);
+    std::printf("%s: %zu frames of %s\n", out.c_str(), s.frames.size(), (bvh.empty() ? rec : bvh).c_str());
+    return 0;
+}
+
+INTENTBODY_COMMAND("view", "draw frames of a BVH or a recording (and a model's body) as an SVG sheet", run_view);
+
+}  // namespace
