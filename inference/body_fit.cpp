@@ -35,6 +35,9 @@ FitJoints::FitJoints(const Skeleton& s) {
         if (arm[k] < 0 || forearm[k] < 0 || hand[k] < 0 || s.parents[size_t(forearm[k])] != arm[k] ||
             s.parents[size_t(hand[k])] != forearm[k])
             arm[k] = forearm[k] = hand[k] = -1;
+        // The clavicle helps only when it is the arm's parent (LeftShoulder -> LeftArm).
+        const int clavicle = arm[k] >= 0 ? s.parents[size_t(arm[k])] : -1;
+        shoulder[k] = clavicle >= 0 && s.parents[size_t(clavicle)] >= 0 ? clavicle : -1;
     }
 }
 
@@ -82,14 +85,46 @@ bool two_bone(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vec
     return true;
 }
 
-void reach_hand(BodyFrame* s, int arm, int forearm, int hand, const Vector3f& target) {
+// Out of the arm's reach, the clavicle turns the shoulder joint towards the target, by the least
+// angle that brings the target within reach and at most kMaxClavicleTurnRad (people shrug and
+// reach forward with the shoulder; the spine stays as estimated).
+constexpr float kMaxClavicleTurnRad = 0.45f;  // about 26 degrees
+
+void turn_clavicle(BodyFrame* s, int clavicle, int arm, int forearm, int hand, const Vector3f& target) {
     auto& P = s->positions;
     auto& Q = s->orientations;
+    const Vector3f pivot = P[size_t(clavicle)];
+    const float reach = (P[size_t(forearm)] - P[size_t(arm)]).norm() + (P[size_t(hand)] - P[size_t(forearm)]).norm();
+    if (!((target - P[size_t(arm)]).norm() > reach)) return;
+    const Vector3f a = P[size_t(arm)] - pivot, t = target - pivot;
+    const float c = a.norm(), tn = t.norm();
+    Vector3f axis = a.cross(t);
+    if (!(c > 1e-4f) || !(tn > 1e-4f) || !(axis.norm() > 1e-6f)) return;
+    axis.normalize();
+    const float phi = std::acos(std::clamp(a.dot(t) / (c * tn), -1.f, 1.f));
+    // |target - a'| = reach where a' is `a` turned by theta towards t: cos(phi - theta) = k.
+    const float k = (tn * tn + c * c - reach * reach) / (2.f * c * tn);
+    const float theta = std::min({kMaxClavicleTurnRad, phi, k >= 1.f ? phi : phi - std::acos(std::max(k, -1.f))});
+    if (!(theta > 0.f)) return;
+    const Quaternionf turn(Eigen::AngleAxisf(theta, axis));
+    for (int j : {clavicle, arm, forearm, hand}) {
+        P[size_t(j)] = pivot + turn * (P[size_t(j)] - pivot);
+        Q[size_t(j)] = (turn * Q[size_t(j)]).normalized();
+    }
+}
+
+void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, const Vector3f& target,
+                const Quaternionf& controller) {
+    auto& P = s->positions;
+    auto& Q = s->orientations;
+    if (clavicle >= 0) turn_clavicle(s, clavicle, arm, forearm, hand, target);
     TwoBone r;
     if (!two_bone(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, &r)) return;
     Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
     Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
-    Q[size_t(hand)] = (r.lower * Q[size_t(hand)]).normalized();  // the hand turns with the forearm
+    // A controller's orientation is its wrist's (skeleton.h): the hand turns as the controller does.
+    const bool unit = std::fabs(controller.squaredNorm() - 1.f) < 1e-2f && controller.coeffs().allFinite();
+    Q[size_t(hand)] = unit ? controller.normalized() : (r.lower * Q[size_t(hand)]).normalized();
     P[size_t(forearm)] = r.b;
     P[size_t(hand)] = r.c;
 }
@@ -101,7 +136,8 @@ void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, Body
     const uint32_t valid[2] = {kLeftValid, kRightValid};
     for (int k = 0; k < 2; ++k)
         if ((in.flags & valid[k]) && j.hand[k] >= 0 && j.hand[k] < body->joint_count)
-            reach_hand(body, j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale));
+            reach_hand(body, j.shoulder[k], j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale),
+                       c[k]->orientation);
 }
 
 void FootLock::reset() {

@@ -29,6 +29,7 @@ struct BodyFrame {
 struct FitJoints {
     int head = -1;
     int arm[2] = {-1, -1}, forearm[2] = {-1, -1}, hand[2] = {-1, -1};  // [0] left, [1] right
+    int shoulder[2] = {-1, -1};  // the clavicle (the arm's parent), when it has a parent itself
     int up_leg[2] = {-1, -1}, leg[2] = {-1, -1}, foot[2] = {-1, -1}, toe[2] = {-1, -1};
     int toe_end[2] = {-1, -1};  // optional
     explicit FitJoints(const Skeleton& s);
@@ -46,8 +47,9 @@ Eigen::Vector3f anchor_head(const TrackingSample& in, float scale, float amount,
                             BodyFrame* body);
 
 // Two-bone IK on each arm with a valid controller: the wrist onto wrist_target, keeping the bone
-// lengths and the elbow in the plane the estimator chose; out of reach, the arm straightens
-// towards it; the hand turns with the forearm.
+// lengths and the elbow in the plane the estimator chose. Out of reach, the clavicle first turns
+// the shoulder towards it (at most about 26 degrees), then the arm straightens towards it. The hand
+// takes the controller's orientation.
 void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body);
 
 // Keeps feet that touch the floor where they touched it (no foot skating). A foot is in contact

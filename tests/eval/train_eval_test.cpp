@@ -35,8 +35,9 @@ TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
     const TrainResult r = train_model(train, tiny_config(), "", "{\"command\":\"test\"}");
     EXPECT_GT(r.training_clips, 8);
     EXPECT_GT(r.validation_clips, 0);
-    EvalOptions raw;  // what the networks learned, without the output smoothing's lag
-    raw.estimator.smoothing = 0.f;
+    EvalOptions raw;  // what the networks learned: no output smoothing (its lag), no fitting of the
+    raw.estimator.smoothing = 0.f;  // hands to the controllers (it would give the baseline the same hands)
+    raw.estimator.hands_follow_controllers = false;
     const EvalReport model = evaluate(r.model, test, raw);
     const EvalReport base = evaluate(mean_pose_model(r.model), test, raw);
     std::printf("toy held-out MPJPE: model %.2f cm, mean pose %.2f cm; MPJRE %.2f vs %.2f deg\n", model.overall.mpjpe_cm,

@@ -82,7 +82,7 @@ TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     in.left.orientation = quat_from_axis_angle(Vector3f(0.3f, -0.2f, 0.9f));
     const Vector3f left_goal = before.positions[kLeftArm] + Vector3f(-0.1f, -0.2f, -0.3f);  // 0.37 m: reachable
     in.left.position = left_goal + in.left.orientation * grip_offset(true);
-    in.right.position = before.positions[kRightArm] + Vector3f(2.f, 0.f, 0.f);  // far out: not reachable
+    in.right.position = before.positions[kRightArm] + Vector3f(0.3f, 0.9f, -0.5f);  // 1.07 m up-forward: out of reach
     reach_hands(in, 1.f, FitJoints(s), &f);
     const auto& P = f.positions;
     EXPECT_LT((P[kLeftHand] - left_goal).norm(), 1e-3f);
@@ -92,11 +92,22 @@ TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     EXPECT_LT(((f.orientations[kLeftForeArm] * Vector3f(-1.f, 0.f, 0.f)) - (P[kLeftHand] - P[kLeftForeArm]).normalized())
                   .norm(),
               1e-3f);
+    // The hand takes the controller's orientation.
+    EXPECT_LT(f.orientations[kLeftHand].angularDistance(in.left.orientation), 1e-4f);
     const float reach = s.offsets[kRightForeArm].norm() + s.offsets[kRightHand].norm();
     EXPECT_NEAR((P[kRightHand] - P[kRightArm]).norm(), reach, 2e-3f);
-    EXPECT_GT(P[kRightHand].x(), before.positions[kRightHand].x() - 1e-3f);  // straightened towards +X
+    const Vector3f right_goal = wrist_target(in.right, false, 1.f);
+    EXPECT_GT((P[kRightHand] - P[kRightArm]).normalized().dot((right_goal - P[kRightArm]).normalized()), 0.999f);
+    // Out of reach, the clavicle turned the shoulder joint towards the target, by its limit
+    // (about 26 degrees), keeping the clavicle's length; the reachable side's clavicle stayed.
+    const Vector3f c0 = before.positions[kRightArm] - before.positions[kRightShoulder];
+    const Vector3f c1 = P[kRightArm] - P[kRightShoulder];
+    EXPECT_NEAR(c1.norm(), c0.norm(), 1e-4f);
+    EXPECT_NEAR(std::acos(std::clamp(c0.normalized().dot(c1.normalized()), -1.f, 1.f)), 0.45f, 1e-3f);
+    EXPECT_LT((P[kRightArm] - right_goal).norm(), (before.positions[kRightArm] - right_goal).norm() - 0.03f);
     // The rest of the body did not move.
     EXPECT_EQ(P[kHead], before.positions[kHead]);
+    EXPECT_EQ(P[kRightShoulder], before.positions[kRightShoulder]);
     EXPECT_EQ(P[kLeftArm], before.positions[kLeftArm]);
     // An untracked controller leaves its arm alone.
     BodyFrame g = before;
