@@ -31,6 +31,8 @@ const char* kUsage =
     "  --segment S         cut mocap clips into pieces of at most S seconds (default 10)\n"
     "  --augment N         augmented variants per mocap piece: mirror, tempo, body size, heading (default 1)\n"
     "  --splices N         extra targets spliced from two random pieces (default 4)\n"
+    "  --latency-ms MS     every operator's tracking latency (default: each its own, 10-30 ms; 0 = poses as\n"
+    "                      an OpenXR runtime predicts them for the requested time)\n"
     "  --seed N            (default 1)\n"
     "       intentbody synth --list-operators\n";
 
@@ -77,12 +79,13 @@ struct Target {
 };
 
 void print_operators() {
-    std::printf("%-4s %-8s %6s %5s %6s %6s %5s %6s %5s %6s %6s %6s %5s\n", "id", "group", "height", "seat", "torso",
-                "limit", "head", "travel", "arm", "hands", "lean", "delay", "tempo");
+    std::printf("%-4s %-8s %6s %5s %6s %6s %5s %6s %5s %6s %6s %6s %5s %6s\n", "id", "group", "height", "seat", "torso",
+                "limit", "head", "travel", "arm", "hands", "lean", "delay", "tempo", "lat ms");
     for (const auto& o : default_operators())
-        std::printf("%-4s %-8s %6.2f %5.2f %6.2f %6.1f %5.2f %6.2f %5.2f %6.2f %6.2f %6.2f %5.2f\n", o.id.c_str(),
+        std::printf("%-4s %-8s %6.2f %5.2f %6.2f %6.1f %5.2f %6.2f %5.2f %6.2f %6.2f %6.2f %5.2f %6.1f\n", o.id.c_str(),
                     o.group.c_str(), o.height_m, o.seat_height_m, o.torso_gain, o.torso_limit_rad * 57.2958f, o.head_gain,
-                    o.head_travel_m, o.arm_gain, o.hands_follow_body, o.lean_follow_body, o.reaction_delay_s, o.tempo);
+                    o.head_travel_m, o.arm_gain, o.hands_follow_body, o.lean_follow_body, o.reaction_delay_s, o.tempo,
+                    o.latency_s * 1000.f);
 }
 
 int run_synth(const cli::Args& args) {
@@ -99,7 +102,14 @@ int run_synth(const cli::Args& args) {
     const int augment = std::stoi(cli::option(args, "--augment", "1"));
     const int splices = std::stoi(cli::option(args, "--splices", "4"));
     const unsigned seed = unsigned(std::stoul(cli::option(args, "--seed", "1")));
-    const auto ops = pick_operators(cli::option(args, "--operators", "all"));
+    std::vector<OperatorStyle> styles;
+    for (const OperatorStyle* o : pick_operators(cli::option(args, "--operators", "all"))) styles.push_back(*o);
+    const std::string latency_ms = cli::option(args, "--latency-ms");
+    if (!latency_ms.empty()) {
+        const double ms = std::stod(latency_ms);
+        if (!(ms >= 0.0 && ms <= 1000.0)) throw std::runtime_error("--latency-ms " + latency_ms + ", expected 0 to 1000");
+        for (OperatorStyle& o : styles) o.latency_s = float(ms / 1000.0);
+    }
     std::vector<OperatorMode> modes;
     if (mode_s == "direct" || mode_s == "both") modes.push_back(OperatorMode::kDirect);
     if (mode_s == "seated" || mode_s == "both") modes.push_back(OperatorMode::kSeated);
@@ -186,7 +196,8 @@ int run_synth(const cli::Args& args) {
         const std::string target_rel = "targets/" + t.name + ".bvh";
         write_bvh((fs::path(out) / target_rel).string(), avatar_bvh_from_clip(t.clip));
         for (OperatorMode m : modes)
-            for (const OperatorStyle* op : ops) {
+            for (const OperatorStyle& style : styles) {
+                const OperatorStyle* op = &style;
                 SimOptions so;
                 so.rate_hz = rate;
                 so.seed = rng();
@@ -213,7 +224,7 @@ int run_synth(const cli::Args& args) {
     std::printf("  built-in: %zu targets (%zu classes x %d)\n", builtins.size(), class_list.size(), builtin);
     std::printf("  targets: %zu, %.1f min; clips: %zu (", targets.size(), target_seconds / 60, entries.size());
     for (const auto& [m, n] : per_mode) std::printf(" %s %d", m.c_str(), n);
-    std::printf(" ), %.1f min of operator input, %zu operators; %.1f MB; %.1f s\n", input_seconds / 60, ops.size(),
+    std::printf(" ), %.1f min of operator input, %zu operators; %.1f MB; %.1f s\n", input_seconds / 60, styles.size(),
                 bytes / 1e6, secs);
     return 0;
 }
