@@ -27,6 +27,7 @@ void put3(float* out, const Eigen::Vector3f& v) {
 int feature_dims(const std::string& set) {
     if (set == "paper30") return kPaperFeatureDims;
     if (set == "paper30+ori") return kPaperOriFeatureDims;
+    if (set == "paper30+ori+seat") return kPaperOriSeatFeatureDims;
     return -1;
 }
 
@@ -36,7 +37,7 @@ Eigen::Vector3f SeatFrame::to_room(const Eigen::Vector3f& p) const { return yaw_
 FeatureBuilder::FeatureBuilder(const ModelMetadata& meta)
     : dims_(feature_dims(meta.feature_set)), rate_(meta.frame_rate_hz), frame_(meta.feature_frame) {
     if (dims_ < 0)
-        throw std::invalid_argument("feature_set: expected \"paper30\" or \"paper30+ori\", found \"" +
+        throw std::invalid_argument(std::string("feature_set: expected ") + kFeatureSetChoices + ", found \"" +
                                     meta.feature_set + "\"");
     if (!(rate_ > 0.0) || !std::isfinite(rate_))
         throw std::invalid_argument("frame_rate_hz: expected > 0, found " + std::to_string(rate_));
@@ -45,7 +46,7 @@ FeatureBuilder::FeatureBuilder(const ModelMetadata& meta)
 
 void FeatureBuilder::reset() {
     started_ = false;
-    seat_ = SeatFrame{};
+    seat_ = slow_ = SeatFrame{};
 }
 
 void FeatureBuilder::push(const TrackingSample& s, float* out) {
@@ -54,13 +55,19 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
     // How well the head's forward axis defines a heading (0 when looking straight up or down).
     const Eigen::Vector3f fwd = s.head.orientation * Eigen::Vector3f(0, 0, -1);
     const float heading_weight = std::min(1.f, std::sqrt(fwd.x() * fwd.x() + fwd.z() * fwd.z()));
+    const Eigen::Vector3f head_floor(p[0].x(), 0.f, p[0].z());
+    // A frame follows the head's floor point and heading by `alpha` of the way per model frame.
+    auto follow = [&](SeatFrame& f, float alpha) {
+        if (head_floor.allFinite()) f.origin += alpha * (head_floor - f.origin);
+        if (std::isfinite(head_heading))
+            f.yaw = wrap_angle(f.yaw + alpha * heading_weight * wrap_angle(head_heading - f.yaw));
+    };
     if (!started_) {
         for (int k = 0; k < 3; ++k)
             for (int a = 0; a < 3; ++a) hist_[k][a] = p[k];
-        if (frame_ != FeatureFrame::kRoom) {
-            seat_.origin = Eigen::Vector3f(p[0].x(), 0.f, p[0].z());
-            seat_.yaw = std::isfinite(head_heading) ? head_heading : 0.f;
-        }
+        slow_.origin = head_floor.allFinite() ? head_floor : Eigen::Vector3f::Zero();
+        slow_.yaw = std::isfinite(head_heading) ? head_heading : 0.f;
+        if (frame_ != FeatureFrame::kRoom) seat_ = slow_;
         started_ = true;
     } else {
         for (int k = 0; k < 3; ++k) {
@@ -68,15 +75,10 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
             hist_[k][1] = hist_[k][0];
             hist_[k][0] = p[k];
         }
-        if (frame_ != FeatureFrame::kRoom) {
-            // "body" follows with time constant kSeatTimeConstantS, "head" at once.
-            const float alpha =
-                frame_ == FeatureFrame::kHead ? 1.f : float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS)));
-            const Eigen::Vector3f target(p[0].x(), 0.f, p[0].z());
-            if (target.allFinite()) seat_.origin += alpha * (target - seat_.origin);
-            if (std::isfinite(head_heading))
-                seat_.yaw = wrap_angle(seat_.yaw + alpha * heading_weight * wrap_angle(head_heading - seat_.yaw));
-        }
+        // The seat-following frame ("body"; time constant kSeatTimeConstantS); "head" follows at once.
+        follow(slow_, float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS))));
+        if (frame_ == FeatureFrame::kBodyRelative) seat_ = slow_;
+        if (frame_ == FeatureFrame::kHead) follow(seat_, 1.f);
     }
     const Eigen::Quaternionf to_body = yaw_quat(-seat_.yaw);
     put3(out, axis_angle_from_quat(Eigen::Quaternionf(to_body * s.head.orientation)));
@@ -89,13 +91,20 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
         put3(out + 12 + 3 * k, to_body * Eigen::Vector3f((3.f * p0 - 4.f * p1 + p2) * (0.5f * fps)));
         put3(out + 21 + 3 * k, to_body * Eigen::Vector3f((p0 - 2.f * p1 + p2) * (fps * fps)));
     }
-    if (dims_ == kPaperOriFeatureDims) {
+    if (dims_ >= kPaperOriFeatureDims) {
         const Eigen::Quaternionf* hands[2] = {&s.left.orientation, &s.right.orientation};
         for (int k = 0; k < 2; ++k) {
             const Eigen::Matrix<float, 6, 1> d = sixd_from_quat(Eigen::Quaternionf(to_body * *hands[k]));
             put3(out + 30 + 6 * k, d.head<3>());
             put3(out + 33 + 6 * k, d.tail<3>());
         }
+    }
+    if (dims_ == kPaperOriSeatFeatureDims) {
+        // Where the head is relative to the seat-following frame, in this frame's heading.
+        const float dyaw = wrap_angle(slow_.yaw - seat_.yaw);
+        const Eigen::Vector3f d = to_body * Eigen::Vector3f(head_floor - slow_.origin);
+        put3(out + 42, Eigen::Vector3f(d.x(), d.z(), std::sin(dyaw)));
+        out[45] = std::isfinite(dyaw) ? std::cos(dyaw) : 1.f;
     }
 }
 

@@ -5,7 +5,10 @@
 //   [3,12)  positions of head, left hand, right hand (x, y, z each) in the feature frame
 //   [12,21) their velocities (m/s), [21,30) their accelerations (m/s^2), in the feature frame
 // Feature set "paper30+ori" appends [30,42): left then right controller orientation, 6-D
-// (rotation.h) in the feature frame.
+// (rotation.h) in the feature frame. "paper30+ori+seat" appends [42,46) to that: the head's floor
+// point relative to the seat-following frame of "body" (x, z, in this feature frame's heading) and
+// that frame's heading relative to this one (sin, cos): with feature frame "head", the offsets of a
+// lean or a step that the lag-free frame does not show.
 //
 // Derivatives are causal finite differences over the last three model frames (dt = 1 / rate):
 //   v_t = (3 p_t - 4 p_{t-1} + p_{t-2}) / (2 dt)     (second-order backward difference)
@@ -35,9 +38,12 @@ namespace intentbody {
 
 inline constexpr int kPaperFeatureDims = 30;
 inline constexpr int kPaperOriFeatureDims = 42;
+inline constexpr int kPaperOriSeatFeatureDims = 46;
+inline constexpr const char* kFeatureSetChoices = "\"paper30\", \"paper30+ori\" or \"paper30+ori+seat\"";
 inline constexpr double kSeatTimeConstantS = 4.0;
 
-// Dimensions of a feature set ("paper30" -> 30, "paper30+ori" -> 42); -1 when unknown.
+// Dimensions of a feature set ("paper30" -> 30, "paper30+ori" -> 42, "paper30+ori+seat" -> 46);
+// -1 when unknown.
 int feature_dims(const std::string& feature_set);
 
 // Where the body-relative frame is at one model frame (room = base space).
@@ -66,7 +72,8 @@ private:
     FeatureFrame frame_;
     bool started_ = false;
     Eigen::Vector3f hist_[3][3];  // [point][age 0..2] room positions
-    SeatFrame seat_;
+    SeatFrame seat_;  // the feature frame
+    SeatFrame slow_;  // the seat-following frame of "body", kept for every frame ("+seat" features)
     float last_heading_ = 0.f;
 };
 

@@ -142,6 +142,36 @@ TEST(Features, HeadFrameFollowsTheHeadAtOnce) {
     EXPECT_GT(std::hypot(fbody[3], fbody[5]), 1.0f);  // the seat-following frame lags the walker by metres
 }
 
+TEST(Features, SeatFeaturesShowTheOffsetFromTheSeatFollowingFrame) {
+    // "+seat": the head's floor point relative to the body frame (which follows over 4 s) and that
+    // frame's heading, in the feature frame. In the body frame itself they repeat its own head
+    // x, z and a zero angle; in the head frame they show a lean the frame itself follows at once.
+    for (FeatureFrame frame : {FeatureFrame::kBodyRelative, FeatureFrame::kHead}) {
+        ModelMetadata meta;
+        meta.feature_set = "paper30+ori+seat";
+        meta.feature_frame = frame;
+        FeatureBuilder fb(meta);
+        ASSERT_EQ(fb.dims(), 46);
+        float f[46];
+        TrackingSample s = sample_at(0, Eigen::Quaternionf::Identity());
+        s.head = {Eigen::Vector3f(0.f, 1.6f, 0.f), yaw_quat(0.4f)};
+        for (int k = 0; k < 30; ++k) fb.push(s, f);  // settled
+        EXPECT_NEAR(f[42], 0.f, 1e-4f);
+        EXPECT_NEAR(f[43], 0.f, 1e-4f);
+        s.head.position += yaw_quat(0.4f) * Eigen::Vector3f(0.25f, 0.f, 0.f);  // a lean to the right, then held
+        for (int k = 0; k < 3; ++k) fb.push(s, f);
+        EXPECT_NEAR(f[42], 0.25f, 0.02f) << int(frame);  // still almost all of it: the seat follows slowly
+        EXPECT_NEAR(f[43], 0.f, 1e-3f);
+        EXPECT_NEAR(f[44], 0.f, 1e-4f);  // same heading
+        EXPECT_NEAR(f[45], 1.f, 1e-4f);
+        if (frame == FeatureFrame::kHead) EXPECT_NEAR(f[3], 0.f, 1e-4f);  // the head frame's own x hides it
+        else EXPECT_NEAR(f[3], f[42], 1e-5f);
+        s.head.orientation = yaw_quat(0.9f);  // turning the head shows in the angle in the head frame only
+        fb.push(s, f);
+        EXPECT_NEAR(std::asin(f[44]), frame == FeatureFrame::kHead ? -0.5f : 0.f, 0.02f) << int(frame);
+    }
+}
+
 TEST(Features, OrientationSetAndNonFinite) {
     ModelMetadata meta;
     meta.feature_set = "paper30+ori";
