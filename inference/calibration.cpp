@@ -56,29 +56,26 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
                                    " samples (flags bit 1 never set); expected the headset tracked while the user "
                                    "stands still");
 
-    // Stretches of head-tracked samples without a gap over max_gap_s; in each, every window that
-    // starts at a sample and spans window_s, its motion from prefix sums.
+    // Stretches of usable head samples (tracked, finite, within kMaxRoomM of the origin) without a
+    // gap over max_gap_s; in each, every window that starts at a sample and spans window_s, its
+    // motion computed from its own samples (no running sums that one wild value could cancel).
+    constexpr double kMaxRoomM = 100.0;
+    auto usable = [&](size_t k) {
+        const Pose& h = s[k].head;
+        return (s[k].flags & kHeadValid) && h.position.allFinite() && h.orientation.coeffs().allFinite() &&
+               h.position.cast<double>().norm() < kMaxRoomM && std::isfinite(s[k].t);
+    };
     Window best;
     double longest_stretch = 0;
-    std::vector<Eigen::Vector3d> sum_p(s.size() + 1);
-    std::vector<double> sum_p2(s.size() + 1);
     size_t a = 0;
     while (a < s.size()) {
-        if (!(s[a].flags & kHeadValid)) {
+        if (!usable(a)) {
             ++a;
             continue;
         }
         size_t b = a + 1;  // the stretch is [a, b)
-        while (b < s.size() && (s[b].flags & kHeadValid) && s[b].t - s[b - 1].t <= opt.max_gap_s) ++b;
+        while (b < s.size() && usable(b) && s[b].t - s[b - 1].t <= opt.max_gap_s) ++b;
         longest_stretch = std::max(longest_stretch, s[b - 1].t - s[a].t);
-        const Eigen::Vector3d origin = s[a].head.position.cast<double>();
-        sum_p[a] = Eigen::Vector3d::Zero();
-        sum_p2[a] = 0;
-        for (size_t k = a; k < b; ++k) {
-            const Eigen::Vector3d p = s[k].head.position.cast<double>() - origin;
-            sum_p[k + 1] = sum_p[k] + p;
-            sum_p2[k + 1] = sum_p2[k] + p.squaredNorm();
-        }
         size_t j = a;
         for (size_t i = a; i < b; ++i) {
             j = std::max(j, i);
@@ -86,9 +83,12 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
             if (j == b) break;  // no window of window_s from i on in this stretch
             const double n = double(j - i + 1);
             if (n < opt.min_window_samples) continue;
-            const Eigen::Vector3d mean = (sum_p[j + 1] - sum_p[i]) / n;
-            const double var = std::max(0.0, (sum_p2[j + 1] - sum_p2[i]) / n - mean.squaredNorm());
-            const double rms = std::sqrt(var);
+            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+            for (size_t k = i; k <= j; ++k) mean += s[k].head.position.cast<double>();
+            mean /= n;
+            double var = 0;
+            for (size_t k = i; k <= j; ++k) var += (s[k].head.position.cast<double>() - mean).squaredNorm();
+            const double rms = std::sqrt(var / n);
             if (rms < best.motion_rms) best = {i, j, rms};
         }
         a = b;

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -63,9 +64,11 @@ Recording parse_recording(const std::string& text, const std::string& name) {
             if (c < kColumns - 1 && field_end == end)
                 fail(name, lineno, "expected " + std::to_string(kColumns) + " columns, found " + std::to_string(c + 1));
             auto [ptr, ec] = std::from_chars(p, field_end, v[c]);
-            if (ec != std::errc() || ptr != field_end || !std::isfinite(v[c]))
+            // Poses are stored as float: a value finite as a double but not as a float is refused too.
+            if (ec != std::errc() || ptr != field_end || !std::isfinite(v[c]) || (c > 0 && !std::isfinite(float(v[c]))))
                 fail(name, lineno,
-                     "column " + std::to_string(c + 1) + " is '" + std::string(p, field_end) + "', expected a finite number");
+                     "column " + std::to_string(c + 1) + " is '" + std::string(p, field_end) +
+                         "', expected a finite number (within float range)");
             p = field_end + 1;
             if (c == kColumns - 1 && field_end != end)
                 fail(name, lineno, "expected " + std::to_string(kColumns) + " columns, found more");
@@ -95,6 +98,9 @@ Recording parse_recording(const std::string& text, const std::string& name) {
 }
 
 Recording read_recording(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw std::runtime_error(path + ": is a directory; expected a recording CSV file");
     std::ifstream f(path, std::ios::binary);
     if (!f) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
     std::ostringstream ss;

@@ -17,7 +17,8 @@ struct Command {
 bool register_command(const Command& cmd);
 
 // Small argument helpers shared by the subcommands.
-// Value of "--name VALUE" (or "--name=VALUE"); `fallback` when absent.
+// Value of "--name VALUE" (or "--name=VALUE"); `fallback` when absent or when the next argument is
+// another option ("--name --other").
 std::string option(const Args& args, const std::string& name, const std::string& fallback = "");
 bool flag(const Args& args, const std::string& name);
 

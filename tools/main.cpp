@@ -21,7 +21,8 @@ bool register_command(const Command& cmd) {
 std::string option(const Args& args, const std::string& name, const std::string& fallback) {
     const std::string eq = name + "=";
     for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == name && i + 1 < args.size()) return args[i + 1];
+        // "--name --other": the value is missing (not "--other"); callers see the fallback.
+        if (args[i] == name && i + 1 < args.size()) return args[i + 1].rfind("--", 0) == 0 ? fallback : args[i + 1];
         if (args[i].rfind(eq, 0) == 0) return args[i].substr(eq.size());
     }
     return fallback;

@@ -78,6 +78,8 @@ TEST(RecordingCsv, MalformedLinesNameFileLineAndExpectation) {
     EXPECT_NE(error_of(h + kRow.substr(0, kRow.size() - 1) + "9").find("r.csv:2: flags is 9"), std::string::npos);
     EXPECT_NE(error_of(h + row_with(7, "0")).find("r.csv:2: quaternion 1 has norm 0"), std::string::npos);
     EXPECT_NE(error_of(h + row_with(2, "nan")).find("r.csv:2: column 3 is 'nan', expected a finite number"), std::string::npos);
+    EXPECT_NE(error_of(h + row_with(2, "1e39")).find("r.csv:2: column 3 is '1e39', expected a finite number (within float range)"),
+              std::string::npos);  // finite as a double, infinite as the float it is stored in
     EXPECT_EQ(error_of(h + row_with(2, "1.5")), "");
     EXPECT_NE(error_of("").find("no header line"), std::string::npos);
 }

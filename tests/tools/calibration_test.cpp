@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 #include "inference/calibration.h"
@@ -132,6 +133,20 @@ TEST(Calibration, WalkingTheWholeTimeFails) {
     EXPECT_EQ(failure_of(standing_recording(1.70f, 0.0, 4.0), &message), CalibrationFailure::kNoStillWindow);
     EXPECT_NE(message.find("rec.csv: the head moves in every 1.50 s window"), std::string::npos) << message;
     EXPECT_NE(message.find("expected one that moves at most 2.0 cm"), std::string::npos) << message;
+}
+
+TEST(Calibration, OneWildSampleDoesNotMakeAWalkLookStill) {
+    // A glitch (a huge or non-finite head position) breaks the stretch; it neither passes as
+    // stillness nor cancels the motion of the windows around it.
+    for (float wild : {1e12f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+        Recording rec = standing_recording(1.70f, 0.0, 4.0);
+        rec.samples[rec.samples.size() / 3].head.position.x() = wild;
+        EXPECT_EQ(failure_of(rec), CalibrationFailure::kNoStillWindow) << wild;
+    }
+    // The same glitch in a recording with a still stretch after it: still measured.
+    Recording still = standing_recording(1.70f, 3.0, 1.0);
+    still.samples[10].head.position.y() = 1e12f;
+    EXPECT_NEAR(calibrate_height(still, "rec.csv").user_height_m, 1.70, 0.01);
 }
 
 TEST(Calibration, SwayingInPlaceFails) {
@@ -281,6 +296,10 @@ TEST(CalibrateCommand, FailuresNameTheFileAndExitWithOne) {
     r = run_cli({"calibrate", "--recording", dir + "/garbage.csv"});
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find(dir + "/garbage.csv:1: expected the header line"), std::string::npos) << r.err;
+
+    r = run_cli({"calibrate", "--recording", dir + "/walk.csv", "--config", "--json"});  // --config without a file
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_FALSE(std::filesystem::exists("--json"));
 
     r = run_cli({"calibrate"});
     EXPECT_EQ(r.exit_code, 2);
