@@ -13,6 +13,7 @@ FitJoints::FitJoints(const Skeleton& s) {
     const char* arms[2] = {"LeftArm", "RightArm"};
     const char* forearms[2] = {"LeftForeArm", "RightForeArm"};
     const char* hands[2] = {"LeftHand", "RightHand"};
+    const char* shoulders[2] = {"LeftShoulder", "RightShoulder"};
     const char* up_legs[2] = {"LeftUpLeg", "RightUpLeg"};
     const char* legs[2] = {"LeftLeg", "RightLeg"};
     const char* feet[2] = {"LeftFoot", "RightFoot"};
@@ -35,9 +36,9 @@ FitJoints::FitJoints(const Skeleton& s) {
         if (arm[k] < 0 || forearm[k] < 0 || hand[k] < 0 || s.parents[size_t(forearm[k])] != arm[k] ||
             s.parents[size_t(hand[k])] != forearm[k])
             arm[k] = forearm[k] = hand[k] = -1;
-        // The clavicle helps only when it is the arm's parent (LeftShoulder -> LeftArm).
-        const int clavicle = arm[k] >= 0 ? s.parents[size_t(arm[k])] : -1;
-        shoulder[k] = clavicle >= 0 && s.parents[size_t(clavicle)] >= 0 ? clavicle : -1;
+        // The clavicle helps only when the skeleton has one as the arm's parent (LeftShoulder -> LeftArm).
+        shoulder[k] = s.index_of(shoulders[k]);
+        if (arm[k] < 0 || shoulder[k] < 0 || s.parents[size_t(arm[k])] != shoulder[k]) shoulder[k] = -1;
     }
 }
 

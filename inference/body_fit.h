@@ -29,7 +29,7 @@ struct BodyFrame {
 struct FitJoints {
     int head = -1;
     int arm[2] = {-1, -1}, forearm[2] = {-1, -1}, hand[2] = {-1, -1};  // [0] left, [1] right
-    int shoulder[2] = {-1, -1};  // the clavicle (the arm's parent), when it has a parent itself
+    int shoulder[2] = {-1, -1};  // the clavicle (Left/RightShoulder), when it is the arm's parent
     int up_leg[2] = {-1, -1}, leg[2] = {-1, -1}, foot[2] = {-1, -1}, toe[2] = {-1, -1};
     int toe_end[2] = {-1, -1};  // optional
     explicit FitJoints(const Skeleton& s);
