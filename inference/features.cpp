@@ -1,6 +1,7 @@
 #include "inference/features.h"
 
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "inference/resampler.h"
@@ -25,10 +26,17 @@ void put3(float* out, const Eigen::Vector3f& v) {
 }  // namespace
 
 int feature_dims(const std::string& set) {
-    if (set == "paper30") return kPaperFeatureDims;
-    if (set == "paper30+ori") return kPaperOriFeatureDims;
-    if (set == "paper30+ori+seat") return kPaperOriSeatFeatureDims;
+    for (const FeatureSetInfo& f : kFeatureSets)
+        if (set == f.name) return f.dims;
     return -1;
+}
+
+std::string feature_set_choices() {
+    std::string out;
+    const size_t n = std::size(kFeatureSets);
+    for (size_t i = 0; i < n; ++i)
+        out += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string("\"") + kFeatureSets[i].name + "\"";
+    return out;
 }
 
 Eigen::Vector3f SeatFrame::to_body(const Eigen::Vector3f& p) const { return yaw_quat(-yaw) * (p - origin); }
@@ -37,7 +45,7 @@ Eigen::Vector3f SeatFrame::to_room(const Eigen::Vector3f& p) const { return yaw_
 FeatureBuilder::FeatureBuilder(const ModelMetadata& meta)
     : dims_(feature_dims(meta.feature_set)), rate_(meta.frame_rate_hz), frame_(meta.feature_frame) {
     if (dims_ < 0)
-        throw std::invalid_argument(std::string("feature_set: expected ") + kFeatureSetChoices + ", found \"" +
+        throw std::invalid_argument("feature_set: expected " + feature_set_choices() + ", found \"" +
                                     meta.feature_set + "\"");
     if (!(rate_ > 0.0) || !std::isfinite(rate_))
         throw std::invalid_argument("frame_rate_hz: expected > 0, found " + std::to_string(rate_));

@@ -22,8 +22,9 @@
 // both low-pass filtered with time constant kSeatTimeConstantS (yaw unwrapped), starting at the
 // first sample after reset(). Positions are p_body = R_y(-yaw) (p_room - origin); heights stay
 // absolute (floor y = 0), so sitting vs standing shows; leaning and turning the head show up as
-// offsets because the frame follows only slowly. Feature frame "head": the same frame without the
-// lag (origin = the head's floor point, yaw = its heading, every frame), for a user who walks:
+// offsets because the frame follows only slowly (the yaw the less the more the head looks up or
+// down, where its heading is ill-defined). Feature frame "head": the same frame without the lag
+// (origin = the head's floor point every frame, yaw = its heading, weighted the same way), for a user who walks:
 // the hands and the head's tilt are then relative to the head wherever it goes. Feature frame
 // "room": the raw base-space values of the paper (no origin or yaw removed).
 #pragma once
@@ -39,7 +40,15 @@ namespace intentbody {
 inline constexpr int kPaperFeatureDims = 30;
 inline constexpr int kPaperOriFeatureDims = 42;
 inline constexpr int kPaperOriSeatFeatureDims = 46;
-inline constexpr const char* kFeatureSetChoices = "\"paper30\", \"paper30+ori\" or \"paper30+ori+seat\"";
+// The feature sets by name, one table for parsing, checking and error messages.
+struct FeatureSetInfo {
+    const char* name;
+    int dims;
+};
+inline constexpr FeatureSetInfo kFeatureSets[] = {
+    {"paper30", kPaperFeatureDims}, {"paper30+ori", kPaperOriFeatureDims}, {"paper30+ori+seat", kPaperOriSeatFeatureDims}};
+// "\"paper30\", \"paper30+ori\" or \"paper30+ori+seat\"": what a feature_set field expects.
+std::string feature_set_choices();
 inline constexpr double kSeatTimeConstantS = 4.0;
 
 // Dimensions of a feature set ("paper30" -> 30, "paper30+ori" -> 42, "paper30+ori+seat" -> 46);

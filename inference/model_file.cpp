@@ -214,9 +214,9 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     if (rot == "axis_angle") m.meta.rotation = RotationRep::kAxisAngle;
     else if (rot == "6d") m.meta.rotation = RotationRep::kSixD;
     else fail(file, "__metadata__.intentbody.rotation", "\"axis_angle\" or \"6d\"", "\"" + rot + "\"");
-    m.meta.feature_set = field<std::string>(d, file, "feature_set", kFeatureSetChoices);
+    m.meta.feature_set = field<std::string>(d, file, "feature_set", feature_set_choices().c_str());
     if (feature_dims(m.meta.feature_set) < 0)
-        fail(file, "__metadata__.intentbody.feature_set", kFeatureSetChoices, "\"" + m.meta.feature_set + "\"");
+        fail(file, "__metadata__.intentbody.feature_set", feature_set_choices(), "\"" + m.meta.feature_set + "\"");
     const auto ro = d.contains("root_output") ? field<std::string>(d, file, "root_output", "\"step\" or \"seat_offset\"")
                                               : std::string("step");
     if (ro == "step") m.meta.root_output = RootOutput::kStep;

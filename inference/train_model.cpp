@@ -265,7 +265,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     if (j.contains("feature_set")) {
         c.feature_set = get_str("feature_set");
         if (feature_dims(c.feature_set) < 0)
-            bad(name, "feature_set", kFeatureSetChoices, "\"" + c.feature_set + "\"");
+            bad(name, "feature_set", feature_set_choices(), "\"" + c.feature_set + "\"");
     }
     get_num("frame_rate_hz", c.frame_rate_hz, 1.0, 1000.0);
     if (j.contains("mode")) c.mode = get_str("mode");

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "inference/features.h"
 #include "inference/rotation.h"
@@ -169,6 +170,26 @@ TEST(Features, SeatFeaturesShowTheOffsetFromTheSeatFollowingFrame) {
         s.head.orientation = yaw_quat(0.9f);  // turning the head shows in the angle in the head frame only
         fb.push(s, f);
         EXPECT_NEAR(std::asin(f[44]), frame == FeatureFrame::kHead ? -0.5f : 0.f, 0.02f) << int(frame);
+    }
+}
+
+TEST(Features, NonFiniteFirstHeadDoesNotPoisonTheFrame) {
+    // A non-finite head at the first sample after reset() (FeatureBuilder used directly; the
+    // estimator's resampler never passes one): the frames start at the room origin and then
+    // follow the head, the features stay finite.
+    for (FeatureFrame frame : {FeatureFrame::kBodyRelative, FeatureFrame::kHead}) {
+        ModelMetadata meta;
+        meta.feature_frame = frame;
+        FeatureBuilder fb(meta);
+        float f[30];
+        TrackingSample s = sample_at(0, Eigen::Quaternionf::Identity());
+        s.head.position.x() = std::numeric_limits<float>::quiet_NaN();
+        fb.push(s, f);
+        EXPECT_TRUE(fb.seat_frame().origin.allFinite()) << int(frame);
+        s.head.position = Eigen::Vector3f(1.f, 1.6f, 0.f);
+        for (int k = 0; k < 30 * 20; ++k) fb.push(s, f);
+        EXPECT_NEAR(fb.seat_frame().origin.x(), 1.f, 0.01f) << int(frame);  // 5 time constants
+        for (float v : f) EXPECT_TRUE(std::isfinite(v));
     }
 }
 
