@@ -75,14 +75,6 @@ sheet::Sheet bvh_sheet(const std::string& path, int n) {
     return s;
 }
 
-// The sample nearest to `t` within 50 ms, as the demo matches recording and frames.
-const TrackingSample* sample_near(const std::vector<TrackingSample>& samples, double t) {
-    auto it = std::lower_bound(samples.begin(), samples.end(), t,
-                               [](const TrackingSample& s, double v) { return s.t < v; });
-    if (it == samples.end() || (it != samples.begin() && t - (it - 1)->t < it->t - t)) --it;
-    return std::abs(it->t - t) <= 0.05 ? &*it : nullptr;
-}
-
 sheet::Sheet recording_sheet(const std::string& path, const std::string& model_path, const std::string& mode_arg,
                              float height, int n) {
     const Recording rec = read_recording(path);
@@ -133,7 +125,7 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
     for (size_t k : sheet::evenly_spaced(times.size(), n)) {
         sheet::Frame fr;
         add_body(sk, positions.data() + k * J, &fr);
-        if (const TrackingSample* x = sample_near(rec.samples, times[k])) {
+        if (const TrackingSample* x = sheet::sample_near(rec.samples, times[k])) {
             fr.has_tracked = true;
             fr.tracked = *x;
         }

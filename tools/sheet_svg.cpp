@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
@@ -48,6 +49,14 @@ std::vector<size_t> evenly_spaced(size_t count, int n) {
     const size_t k = std::min(count, size_t(std::max(n, 0)));
     for (size_t i = 0; i < k; ++i) picks.push_back(size_t((double(i) + 0.5) * double(count) / double(k)));
     return picks;
+}
+
+const TrackingSample* sample_near(const std::vector<TrackingSample>& samples, double t, double within_s) {
+    if (samples.empty()) return nullptr;
+    auto it = std::lower_bound(samples.begin(), samples.end(), t,
+                               [](const TrackingSample& s, double v) { return s.t < v; });
+    if (it == samples.end() || (it != samples.begin() && t - (it - 1)->t < it->t - t)) --it;
+    return std::abs(it->t - t) <= within_s ? &*it : nullptr;
 }
 
 std::string to_svg(const Sheet& sheet) {

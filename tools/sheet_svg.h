@@ -46,5 +46,8 @@ void write_svg(const std::string& path, const Sheet& sheet);
 
 // `n` indices (fewer when count < n) evenly spaced over [0, count): (i + 0.5) * count / n.
 std::vector<size_t> evenly_spaced(size_t count, int n);
+// The sample (sorted by t) nearest to time `t`, if within `within_s`; nullptr otherwise: how a
+// drawn body frame finds its tracked head and hands.
+const TrackingSample* sample_near(const std::vector<TrackingSample>& samples, double t, double within_s = 0.05);
 
 }  // namespace intentbody::sheet

@@ -174,13 +174,9 @@ bool BodyDemo::finish(const std::string& recording_path) {
     }
     auto tracked_at = [&](XrTime t, intentbody::TrackingSample* out) {
         if (rec.samples.empty() || origin == 0) return false;
-        const double rt = double(t - origin) * 1e-9;
-        auto it = std::lower_bound(rec.samples.begin(), rec.samples.end(), rt,
-                                   [](const intentbody::TrackingSample& s, double v) { return s.t < v; });
-        if (it == rec.samples.end()) --it;
-        if (std::fabs(it->t - rt) > 0.05) return false;
-        *out = *it;
-        return true;
+        const intentbody::TrackingSample* near = intentbody::sheet::sample_near(rec.samples, double(t - origin) * 1e-9);
+        if (near) *out = *near;
+        return near != nullptr;
     };
 
     // The sheet: 8 evenly spaced frames, front view (x, y) above side view (-z, y).
