@@ -67,6 +67,12 @@ std::string take_id(const fs::path& p) {
     return strip(s.substr(0, u)) + "_" + strip(s.substr(u + 1));
 }
 
+std::string fmt_latency(float seconds) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " tracking latency %.1f ms", double(seconds) * 1000.0);
+    return buf;
+}
+
 std::string safe(std::string s) {
     for (char& c : s)
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.')) c = '_';
@@ -106,8 +112,14 @@ int run_synth(const cli::Args& args) {
     for (const OperatorStyle* o : pick_operators(cli::option(args, "--operators", "all"))) styles.push_back(*o);
     const std::string latency_ms = cli::option(args, "--latency-ms");
     if (!latency_ms.empty()) {
-        const double ms = std::stod(latency_ms);
-        if (!(ms >= 0.0 && ms <= 1000.0)) throw std::runtime_error("--latency-ms " + latency_ms + ", expected 0 to 1000");
+        size_t used = 0;
+        double ms = -1.0;
+        try {
+            ms = std::stod(latency_ms, &used);
+        } catch (const std::exception&) {
+        }
+        if (used != latency_ms.size() || !(ms >= 0.0 && ms <= 1000.0))
+            throw std::runtime_error("--latency-ms is '" + latency_ms + "', expected milliseconds from 0 to 1000");
         for (OperatorStyle& o : styles) o.latency_s = float(ms / 1000.0);
     }
     std::vector<OperatorMode> modes;
@@ -203,6 +215,7 @@ int run_synth(const cli::Args& args) {
                 so.seed = rng();
                 Recording rec = simulate_operator(t.clip, *op, m, so);
                 rec.comments.push_back(" target " + target_rel);
+                rec.comments.push_back(fmt_latency(op->latency_s));
                 const std::string name = op->id + "_" + operator_mode_name(m) + "_" + t.name;
                 const std::string input_rel = "inputs/" + name + ".csv";
                 write_recording((fs::path(out) / input_rel).string(), rec);
