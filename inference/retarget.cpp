@@ -325,10 +325,12 @@ MotionClip clip_from_avatar_bvh(const Bvh& bvh, const std::string& name) {
     return clip;
 }
 
-MotionClip load_target_bvh(const std::string& path, const JointMap* map) {
+MotionClip load_target_bvh(const std::string& path, const JointMap* map, const JointMap** used_map) {
     const Bvh bvh = read_bvh(path);
+    if (used_map) *used_map = nullptr;
     if (!map && is_avatar_bvh(bvh)) return clip_from_avatar_bvh(bvh, path);
     if (!map) map = detect_joint_map(bvh);
+    if (used_map) *used_map = map;
     if (!map)
         throw std::runtime_error(path + ": unknown skeleton (root '" + (bvh.joints.empty() ? "" : bvh.joints[0].name) +
                                  "'): not the avatar's and no built-in joint map fits; pass a joint map");

@@ -73,6 +73,8 @@ Bvh avatar_bvh_from_clip(const MotionClip& clip);
 // Inverse of avatar_bvh_from_clip. Throws std::runtime_error when the joint set is not the avatar's.
 MotionClip clip_from_avatar_bvh(const Bvh& bvh, const std::string& name = "<bvh>");
 // Any BVH to a clip: the avatar skeleton as is, a built-in rig by detection, else an error.
-MotionClip load_target_bvh(const std::string& path, const JointMap* map = nullptr);
+// used_map (optional) receives the joint map used (nullptr for an avatar BVH).
+MotionClip load_target_bvh(const std::string& path, const JointMap* map = nullptr,
+                           const JointMap** used_map = nullptr);
 
 }  // namespace intentbody

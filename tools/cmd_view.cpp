@@ -55,9 +55,8 @@ void add_body(const Skeleton& skeleton, const Eigen::Vector3f* p, sheet::Frame* 
 }
 
 sheet::Sheet bvh_sheet(const std::string& path, int n) {
-    const Bvh bvh = read_bvh(path);
-    const JointMap* map = is_avatar_bvh(bvh) ? nullptr : detect_joint_map(bvh);
-    const MotionClip clip = load_target_bvh(path, map);  // throws naming the file for an unknown rig
+    const JointMap* map = nullptr;
+    const MotionClip clip = load_target_bvh(path, nullptr, &map);  // throws naming the file for an unknown rig
     if (clip.num_frames() == 0) throw std::runtime_error(path + ": no frames; expected a BVH with motion");
     sheet::Sheet s;
     s.title = "IntentBody view: " + path + " (" + (map ? "rig " + map->name : std::string("avatar BVH")) + ", " +
