@@ -191,8 +191,8 @@ std::string report_table(const EvalReport& r) {
         "upper", "lower", "MPJRE", "hands", "jitter", "jitterGT", "slide", "slideGT");
     auto row = [&](const std::string& name, const EvalMetrics& m) {
         add("%-12s %8lld %6d %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %8.2f %8.2f\n", name.c_str(), m.frames,
-            m.clips, m.mpjpe_cm, m.mpjpe_root_relative_cm, m.upper_body_cm, m.lower_body_cm, m.mpjre_deg, m.hand_error_cm, m.jitter, m.jitter_gt,
-            m.foot_sliding_cm_s, m.foot_sliding_gt_cm_s);
+            m.clips, m.mpjpe_cm, m.mpjpe_root_relative_cm, m.upper_body_cm, m.lower_body_cm, m.mpjre_deg,
+            m.hand_error_cm, m.jitter, m.jitter_gt, m.foot_sliding_cm_s, m.foot_sliding_gt_cm_s);
     };
     for (const auto& [g, m] : r.by_group) row(g, m);
     row("all", r.overall);

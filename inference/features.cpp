@@ -43,7 +43,10 @@ Eigen::Vector3f SeatFrame::to_body(const Eigen::Vector3f& p) const { return yaw_
 Eigen::Vector3f SeatFrame::to_room(const Eigen::Vector3f& p) const { return yaw_quat(yaw) * p + origin; }
 
 FeatureBuilder::FeatureBuilder(const ModelMetadata& meta)
-    : dims_(feature_dims(meta.feature_set)), rate_(meta.frame_rate_hz), frame_(meta.feature_frame) {
+    : dims_(feature_dims(meta.feature_set)),
+      rate_(meta.frame_rate_hz),
+      seat_alpha_(float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS)))),
+      frame_(meta.feature_frame) {
     if (dims_ < 0)
         throw std::invalid_argument("feature_set: expected " + feature_set_choices() + ", found \"" +
                                     meta.feature_set + "\"");
@@ -84,7 +87,7 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
             hist_[k][0] = p[k];
         }
         // The seat-following frame ("body"; time constant kSeatTimeConstantS); "head" follows at once.
-        follow(slow_, float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS))));
+        follow(slow_, seat_alpha_);
         if (frame_ == FeatureFrame::kBodyRelative) seat_ = slow_;
         if (frame_ == FeatureFrame::kHead) follow(seat_, 1.f);
     }

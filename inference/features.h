@@ -78,6 +78,7 @@ public:
 private:
     int dims_;
     double rate_;
+    float seat_alpha_;  // share of the way the seat-following frame moves per model frame
     FeatureFrame frame_;
     bool started_ = false;
     Eigen::Vector3f hist_[3][3];  // [point][age 0..2] room positions
