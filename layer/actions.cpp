@@ -53,15 +53,17 @@ void suggest_common_profiles(InstanceState& inst) {
 void create_hand_spaces(SessionState& s) {
     InstanceState& inst = *s.instance;
     for (auto [path, out] : {std::pair{inst.left_hand, &s.left_space}, std::pair{inst.right_hand, &s.right_space}}) {
-        if (*out != XR_NULL_HANDLE) continue;
+        if (out->load(std::memory_order_relaxed) != XR_NULL_HANDLE) continue;
         XrActionSpaceCreateInfo ci{XR_TYPE_ACTION_SPACE_CREATE_INFO};
         ci.action = inst.grip_action;
         ci.subactionPath = path;
         ci.poseInActionSpace = {{0, 0, 0, 1}, {0, 0, 0}};
-        if (XR_FAILED(inst.next.xrCreateActionSpace(s.handle, &ci, out))) {
-            *out = XR_NULL_HANDLE;
+        XrSpace space = XR_NULL_HANDLE;
+        if (XR_FAILED(inst.next.xrCreateActionSpace(s.handle, &ci, &space))) {
+            space = XR_NULL_HANDLE;
             IB_ERROR("could not create the layer's hand space; that hand is not tracked");
         }
+        out->store(space, std::memory_order_release);  // published whole: a sampler on another thread reads it
     }
 }
 
@@ -124,8 +126,8 @@ XrResult XRAPI_CALL layer_xrAttachSessionActionSets(XrSession session, const XrS
             return res;
         }
         s->attached = true;
+        create_hand_spaces(*s);  // before layer_set_attached: a sync on another thread then sees the spaces
         s->layer_set_attached = true;
-        create_hand_spaces(*s);
         return res;
     });
 }
@@ -155,8 +157,8 @@ XrResult XRAPI_CALL layer_xrSyncActions(XrSession session, const XrActionsSyncIn
         copy.activeActionSets = sets;
         XrResult res = down(session, &copy);
         if (XR_FAILED(res)) return down(session, info);  // the app's own call decides its result
-        s->last_app_sync_frame = s->frames;
-        s->app_ever_synced = true;
+        s->last_app_sync_frame.store(s->frames.load(std::memory_order_relaxed), std::memory_order_relaxed);
+        s->app_ever_synced.store(true, std::memory_order_relaxed);
         sample_tracking(*s, s->predicted_time.load(std::memory_order_relaxed));
         return res;
     });
@@ -199,18 +201,20 @@ bool ensure_layer_actions(InstanceState& inst) {
 
 void attach_layer_set_alone(SessionState& s) {
     InstanceState& inst = *s.instance;
-    if (s.attached || !ensure_layer_actions(inst)) return;
+    // Tried once per session, whatever happens: when the layer's action set cannot be created,
+    // retrying here would call the runtime (and log) on every frame of the app.
+    if (s.attached.exchange(true)) return;
+    if (!ensure_layer_actions(inst)) return;
     suggest_common_profiles(inst);
     XrSessionActionSetsAttachInfo ai{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
     ai.countActionSets = 1;
     ai.actionSets = &inst.action_set;
-    s.attached = true;  // never try twice
     if (XR_FAILED(inst.next.xrAttachSessionActionSets(s.handle, &ai))) {
         IB_WARN("could not attach the layer's action set; hands are not tracked in this session");
         return;
     }
+    create_hand_spaces(s);  // before layer_set_attached (see layer_xrAttachSessionActionSets)
     s.layer_set_attached = true;
-    create_hand_spaces(s);
     IB_INFO("the app attached no action sets; the layer attached its own to track the hands");
 }
 

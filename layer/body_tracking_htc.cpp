@@ -71,9 +71,7 @@ XrResult XRAPI_CALL layer_xrLocateBodyJointsHTC(XrBodyTrackerHTC handle, const X
                                      : body.confidence >= 0.75f ? XR_BODY_JOINT_CONFIDENCE_HIGH_HTC
                                                                 : XR_BODY_JOINT_CONFIDENCE_LOW_HTC;
         locations->skeletonGenerationId = body.generation;
-        uint32_t seen = t->max_generation_seen.load(std::memory_order_relaxed);
-        while (seen < body.generation && !t->max_generation_seen.compare_exchange_weak(seen, body.generation)) {
-        }
+        note_generation_returned(*t, body.generation);
         return XR_SUCCESS;
     });
 }
@@ -91,7 +89,7 @@ XrResult XRAPI_CALL layer_xrGetBodySkeletonHTC(XrBodyTrackerHTC handle, XrSpace 
         if (skeleton->jointCount != XR_BODY_JOINT_COUNT_HTC || !skeleton->joints)
             return fail(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
                         "jointCount is not XR_BODY_JOINT_COUNT_HTC (26), or joints is null");
-        if (generation == 0 || generation > t->max_generation_seen.load(std::memory_order_relaxed))
+        if (!generation_returned(*t, generation))
             return fail(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
                         "skeletonGenerationId was not returned by xrLocateBodyJointsHTC in this session");
         std::array<XrPosef, kMaxSetJoints> poses;

@@ -68,6 +68,15 @@ XrPosef to_xr(const Vector3f& p, const Quaternionf& q) {
     return out;
 }
 
+bool finite_pose(const XrPosef& p) {
+    const float v[7] = {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z,
+                        p.orientation.w};
+    for (float x : v)
+        if (!std::isfinite(x)) return false;
+    const float n2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6];
+    return n2 > 0.25f && n2 < 2.25f;
+}
+
 struct Rigid {
     Quaternionf q = Quaternionf::Identity();
     Vector3f p = Vector3f::Zero();
@@ -108,6 +117,21 @@ const JointMap& tracker_map(const BodyTracker& t) { return t.worker->rig().map(t
 
 bool layer_serves(const SessionState& s, const char* extension) { return s.instance->layer_serves(extension); }
 
+namespace {
+uint64_t generation_bit(uint32_t generation) { return generation >= 1 && generation <= 64 ? uint64_t(1) << (generation - 1) : 0; }
+}  // namespace
+
+void note_generation_returned(const BodyTracker& tracker, uint32_t generation) {
+    if (SessionBody* body = body_of(*tracker.session))
+        body->htc_generations_returned.fetch_or(generation_bit(generation), std::memory_order_relaxed);
+}
+
+bool generation_returned(const BodyTracker& tracker, uint32_t generation) {
+    const SessionBody* body = body_of(*tracker.session);
+    const uint64_t bit = generation_bit(generation);
+    return body && bit && (body->htc_generations_returned.load(std::memory_order_relaxed) & bit);
+}
+
 XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time, LocatedBody* out) {
     SessionState& s = *tracker.session;
     InstanceState& inst = *s.instance;
@@ -128,7 +152,9 @@ XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time,
         const XrResult r = inst.next.xrLocateSpace(s.base_space, app_space, time, &loc);
         if (XR_FAILED(r)) return r;
         constexpr XrSpaceLocationFlags need = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
-        placed = (loc.locationFlags & need) == need;
+        // A runtime may flag a NaN / inf / zero-quaternion pose valid: that body is not placed
+        // (else NaN joints would reach the app flagged valid).
+        placed = (loc.locationFlags & need) == need && finite_pose(loc.pose);
         if (placed) {
             base_in_app.p = to_eigen(loc.pose.position);
             base_in_app.q = to_eigen(loc.pose.orientation).normalized();

@@ -26,6 +26,9 @@ struct SessionBody {
     std::mutex mutex;                         // guards creation of the worker only
     std::unique_ptr<EstimatorWorker> worker;  // created with the first tracker
     std::atomic<EstimatorWorker*> ready{nullptr};
+    // HTC: the skeleton generations xrLocateBodyJointsHTC returned in this session (bit g - 1 for
+    // generation g); xrGetBodySkeletonHTC accepts exactly those, from any tracker of the session.
+    std::atomic<uint64_t> htc_generations_returned{0};
 };
 
 enum class TrackerApi : uint8_t { kFB, kHTC };
@@ -36,8 +39,6 @@ struct BodyTracker {
     JointSet set = JointSet::kFB;
     SessionState* session = nullptr;
     EstimatorWorker* worker = nullptr;
-    // HTC: skeleton generations handed out so far (xrGetBodySkeletonHTC accepts only those).
-    std::atomic<uint32_t> max_generation_seen{0};
 };
 
 // Creates the tracker (and the session's worker if needed); returns its handle id, 0 on failure.
@@ -65,6 +66,11 @@ XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time,
 // placed at the body's current root in `app_space` (HTC). `out` holds the set's joint count.
 XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, XrPosef* out, uint32_t* out_generation);
 const JointMap& tracker_map(const BodyTracker& tracker);
+
+// HTC skeleton generations: noted when xrLocateBodyJointsHTC returns one, checked by
+// xrGetBodySkeletonHTC ("any value returned ... during the current session"). Lock-free.
+void note_generation_returned(const BodyTracker& tracker, uint32_t generation);
+bool generation_returned(const BodyTracker& tracker, uint32_t generation);
 
 // Whether the app enabled an extension the layer serves itself (vs the runtime's, passed through).
 bool layer_serves(const SessionState& s, const char* extension);

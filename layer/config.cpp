@@ -15,8 +15,8 @@ namespace {
 
 using nlohmann::json;
 
-const char* kKnownExtensions[] = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body", "XR_HTC_body_tracking",
-                                  "XR_BD_body_tracking"};
+// The extensions the layer implements (layer/registry.cpp); a name outside these is a config error.
+const char* kKnownExtensions[] = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body", "XR_HTC_body_tracking"};
 
 struct Reader {
     const json& doc;
@@ -66,7 +66,9 @@ Config parse_config(const std::string& text, const std::string& name, const std:
     json doc;
     try {
         doc = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // parse_error, but also out_of_range (a number beyond double's range, "1e400"): any of
+        // them is a bad file, never a failed xrCreateInstance.
         if (out_messages)
             out_messages->push_back(name + ": not valid JSON (" + e.what() + "); using all defaults");
         return cfg;
@@ -122,7 +124,7 @@ Config parse_config(const std::string& text, const std::string& name, const std:
         else
             r.bad("extensions",
                   "an array of extension names from XR_FB_body_tracking, XR_META_body_tracking_full_body, "
-                  "XR_HTC_body_tracking, XR_BD_body_tracking",
+                  "XR_HTC_body_tracking",
                   *v);
     }
     cfg.record = platform::resolve_path(base_dir, cfg.record);

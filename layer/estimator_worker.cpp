@@ -179,44 +179,55 @@ void EstimatorWorker::run() {
         status_.store(Status::kInactive, std::memory_order_release);
         return;
     }
-    if (!same_skeleton(est->skeleton(), rig().avatar)) {
-        rigs_.push_back(std::make_unique<BodyRig>(est->skeleton(), rig().generation + 1));
-        rig_.store(rigs_.back().get(), std::memory_order_release);
-    }
-    IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights)", opt_.model_path.c_str(),
-            hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct", storage_name(opt_.storage));
-    status_.store(Status::kActive, std::memory_order_release);
+    // Nothing may escape this thread: an exception leaving a std::thread function terminates the
+    // app. Whatever is thrown (the estimator says it never throws; bad_alloc of a new rig can), the
+    // body goes inactive with one log line and the thread ends; locate() keeps answering.
+    try {
+        if (!same_skeleton(est->skeleton(), rig().avatar)) {
+            rigs_.push_back(std::make_unique<BodyRig>(est->skeleton(), rig().generation + 1));
+            rig_.store(rigs_.back().get(), std::memory_order_release);
+        }
+        IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights)", opt_.model_path.c_str(),
+                hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct", storage_name(opt_.storage));
+        status_.store(Status::kActive, std::memory_order_release);
 
-    const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));
-    LogLimiter skip_log(3);
-    uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
-    BodyFrame frame;
-    Snapshot snap;
-    while (!stop_.load(std::memory_order_acquire)) {
-        const uint64_t n = input_.count();
-        if (cursor >= n) {
-            std::this_thread::sleep_for(poll);
-            continue;
+        const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));
+        LogLimiter skip_log(3);
+        uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
+        BodyFrame frame;
+        Snapshot snap;
+        while (!stop_.load(std::memory_order_acquire)) {
+            const uint64_t n = input_.count();
+            if (cursor >= n) {
+                std::this_thread::sleep_for(poll);
+                continue;
+            }
+            // Behind (the machine was busy) or overwritten: jump to the newest input instead of queueing.
+            TrackingSample first, last;
+            if (n - cursor > TrackingBuffer::kCapacity / 2 ||
+                (input_.read(cursor, &first) && input_.latest(&last) && last.t - first.t > opt_.max_backlog_s)) {
+                const uint64_t keep = std::min<uint64_t>(n - cursor, 4);
+                skipped_.fetch_add(n - keep - cursor, std::memory_order_relaxed);
+                if (skip_log.allow())
+                    IB_WARN("body tracking: estimator behind, skipped %llu input samples",
+                            static_cast<unsigned long long>(n - keep - cursor));
+                cursor = n - keep;
+            }
+            for (; cursor < n; ++cursor) {
+                TrackingSample s;
+                if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
+                last_flags_.store(s.flags, std::memory_order_relaxed);
+                last_input_t_.store(s.t, std::memory_order_relaxed);
+                if (est->push(s, &frame) && to_snapshot(frame, &snap)) publish(snap, s.flags);
+            }
+            consumed_.store(cursor, std::memory_order_release);
         }
-        // Behind (the machine was busy) or overwritten: jump to the newest input instead of queueing.
-        TrackingSample first, last;
-        if (n - cursor > TrackingBuffer::kCapacity / 2 ||
-            (input_.read(cursor, &first) && input_.latest(&last) && last.t - first.t > opt_.max_backlog_s)) {
-            const uint64_t keep = std::min<uint64_t>(n - cursor, 4);
-            skipped_.fetch_add(n - keep - cursor, std::memory_order_relaxed);
-            if (skip_log.allow())
-                IB_WARN("body tracking: estimator behind, skipped %llu input samples",
-                        static_cast<unsigned long long>(n - keep - cursor));
-            cursor = n - keep;
-        }
-        for (; cursor < n; ++cursor) {
-            TrackingSample s;
-            if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
-            last_flags_.store(s.flags, std::memory_order_relaxed);
-            last_input_t_.store(s.t, std::memory_order_relaxed);
-            if (est->push(s, &frame) && to_snapshot(frame, &snap)) publish(snap, s.flags);
-        }
-        consumed_.store(cursor, std::memory_order_release);
+    } catch (const std::exception& e) {
+        IB_ERROR("body tracking inactive: the estimator failed: %s", e.what());
+        status_.store(Status::kInactive, std::memory_order_release);
+    } catch (...) {
+        IB_ERROR("body tracking inactive: the estimator failed (unknown error)");
+        status_.store(Status::kInactive, std::memory_order_release);
     }
 }
 

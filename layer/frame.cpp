@@ -22,11 +22,12 @@ XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* 
         if (!inst) return XR_ERROR_HANDLE_INVALID;
         const XrResult res = inst->next.xrWaitFrame(session, info, state);
         if (!s || XR_FAILED(res) || !state) return res;
-        ++s->frames;
+        const uint64_t frames = s->frames.fetch_add(1, std::memory_order_relaxed) + 1;
         // Headless runtimes may report time 0: keep the last good time then.
         if (state->predictedDisplayTime > 0) s->predicted_time.store(state->predictedDisplayTime, std::memory_order_relaxed);
-        if (!s->attached && s->frames >= kSelfAttachAfterFrames) attach_layer_set_alone(*s);
-        const bool app_syncs = s->app_ever_synced && s->frames - s->last_app_sync_frame <= kSelfSyncAfterFrames;
+        if (!s->attached.load(std::memory_order_relaxed) && frames >= kSelfAttachAfterFrames) attach_layer_set_alone(*s);
+        const bool app_syncs = s->app_ever_synced.load(std::memory_order_relaxed) &&
+                               frames - s->last_app_sync_frame.load(std::memory_order_relaxed) <= kSelfSyncAfterFrames;
         if (!app_syncs) {
             sync_layer_set_alone(*s);
             sample_tracking(*s, s->predicted_time.load(std::memory_order_relaxed));

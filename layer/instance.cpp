@@ -101,7 +101,12 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
         if (!info || !out_instance) return XR_ERROR_VALIDATION_FAILURE;
         std::vector<std::string> messages;
         auto state = std::make_unique<InstanceState>();
-        state->config = load_layer_config(&messages);
+        try {
+            state->config = load_layer_config(&messages);
+        } catch (const std::exception& e) {  // a bad config never fails the app's xrCreateInstance
+            state->config = Config{};
+            messages.push_back(std::string("cannot read the config (") + e.what() + "); using all defaults");
+        }
         apply_logging(state->config, messages);
 
         std::vector<std::string> served;
@@ -160,6 +165,7 @@ XrResult XRAPI_CALL layer_xrEnumerateInstanceExtensionProperties(const char* lay
             const auto& exts = layer_extension_registry();
             *out_count = static_cast<uint32_t>(exts.size());
             if (capacity == 0) return XR_SUCCESS;
+            if (!props) return XR_ERROR_VALIDATION_FAILURE;  // capacity > 0 needs an array
             if (capacity < exts.size()) return XR_ERROR_SIZE_INSUFFICIENT;
             for (size_t i = 0; i < exts.size(); ++i) {
                 if (props[i].type != XR_TYPE_EXTENSION_PROPERTIES) return XR_ERROR_VALIDATION_FAILURE;

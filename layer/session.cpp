@@ -144,23 +144,28 @@ void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_
         if (h.destroying) h.destroying(*s);
     if (s->recorder) s->recorder->stop();
     if (destroy_spaces) {
-        for (XrSpace sp : {s->left_space, s->right_space, s->view_space, s->base_space})
+        for (XrSpace sp : {s->left_space.load(), s->right_space.load(), s->view_space, s->base_space})
             if (sp != XR_NULL_HANDLE) inst.next.xrDestroySpace(sp);
     }
     delete s;
 }
 
 void sample_tracking(SessionState& s, XrTime time) {
-    if (time <= 0 || time == s.last_sample_time || s.base_space == XR_NULL_HANDLE) return;
+    if (time <= 0 || s.base_space == XR_NULL_HANDLE) return;
     // One producer at a time: apps may call xrSyncActions and xrWaitFrame from different threads.
+    // last_sample_time and last_good are only touched while holding the flag.
     if (s.sampling.exchange(true, std::memory_order_acquire)) return;
+    if (time == s.last_sample_time) {
+        s.sampling.store(false, std::memory_order_release);
+        return;
+    }
     InstanceState& inst = *s.instance;
     TrackingSample out = s.last_good;
     out.t = static_cast<double>(time) * 1e-9;
     out.flags = 0;
     if (locate(inst, s.view_space, s.base_space, time, &out.head)) out.flags |= kHeadValid;
-    if (locate(inst, s.left_space, s.base_space, time, &out.left)) out.flags |= kLeftValid;
-    if (locate(inst, s.right_space, s.base_space, time, &out.right)) out.flags |= kRightValid;
+    if (locate(inst, s.left_space.load(std::memory_order_acquire), s.base_space, time, &out.left)) out.flags |= kLeftValid;
+    if (locate(inst, s.right_space.load(std::memory_order_acquire), s.base_space, time, &out.right)) out.flags |= kRightValid;
     s.last_good = out;
     s.last_sample_time = time;
     s.buffer.push(out);

@@ -22,15 +22,19 @@ struct SessionState {
     XrReferenceSpaceType base_type = XR_REFERENCE_SPACE_TYPE_LOCAL;
     XrSpace base_space = XR_NULL_HANDLE;
     XrSpace view_space = XR_NULL_HANDLE;
-    XrSpace left_space = XR_NULL_HANDLE, right_space = XR_NULL_HANDLE;  // created after attach
+    // Created after attach; atomics because the app may attach, wait and sync on different
+    // threads (the spaces are published before `layer_set_attached`).
+    std::atomic<XrSpace> left_space{XR_NULL_HANDLE}, right_space{XR_NULL_HANDLE};
 
-    bool attached = false;             // action sets attached (by the app or by us)
-    bool layer_set_attached = false;   // ... and ours is among them
-    uint64_t frames = 0;               // xrWaitFrame calls that succeeded
-    uint64_t last_app_sync_frame = 0;  // value of `frames` at the app's last successful xrSyncActions
-    bool app_ever_synced = false;
+    // The app's xrWaitFrame and xrSyncActions may run on different threads: everything both of
+    // them read or write is atomic (relaxed; nothing else is published through these).
+    std::atomic<bool> attached{false};            // action sets attached (by the app or by us)
+    std::atomic<bool> layer_set_attached{false};  // ... and ours is among them
+    std::atomic<uint64_t> frames{0};              // xrWaitFrame calls that succeeded
+    std::atomic<uint64_t> last_app_sync_frame{0};  // value of `frames` at the app's last successful xrSyncActions
+    std::atomic<bool> app_ever_synced{false};
     std::atomic<XrTime> predicted_time{0};  // from the latest xrWaitFrame (apps may sync on another thread)
-    XrTime last_sample_time = 0;       // time of the latest pushed sample (one sample per frame time)
+    XrTime last_sample_time = 0;       // time of the latest pushed sample; only under `sampling`
 
     std::atomic<bool> sampling{false};  // guards the single-producer side of `buffer`
     TrackingSample last_good;          // poses kept when a locate comes back invalid

@@ -52,7 +52,7 @@ std::string without_layer_extensions(const std::string& output) {
     while (std::getline(in, line)) {
         const bool layer_ext = line.rfind("ext XR_FB_body_tracking", 0) == 0 ||
                                line.rfind("ext XR_META_body_tracking", 0) == 0 ||
-                               line.rfind("ext XR_HTC_body_tracking", 0) == 0 || line.rfind("ext XR_BD_body_tracking", 0) == 0;
+                               line.rfind("ext XR_HTC_body_tracking", 0) == 0;
         if (!layer_ext) out << line << "\n";
     }
     return out.str();

@@ -67,6 +67,17 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_EQ(c.extensions, d.extensions);
 }
 
+TEST(LayerConfig, OnlyExtensionsTheLayerImplementsAreAccepted) {
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({"extensions": ["XR_HTC_body_tracking", "XR_BD_body_tracking"]})", "ext.json", "/x",
+                                  &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("XR_FB_body_tracking, XR_META_body_tracking_full_body, XR_HTC_body_tracking (found"),
+              std::string::npos)
+        << msgs[0];
+    EXPECT_EQ(c.extensions, Config{}.extensions);
+}
+
 TEST(LayerConfig, UnknownKeysAndBrokenJsonAreReported) {
     std::vector<std::string> msgs;
     parse_config(R"({"recrod": "x.csv"})", "typo.json", "/", &msgs);
@@ -81,6 +92,18 @@ TEST(LayerConfig, UnknownKeysAndBrokenJsonAreReported) {
     parse_config("[1, 2]", "array.json", "/", &msgs);
     ASSERT_EQ(msgs.size(), 1u);
     EXPECT_NE(msgs[0].find("expected a JSON object"), std::string::npos);
+}
+
+// A number beyond double's range makes nlohmann::json throw out_of_range (not parse_error): it
+// must be reported like any broken file, not escape (it failed the app's xrCreateInstance).
+TEST(LayerConfig, NumberOutOfRangeIsReportedNotThrown) {
+    std::vector<std::string> msgs;
+    Config c;
+    EXPECT_NO_THROW(c = parse_config(R"({"user_height_m": 1e400, "record": "x.csv"})", "huge.json", "/", &msgs));
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("huge.json: not valid JSON"), std::string::npos) << msgs[0];
+    EXPECT_EQ(c.user_height_m, Config{}.user_height_m);
+    EXPECT_EQ(c.record, "");
 }
 
 TEST(LayerConfig, ShippedDefaultConfigIsClean) {
