@@ -7,9 +7,16 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
+
+#include "inference/text_util.h"
 
 namespace intentbody {
 namespace {
+
+constexpr int kMaxBvhDepth = 256;  // nesting; real rigs are < 20 deep (deeper would exhaust the stack)
+// Frame Time bounds: 10 kHz to one frame per 10 s (resampling a clip of 1e300 s frames would not end).
+constexpr double kMinFrameTime = 1e-4, kMaxFrameTime = 10.0;
 
 [[noreturn]] void fail(const std::string& name, size_t line, const std::string& why) {
     throw std::runtime_error(name + ":" + std::to_string(line) + ": " + why);
@@ -77,7 +84,7 @@ public:
     void parse(Bvh& bvh) {
         expect("HIERARCHY");
         expect("ROOT");
-        parse_joint(bvh, -1);
+        parse_joint(bvh, -1, 0);
         if (pos_ < t_.size()) fail(name_, t_[pos_].line, "expected MOTION after the hierarchy, found '" + t_[pos_].text + "'");
         if (bvh.num_channels == 0) fail(name_, last_line(), "the hierarchy has no channels");
     }
@@ -101,14 +108,16 @@ private:
         }
         return v;
     }
-    void parse_joint(Bvh& bvh, int parent) {
+    void parse_joint(Bvh& bvh, int parent, int depth) {
         const Token& name_tok = next("a joint name");
         if (name_tok.text == "{") fail(name_, name_tok.line, "joint without a name");
+        if (depth >= kMaxBvhDepth)
+            fail(name_, name_tok.line, "joint '" + name_tok.text + "' is nested " + std::to_string(depth + 1) +
+                                           " deep, expected at most " + std::to_string(kMaxBvhDepth) + " levels");
         BvhJoint j;
         j.name = name_tok.text;
         j.parent = parent;
-        for (const auto& other : bvh.joints)
-            if (other.name == j.name) fail(name_, name_tok.line, "joint name '" + j.name + "' repeats");
+        if (!names_.insert(j.name).second) fail(name_, name_tok.line, "joint name '" + j.name + "' repeats");
         expect("{");
         const int index = static_cast<int>(bvh.joints.size());
         bvh.joints.push_back(j);
@@ -147,7 +156,7 @@ private:
                                                 " channels, found more");
                 bvh.num_channels += n;
             } else if (tk.text == "JOINT") {
-                parse_joint(bvh, index);
+                parse_joint(bvh, index, depth + 1);
             } else if (tk.text == "End") {
                 expect("Site");
                 expect("{");
@@ -168,6 +177,7 @@ private:
     const std::vector<Token>& t_;
     const std::string& name_;
     size_t pos_ = 0;
+    std::unordered_set<std::string> names_;
 };
 
 // "WORD: value" header lines of the MOTION block, e.g. "Frames: 120", "Frame Time: 0.0083".
@@ -238,11 +248,13 @@ Bvh parse_bvh(const std::string& text, const std::string& name) {
         fail(name, li + 1, "expected 'Frames: N' with N a non-negative integer");
     ++li;
     std::string_view ft_s = li < lines.size() ? after_prefix(lines[li], "Frame Time:") : std::string_view{};
-    if (ft_s.empty() || !parse_double(ft_s, &bvh.frame_time) || !(bvh.frame_time > 0) || !std::isfinite(bvh.frame_time))
-        fail(name, li + 1, "expected 'Frame Time: T' with T > 0 seconds");
+    if (ft_s.empty() || !parse_double(ft_s, &bvh.frame_time) || !(bvh.frame_time >= kMinFrameTime) ||
+        !(bvh.frame_time <= kMaxFrameTime))
+        fail(name, li + 1, strprintf("expected 'Frame Time: T' with T from %g to %g seconds", kMinFrameTime, kMaxFrameTime));
     ++li;
     const int nc = bvh.num_channels;
-    bvh.values.resize(size_t(frames) * nc);
+    // Never more frames than lines left: a lying 'Frames:' must not size the allocation.
+    bvh.values.resize(size_t(std::min<long>(frames, long(lines.size() - std::min(li, lines.size())))) * size_t(nc));
     long f = 0;
     for (; li < lines.size(); ++li) {
         std::string_view l = lines[li];
@@ -277,11 +289,7 @@ Bvh parse_bvh(const std::string& text, const std::string& name) {
 }
 
 Bvh read_bvh(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse_bvh(ss.str(), path);
+    return parse_bvh(read_file(path, "a BVH file"), path);
 }
 
 std::string format_bvh(const Bvh& bvh) {

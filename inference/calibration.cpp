@@ -14,17 +14,12 @@
 #include <vector>
 
 #include "inference/skeleton.h"
+#include "inference/text_util.h"
 
 namespace intentbody {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, format, a, b, c, d);
-    return buf;
-}
 
 double median(std::vector<double> v) {
     const size_t n = v.size();
@@ -95,21 +90,21 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
     }
     if (!std::isfinite(best.motion_rms))
         throw CalibrationError(CalibrationFailure::kTooShort,
-                               name + fmt(": the head is tracked for at most %.2f s without a break (a gap over %.2f s "
+                               name + strprintf(": the head is tracked for at most %.2f s without a break (a gap over %.2f s "
                                           "or an untracked sample breaks it); expected at least %.2f s with %.0f "
                                           "samples or more",
-                                          longest_stretch, opt.max_gap_s, opt.window_s, opt.min_window_samples));
+                                          longest_stretch, opt.max_gap_s, opt.window_s, double(opt.min_window_samples)));
 
     r.window_start_s = s[best.first].t;
     r.window_end_s = s[best.last].t;
     r.window_samples = int(best.last - best.first + 1);
     r.head_motion_rms_m = best.motion_rms;
-    const std::string where = fmt("t = %.2f-%.2f s", r.window_start_s, r.window_end_s);
+    const std::string where = strprintf("t = %.2f-%.2f s", r.window_start_s, r.window_end_s);
     if (best.motion_rms > opt.max_motion_m)
         throw CalibrationError(CalibrationFailure::kNoStillWindow,
-                               name + ": the head moves in every " + fmt("%.2f", opt.window_s) +
+                               name + ": the head moves in every " + strprintf("%.2f", opt.window_s) +
                                    " s window (the stillest, " + where +
-                                   fmt(", moves %.1f cm RMS); expected one that moves at most %.1f cm: stand still, "
+                                   strprintf(", moves %.1f cm RMS); expected one that moves at most %.1f cm: stand still, "
                                        "upright, looking ahead",
                                        best.motion_rms * 100, opt.max_motion_m * 100));
 
@@ -134,14 +129,14 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
     r.user_height_m = median(scales) * sk.height();
     if (r.tilt_deg > opt.max_tilt_deg)
         throw CalibrationError(CalibrationFailure::kNotUpright,
-                               name + fmt(": the headset is tilted %.0f deg from upright", r.tilt_deg) + " (" + where +
-                                   fmt("); expected at most %.0f deg: stand upright, look straight ahead",
+                               name + strprintf(": the headset is tilted %.0f deg from upright", r.tilt_deg) + " (" + where +
+                                   strprintf("); expected at most %.0f deg: stand upright, look straight ahead",
                                        opt.max_tilt_deg));
     if (!(r.user_height_m >= opt.min_height_m && r.user_height_m <= opt.max_height_m))
         throw CalibrationError(
             CalibrationFailure::kHeightOutOfRange,
-            name + fmt(": the headset at %.2f m", r.hmd_height_m) + " (" + where +
-                fmt(") gives a height of %.2f m; expected %.2f-%.2f m (the layer's user_height_m range)",
+            name + strprintf(": the headset at %.2f m", r.hmd_height_m) + " (" + where +
+                strprintf(") gives a height of %.2f m; expected %.2f-%.2f m (the layer's user_height_m range)",
                     r.user_height_m, opt.min_height_m, opt.max_height_m));
     return r;
 }
@@ -153,12 +148,9 @@ void write_config_user_height(const std::string& path, double user_height_m) {
     nlohmann::ordered_json doc = nlohmann::ordered_json::object();
     const bool existed = fs::exists(target, ec);
     if (existed) {
-        std::ifstream in(target, std::ios::binary);
-        if (!in) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
-        std::ostringstream ss;
-        ss << in.rdbuf();
+        const std::string text = read_file(target.string(), "the layer config (JSON)");
         try {
-            doc = nlohmann::ordered_json::parse(ss.str());
+            doc = nlohmann::ordered_json::parse(text);
         } catch (const nlohmann::json::parse_error& e) {
             throw std::runtime_error(path + ": not valid JSON (" + e.what() + "); expected the layer config object");
         }

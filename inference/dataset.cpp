@@ -13,19 +13,16 @@
 #include "inference/motion_library.h"
 #include "inference/operator_sim.h"
 #include "inference/retarget.h"
+#include "inference/text_util.h"
 
 namespace intentbody {
 namespace fs = std::filesystem;
-namespace {
-
-bool valid_name(const std::string& n) {
+bool valid_clip_name(const std::string& n) {
     if (n.empty() || n == "." || n == "..") return false;
     for (char c : n)
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
     return true;
 }
-
-}  // namespace
 
 std::string default_group(const std::string& operator_id) {
     const OperatorStyle* s = find_operator(operator_id);
@@ -34,13 +31,10 @@ std::string default_group(const std::string& operator_id) {
 
 std::vector<DatasetEntry> read_dataset_index(const std::string& dir) {
     const std::string path = (fs::path(dir) / "dataset.json").string();
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
-    std::ostringstream ss;
-    ss << f.rdbuf();
+    const std::string text = read_file(path, "the dataset index (JSON)");
     nlohmann::json j;
     try {
-        j = nlohmann::json::parse(ss.str());
+        j = nlohmann::json::parse(text);
     } catch (const std::exception& e) {
         throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
     }
@@ -132,7 +126,7 @@ void write_dataset(const std::string& dir, const std::vector<DatasetClip>& clips
     std::vector<DatasetEntry> entries;
     std::set<std::string> names;
     for (const auto& c : clips) {
-        if (!valid_name(c.name))
+        if (!valid_clip_name(c.name))
             throw std::runtime_error("write_dataset: clip name '" + c.name + "' is not a usable file name (A-Z a-z 0-9 _ - .)");
         if (!names.insert(c.name).second) throw std::runtime_error("write_dataset: clip name '" + c.name + "' repeats");
         DatasetEntry e{c.name, "inputs/" + c.name + ".csv", "targets/" + c.name + ".bvh", c.operator_id, c.label,

@@ -21,6 +21,8 @@ inline constexpr const char* kGroupHeldout = "heldout";
 
 // The group of a built-in operator id (C1..C3 creator, H1..H6 held out); "creator" otherwise.
 std::string default_group(const std::string& operator_id);
+// A clip name usable as a file name inside the dataset folder: A-Z a-z 0-9 _ - . (not "." or "..").
+bool valid_clip_name(const std::string& name);
 
 struct DatasetEntry {  // one line of dataset.json
     std::string name, input, target, operator_id, label, group, mode;

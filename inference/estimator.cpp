@@ -123,23 +123,13 @@ Model random_model(int hidden, uint32_t seed, int layers, RotationRep rep, const
         auto fill = [&](auto& m) {
             for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(rng);
         };
-        NetworkWeights w;
-        for (int l = 0; l < layers; ++l) {
-            LstmLayerWeights L;
-            L.w_ih.resize(4 * hidden, l == 0 ? in : hidden);
-            L.w_hh.resize(4 * hidden, hidden);
-            L.b_ih.resize(4 * hidden);
-            L.b_hh.resize(4 * hidden);
-            fill(L.w_ih), fill(L.w_hh), fill(L.b_ih), fill(L.b_hh);
-            w.lstm.push_back(std::move(L));
-        }
-        w.fc.weight.resize(out, hidden);
-        w.fc.bias.resize(out);
+        NetworkWeights w = sized_network(in, hidden, layers, out);
+        for (LstmLayerWeights& L : w.lstm) fill(L.w_ih), fill(L.w_hh), fill(L.b_ih), fill(L.b_hh);
         fill(w.fc.weight), fill(w.fc.bias);
-        w.in_mean = Eigen::VectorXf::Zero(in);
-        w.in_std = Eigen::VectorXf::Ones(in);
-        w.out_mean = Eigen::VectorXf::Zero(out);
-        w.out_std = Eigen::VectorXf::Ones(out);
+        w.in_mean.setZero();
+        w.in_std.setOnes();
+        w.out_mean.setZero();
+        w.out_std.setOnes();
         return w;
     };
     Model m;

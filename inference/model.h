@@ -38,6 +38,27 @@ struct NetworkWeights {
     int output_size() const { return int(fc.bias.size()); }
 };
 
+// A network of this shape with every tensor sized as above (values left unset): the layers' w_ih
+// [4H, in] (in = hidden for layers after the first), w_hh [4H, H], biases [4H]; fc [out, H]; stats.
+inline NetworkWeights sized_network(Eigen::Index input_size, Eigen::Index hidden_size, int layers, Eigen::Index output_size) {
+    NetworkWeights w;
+    w.lstm.resize(size_t(layers));
+    for (int l = 0; l < layers; ++l) {
+        LstmLayerWeights& L = w.lstm[size_t(l)];
+        L.w_ih.resize(4 * hidden_size, l == 0 ? input_size : hidden_size);
+        L.w_hh.resize(4 * hidden_size, hidden_size);
+        L.b_ih.resize(4 * hidden_size);
+        L.b_hh.resize(4 * hidden_size);
+    }
+    w.fc.weight.resize(output_size, hidden_size);
+    w.fc.bias.resize(output_size);
+    w.in_mean.resize(input_size);
+    w.in_std.resize(input_size);
+    w.out_mean.resize(output_size);
+    w.out_std.resize(output_size);
+    return w;
+}
+
 // metadata "feature_frame": "body" (follows the seat slowly) | "room" | "head" (follows the head at once)
 enum class FeatureFrame { kBodyRelative, kRoom, kHead };
 inline constexpr const char* kFeatureFrameChoices = "\"body\", \"room\" or \"head\"";

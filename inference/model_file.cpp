@@ -5,12 +5,15 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "inference/features.h"
 #include "inference/network.h"
 #include "inference/pose_codec.h"
+#include "inference/text_util.h"
 
 namespace intentbody {
 namespace {
@@ -151,11 +154,17 @@ private:
             v.dtype = e["dtype"].get<std::string>();
             if (!dtype_size(v.dtype)) fail(name_, t + " dtype", "F32, F64, BF16 or F16", v.dtype);
             if (!e.contains("shape") || !e["shape"].is_array()) fail(name_, t + " shape", "an array", "none");
+            // The element count is bounded by the data size (checked below against data_offsets), so
+            // a dimension or product beyond it is refused here, before it can overflow.
             size_t count = 1;
             for (const json& d : e["shape"]) {
                 if (!d.is_number_unsigned()) fail(name_, t + " shape", "non-negative integers", d.dump());
-                v.shape.push_back(d.get<int64_t>());
-                count *= size_t(v.shape.back());
+                const uint64_t dim = d.get<uint64_t>();
+                if (dim > data_size || (dim && count > data_size / dim))
+                    fail(name_, t + " shape", "at most " + std::to_string(data_size) + " elements (the data size)",
+                         e["shape"].dump());
+                v.shape.push_back(int64_t(dim));
+                count *= size_t(dim);
             }
             const json& off = e.contains("data_offsets") ? e["data_offsets"] : json();
             if (!off.is_array() || off.size() != 2 || !off[0].is_number_unsigned() || !off[1].is_number_unsigned())
@@ -192,6 +201,13 @@ private:
 template <typename T>
 T field(const json& d, const std::string& file, const std::string& key, const char* expected) {
     if (!d.contains(key)) fail(file, "__metadata__.intentbody." + key, expected, "missing");
+    if constexpr (std::is_integral_v<T>) {  // nlohmann would turn 1.7 into 1 and 2^40 into 0
+        const json& v = d.at(key);
+        if (!v.is_number_integer() || (v.is_number_unsigned() ? v.get<uint64_t>() > uint64_t(std::numeric_limits<T>::max())
+                                                              : (v.get<int64_t>() < int64_t(std::numeric_limits<T>::min()) ||
+                                                                 v.get<int64_t>() > int64_t(std::numeric_limits<T>::max()))))
+            fail(file, "__metadata__.intentbody." + key, expected, v.dump());
+    }
     try {
         return d.at(key).get<T>();
     } catch (const json::exception&) {
@@ -234,7 +250,12 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     k = Skeleton{};
     try {
         k.names = s.at("names").get<std::vector<std::string>>();
-        k.parents = s.at("parents").get<std::vector<int>>();
+        for (const json& p : s.at("parents")) {  // get<int> would wrap 2^40 to 0, a valid-looking parent
+            if (!p.is_number_integer() || p.get<int64_t>() < -1 || p.get<int64_t>() > int64_t(k.names.size()))
+                fail(file, "__metadata__.intentbody.skeleton.parents[" + std::to_string(k.parents.size()) + "]",
+                     "an integer from -1 to " + std::to_string(k.names.size()), p.dump());
+            k.parents.push_back(p.get<int>());
+        }
         for (const json& o : s.at("offsets")) {
             const auto v = o.get<std::vector<float>>();
             if (v.size() != 3) fail(file, "__metadata__.intentbody.skeleton.offsets", "[x, y, z] per joint", o.dump());
@@ -280,29 +301,17 @@ void read_net(Reader& r, const std::string& file, const std::string& prefix, int
     while (r.has(prefix + ".lstm.weight_ih_l" + std::to_string(layers))) ++layers;
     if (layers == 0) fail(file, "tensor " + prefix + ".lstm.weight_ih_l0", "present with shape [" + std::to_string(4 * H) +
                           ", " + std::to_string(in) + "]", "missing");
-    w = NetworkWeights{};
+    w = sized_network(in, H, layers, out);
     for (int l = 0; l < layers; ++l) {
         const std::string s = std::to_string(l);
-        LstmLayerWeights L;
-        const int64_t lin = l == 0 ? in : H;
-        L.w_ih.resize(4 * H, lin);
-        L.w_hh.resize(4 * H, H);
-        L.b_ih.resize(4 * H);
-        L.b_hh.resize(4 * H);
-        r.read(prefix + ".lstm.weight_ih_l" + s, {4 * H, lin}, L.w_ih.data());
+        LstmLayerWeights& L = w.lstm[size_t(l)];
+        r.read(prefix + ".lstm.weight_ih_l" + s, {L.w_ih.rows(), L.w_ih.cols()}, L.w_ih.data());
         r.read(prefix + ".lstm.weight_hh_l" + s, {4 * H, H}, L.w_hh.data());
         r.read(prefix + ".lstm.bias_ih_l" + s, {4 * H}, L.b_ih.data());
         r.read(prefix + ".lstm.bias_hh_l" + s, {4 * H}, L.b_hh.data());
-        w.lstm.push_back(std::move(L));
     }
-    w.fc.weight.resize(out, H);
-    w.fc.bias.resize(out);
     r.read(prefix + ".fc.weight", {out, H}, w.fc.weight.data());
     r.read(prefix + ".fc.bias", {out}, w.fc.bias.data());
-    w.in_mean.resize(in);
-    w.in_std.resize(in);
-    w.out_mean.resize(out);
-    w.out_std.resize(out);
     r.read(prefix + ".in_mean", {in}, w.in_mean.data());
     r.read(prefix + ".in_std", {in}, w.in_std.data());
     r.read(prefix + ".out_mean", {out}, w.out_mean.data());
@@ -444,13 +453,14 @@ std::string serialize_model(const Model& m) {
 }
 
 Model load_model(const std::string& path) {
-    std::ifstream f(path, std::ios::binary | std::ios::ate);
-    if (!f) throw ModelError(path + ": file: expected a readable safetensors model, found it cannot be opened");
-    const std::streamoff size = f.tellg();
-    std::string bytes(size > 0 ? size_t(size) : 0, '\0');  // one read: a stringstream copy was 20x slower
-    f.seekg(0);
-    if (size > 0 && !f.read(bytes.data(), size))
-        throw ModelError(path + ": file: expected " + std::to_string(size) + " readable bytes, found a read error");
+    std::string bytes;
+    try {
+        bytes = read_file(path, "a safetensors model file");
+    } catch (const std::runtime_error& e) {  // "PATH: cannot open (...)" -> the model error form
+        std::string why = e.what();
+        if (why.rfind(path + ": ", 0) == 0) why.erase(0, path.size() + 2);
+        throw ModelError(path + ": file: expected a readable safetensors model, found " + why);
+    }
     return parse_model(bytes, path);
 }
 

@@ -50,7 +50,7 @@ void sample_clip(const MotionClip& clip, double t, Eigen::Quaternionf* out_local
 }
 
 MotionClip resampled(const MotionClip& clip, double fps) {
-    if (!(fps > 0)) throw std::invalid_argument("resampled: fps must be > 0");
+    if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument("resampled: fps must be > 0");
     MotionClip out;
     out.fps = fps;
     out.skeleton = clip.skeleton;

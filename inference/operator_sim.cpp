@@ -70,6 +70,8 @@ const char* operator_mode_name(OperatorMode m) { return m == OperatorMode::kDire
 
 Recording simulate_operator(const MotionClip& target, const OperatorStyle& st, OperatorMode mode, const SimOptions& opt) {
     target.validate();
+    if (!(opt.rate_hz > 0.0 && opt.rate_hz <= 10000.0))
+        throw std::invalid_argument("simulate_operator: rate_hz " + std::to_string(opt.rate_hz) + ", expected (0, 10000] Hz");
     const int J = target.num_joints();
     const float ts = target.skeleton.height() / default_skeleton().height();  // target body scale
     std::mt19937 rng(opt.seed);

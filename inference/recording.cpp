@@ -1,5 +1,6 @@
 #include "inference/recording.h"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -9,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "inference/text_util.h"
 
 namespace intentbody {
 namespace {
@@ -32,9 +35,49 @@ int format_sample(char* out, size_t cap, const TrackingSample& s, double t) {
                          r[1], r[2], r[3], r[4], r[5], r[6], static_cast<unsigned>(s.flags));
 }
 
+// One sample line; empty on success, else the reason it is refused.
+std::string parse_sample(const std::string& line, double last_t, TrackingSample* out) {
+    double v[kColumns];
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (int c = 0; c < kColumns; ++c) {
+        const char* field_end = static_cast<const char*>(std::memchr(p, ',', size_t(end - p)));
+        if (!field_end) field_end = end;
+        if (c < kColumns - 1 && field_end == end)
+            return "expected " + std::to_string(kColumns) + " columns, found " + std::to_string(c + 1);
+        auto [ptr, ec] = std::from_chars(p, field_end, v[c]);
+        // Poses are stored as float: a value finite as a double but not as a float is refused too.
+        if (ec != std::errc() || ptr != field_end || !std::isfinite(v[c]) || (c > 0 && !std::isfinite(float(v[c]))))
+            return "column " + std::to_string(c + 1) + " is '" + std::string(p, field_end) +
+                   "', expected a finite number (within float range)";
+        p = field_end + 1;
+        if (c == kColumns - 1 && field_end != end)
+            return "expected " + std::to_string(kColumns) + " columns, found more";
+    }
+    if (v[0] < last_t) return "t goes backwards (" + std::to_string(v[0]) + " after " + std::to_string(last_t) + ")";
+    const double flags = v[kColumns - 1];
+    if (flags < 0 || flags > 7 || flags != std::floor(flags))
+        return "flags is " + std::to_string(flags) + ", expected an integer bitmask 0..7";
+    TrackingSample s;
+    s.t = v[0];
+    Pose* poses[3] = {&s.head, &s.left, &s.right};
+    for (int k = 0; k < 3; ++k) {
+        const double* b = v + 1 + 7 * k;
+        poses[k]->position = Eigen::Vector3f(float(b[0]), float(b[1]), float(b[2]));
+        Eigen::Quaternionf q{float(b[6]), float(b[3]), float(b[4]), float(b[5])};
+        const float n = q.norm();
+        if (!(n > 0.5f && n < 1.5f))
+            return "quaternion " + std::to_string(k + 1) + " has norm " + std::to_string(n) + ", expected 1";
+        poses[k]->orientation = q.normalized();
+    }
+    s.flags = static_cast<uint32_t>(flags);
+    *out = s;
+    return {};
+}
+
 }  // namespace
 
-Recording parse_recording(const std::string& text, const std::string& name) {
+Recording parse_recording(const std::string& text, const std::string& name, bool allow_partial_last_line) {
     Recording rec;
     std::istringstream in(text);
     std::string line;
@@ -55,57 +98,32 @@ Recording parse_recording(const std::string& text, const std::string& name) {
             header_seen = true;
             continue;
         }
-        double v[kColumns];
-        const char* p = line.data();
-        const char* end = line.data() + line.size();
-        for (int c = 0; c < kColumns; ++c) {
-            const char* field_end = static_cast<const char*>(std::memchr(p, ',', end - p));
-            if (!field_end) field_end = end;
-            if (c < kColumns - 1 && field_end == end)
-                fail(name, lineno, "expected " + std::to_string(kColumns) + " columns, found " + std::to_string(c + 1));
-            auto [ptr, ec] = std::from_chars(p, field_end, v[c]);
-            // Poses are stored as float: a value finite as a double but not as a float is refused too.
-            if (ec != std::errc() || ptr != field_end || !std::isfinite(v[c]) || (c > 0 && !std::isfinite(float(v[c]))))
-                fail(name, lineno,
-                     "column " + std::to_string(c + 1) + " is '" + std::string(p, field_end) +
-                         "', expected a finite number (within float range)");
-            p = field_end + 1;
-            if (c == kColumns - 1 && field_end != end)
-                fail(name, lineno, "expected " + std::to_string(kColumns) + " columns, found more");
-        }
-        if (v[0] < last_t) fail(name, lineno, "t goes backwards (" + std::to_string(v[0]) + " after " + std::to_string(last_t) + ")");
-        last_t = v[0];
-        const double flags = v[kColumns - 1];
-        if (flags < 0 || flags > 7 || flags != std::floor(flags))
-            fail(name, lineno, "flags is " + std::to_string(flags) + ", expected an integer bitmask 0..7");
         TrackingSample s;
-        s.t = v[0];
-        Pose* poses[3] = {&s.head, &s.left, &s.right};
-        for (int k = 0; k < 3; ++k) {
-            const double* b = v + 1 + 7 * k;
-            poses[k]->position = Eigen::Vector3f(float(b[0]), float(b[1]), float(b[2]));
-            Eigen::Quaternionf q{float(b[6]), float(b[3]), float(b[4]), float(b[5])};
-            const float n = q.norm();
-            if (!(n > 0.5f && n < 1.5f))
-                fail(name, lineno, "quaternion " + std::to_string(k + 1) + " has norm " + std::to_string(n) + ", expected 1");
-            poses[k]->orientation = q.normalized();
+        const std::string why = parse_sample(line, last_t, &s);
+        if (!why.empty()) {
+            // No line end after it: the writer stopped mid-line (the app died); keep what came before.
+            if (allow_partial_last_line && in.eof()) {
+                rec.partial_last_line = lineno;
+                break;
+            }
+            fail(name, lineno, why);
         }
-        s.flags = static_cast<uint32_t>(flags);
+        last_t = s.t;
         rec.samples.push_back(s);
     }
-    if (!header_seen) fail(name, lineno, std::string("no header line; expected '") + kRecordingHeader + "'");
+    if (!header_seen) fail(name, std::max<size_t>(lineno, 1), std::string("no header line; expected '") + kRecordingHeader + "'");
     return rec;
 }
 
+std::string partial_line_note(const Recording& rec, const std::string& name) {
+    if (!rec.partial_last_line) return {};
+    return name + ":" + std::to_string(rec.partial_last_line) +
+           ": unfinished last line left out (the recording stopped mid-line); " + std::to_string(rec.samples.size()) +
+           " samples before it kept";
+}
+
 Recording read_recording(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw std::runtime_error(path + ": is a directory; expected a recording CSV file");
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    return parse_recording(ss.str(), path);
+    return parse_recording(read_file(path, "a recording CSV file"), path, true);
 }
 
 void write_recording(const std::string& path, const Recording& rec) {

@@ -16,12 +16,20 @@ inline constexpr const char* kRecordingHeader =
 struct Recording {
     std::vector<std::string> comments;  // without the leading '#', in file order
     std::vector<TrackingSample> samples;
+    // Line number of an unfinished last line (no line end, malformed) that was left out: what a
+    // writer killed mid-line leaves; 0 when there was none.
+    size_t partial_last_line = 0;
 };
 
-// Throws std::runtime_error "FILE:LINE: reason" for the first malformed line.
+// Throws std::runtime_error "FILE:LINE: reason" for the first malformed line. read_recording
+// (a file on disk) keeps the samples before an unfinished last line and notes it in
+// `partial_last_line`; parse_recording does so only with `allow_partial_last_line`.
 Recording read_recording(const std::string& path);
-Recording parse_recording(const std::string& text, const std::string& name = "<text>");
+Recording parse_recording(const std::string& text, const std::string& name = "<text>",
+                          bool allow_partial_last_line = false);
 void write_recording(const std::string& path, const Recording& rec);
+// "NAME:LINE: unfinished last line left out (...)" for a recording with `partial_last_line`, else "".
+std::string partial_line_note(const Recording& rec, const std::string& name);
 
 // Appends samples to a CSV. Lines are formatted into a preallocated buffer and written whole, so
 // the file on disk always ends at a line boundary (a crash loses at most the unflushed lines).

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "inference/pose_solver.h"
+#include "inference/text_util.h"
 #include "inference/rotation.h"
 
 namespace intentbody {
@@ -141,11 +142,7 @@ JointMap parse_joint_map(const std::string& text, const std::string& name) {
 }
 
 JointMap read_joint_map(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot open");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    return parse_joint_map(ss.str(), path);
+    return parse_joint_map(read_file(path, "a joint map (JSON)"), path);
 }
 
 void check_joint_map(const JointMap& map, const Bvh& bvh, const std::string& bvh_name) {

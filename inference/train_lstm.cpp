@@ -36,29 +36,20 @@ NetworkWeights init_network(int input_size, int hidden_size, int layers, int out
                                     ", hidden " + std::to_string(hidden_size) + ", layers " +
                                     std::to_string(layers) + ", out " + std::to_string(output_size) + ")");
     TrainRng rng(seed);
-    NetworkWeights net;
+    NetworkWeights net = sized_network(input_size, hidden_size, layers, output_size);
     const float k = 1.f / std::sqrt(float(hidden_size));
-    for (int l = 0; l < layers; ++l) {
-        LstmLayerWeights w;
-        const int in = l == 0 ? input_size : hidden_size;
-        w.w_ih.resize(4 * hidden_size, in);
-        w.w_hh.resize(4 * hidden_size, hidden_size);
-        w.b_ih.resize(4 * hidden_size);
-        w.b_hh.resize(4 * hidden_size);
+    for (LstmLayerWeights& w : net.lstm) {
         fill_uniform(w.w_ih.data(), w.w_ih.size(), k, rng);
         fill_uniform(w.w_hh.data(), w.w_hh.size(), k, rng);
         fill_uniform(w.b_ih.data(), w.b_ih.size(), k, rng);
         fill_uniform(w.b_hh.data(), w.b_hh.size(), k, rng);
-        net.lstm.push_back(std::move(w));
     }
-    net.fc.weight.resize(output_size, hidden_size);
-    net.fc.bias.resize(output_size);
     fill_uniform(net.fc.weight.data(), net.fc.weight.size(), k, rng);
     fill_uniform(net.fc.bias.data(), net.fc.bias.size(), k, rng);
-    net.in_mean = Eigen::VectorXf::Zero(input_size);
-    net.in_std = Eigen::VectorXf::Ones(input_size);
-    net.out_mean = Eigen::VectorXf::Zero(output_size);
-    net.out_std = Eigen::VectorXf::Ones(output_size);
+    net.in_mean.setZero();
+    net.in_std.setOnes();
+    net.out_mean.setZero();
+    net.out_std.setOnes();
     return net;
 }
 

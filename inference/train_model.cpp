@@ -233,10 +233,15 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     }
     if (!j.is_object()) bad(name, "(top level)", "a JSON object", j.type_name());
     TrainConfig c;
-    auto get_int = [&](const char* key, int& v, int lo) {
+    // hi keeps sizes to what can be allocated and trained (a lying config must not ask for 10^16 floats).
+    auto get_int = [&](const char* key, int& v, int lo, int hi) {
         if (!j.contains(key)) return;
-        if (!j[key].is_number_integer() || j[key].get<long long>() < lo)
-            bad(name, key, "an integer >= " + std::to_string(lo), j[key].dump());
+        const json& x = j[key];
+        if (!x.is_number_integer() || (!x.is_number_unsigned() && x.get<long long>() < lo) ||
+            (x.is_number_unsigned() && x.get<unsigned long long>() < static_cast<unsigned long long>(std::max(lo, 0))))
+            bad(name, key, "an integer >= " + std::to_string(lo), x.dump());
+        if (x.is_number_unsigned() && x.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+            bad(name, key, "an integer <= " + std::to_string(hi), x.dump());
         v = j[key].get<int>();
     };
     auto get_num = [&](const char* key, auto& v, double lo, double hi) {
@@ -258,8 +263,8 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return it.key() == k; }) ==
             std::end(known))
             bad(name, it.key(), "a known field (hidden, layers, rotation, ...; docs/training.md)", "an unknown field");
-    get_int("hidden", c.hidden, 1);
-    get_int("layers", c.layers, 1);
+    get_int("hidden", c.hidden, 1, 4096);
+    get_int("layers", c.layers, 1, 16);
     if (j.contains("rotation")) c.rotation = parse_rotation(get_str("rotation"), name);
     if (j.contains("feature_frame")) c.feature_frame = parse_frame(get_str("feature_frame"), name);
     if (j.contains("feature_set")) {
@@ -284,20 +289,25 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         }
     }
     get_num("validation_fraction", c.validation_fraction, 0.0, 0.9);
-    get_int("batch", c.batch, 1);
-    get_int("steps", c.steps, 1);
-    get_int("pose_iterations", c.pose_iterations, 0);
-    get_int("root_iterations", c.root_iterations, 0);
+    get_int("batch", c.batch, 1, 4096);
+    get_int("steps", c.steps, 1, 4096);
+    get_int("pose_iterations", c.pose_iterations, 0, 100000000);
+    get_int("root_iterations", c.root_iterations, 0, 100000000);
     get_num("learning_rate", c.learning_rate, 1e-7, 1.0);
     get_num("final_learning_rate", c.final_learning_rate, 0.0, 1.0);
     get_num("clip_norm", c.clip_norm, 0.0, 1e6);
-    get_int("warmup_frames", c.warmup_frames, 0);
+    get_int("warmup_frames", c.warmup_frames, 0, 1000000);
     get_num("root_input_noise", c.root_input_noise, 0.0, 10.0);
     get_num("input_noise", c.input_noise, 0.0, 10.0);
     get_num("fk_weight", c.fk_weight, 0.0, 1e6);
     get_num("velocity_weight", c.velocity_weight, 0.0, 1e6);
-    get_int("validate_every", c.validate_every, 1);
-    get_int("threads", c.threads, 1);
+    get_int("validate_every", c.validate_every, 1, 100000000);
+    get_int("threads", c.threads, 1, 256);
+    const long long activations = 4LL * c.hidden * c.layers * c.batch * c.steps;  // gate values kept for BPTT
+    if (activations > (1LL << 30))
+        bad(name, "batch, steps, hidden, layers",
+            "4 x hidden x layers x batch x steps at most 2^30 (the gate values a training step keeps)",
+            std::to_string(activations));
     if (j.contains("seed")) {
         if (!j["seed"].is_number_unsigned()) bad(name, "seed", "a non-negative integer", j["seed"].dump());
         c.seed = j["seed"].get<uint64_t>();

@@ -5,6 +5,7 @@
 // (tools/reference/train_throughput.py, same model, batch, chunk length and thread count) run in
 // the same invocation, and the ratio.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -59,7 +60,11 @@ double peer(const std::string& python, int hidden, int batch, int steps, int ite
     const int rc = INTENTBODY_PCLOSE(p);
     double fps = -1.0;
     const size_t at = out.rfind("frames_per_s ");
-    if (rc == 0 && at != std::string::npos) fps = std::stod(out.substr(at + 13));
+    if (rc == 0 && at != std::string::npos) {
+        char* end = nullptr;
+        const double v = std::strtod(out.c_str() + at + 13, &end);
+        if (end != out.c_str() + at + 13 && v > 0) fps = v;
+    }
     if (fps < 0) std::fprintf(stderr, "bench-train: PyTorch peer failed (%s):\n%s\n", cmd.str().c_str(), out.c_str());
     return fps;
 }
@@ -67,11 +72,13 @@ double peer(const std::string& python, int hidden, int batch, int steps, int ite
 int run_bench_train(const cli::Args& args) {
     std::vector<int> hidden;
     std::stringstream hs(cli::option(args, "--hidden", "256,1000"));
-    for (std::string h; std::getline(hs, h, ',');) hidden.push_back(std::stoi(h));
-    const int batch = std::stoi(cli::option(args, "--batch", "32"));
-    const int steps = std::stoi(cli::option(args, "--steps", "32"));
-    const int threads = std::stoi(cli::option(args, "--threads", "2"));
+    for (std::string h; std::getline(hs, h, ',');) hidden.push_back(int(cli::parse_int(h, "--hidden entry", 1, 4096)));
+    if (hidden.empty()) throw cli::UsageError("--hidden: expected sizes like 256,1000");
+    const int batch = int(cli::int_option(args, "--batch", 32, 1, 4096));
+    const int steps = int(cli::int_option(args, "--steps", 32, 1, 4096));
+    const int threads = int(cli::int_option(args, "--threads", 2, 1, 256));
     const std::string iters_opt = cli::option(args, "--iters");
+    const int iters = iters_opt.empty() ? 0 : int(cli::int_option(args, "--iters", 1, 1, 1000000));
     const std::string python = cli::option(args, "--python", "/usr/bin/python3");
     const bool with_peer = !cli::flag(args, "--no-peer");
     std::printf("training throughput, pose-network shape 30 -> LSTM(H) -> 75, batch %d, chunk %d frames, %d threads\n",
@@ -79,8 +86,8 @@ int run_bench_train(const cli::Args& args) {
     std::printf("%6s %16s %16s %8s\n", "H", "intentbody f/s", "PyTorch f/s", "ratio");
     for (int h : hidden) {
         // Enough steps for a stable figure; PyTorch's generic-BLAS build is slow at large H.
-        const int it_ours = iters_opt.empty() ? (h >= 512 ? 6 : 30) : std::stoi(iters_opt);
-        const int it_peer = iters_opt.empty() ? (h >= 512 ? 2 : 10) : std::stoi(iters_opt);
+        const int it_ours = iters_opt.empty() ? (h >= 512 ? 6 : 30) : iters;
+        const int it_peer = iters_opt.empty() ? (h >= 512 ? 2 : 10) : iters;
         const double a = ours(h, batch, steps, it_ours, threads);
         const double b = with_peer ? peer(python, h, batch, steps, it_peer, threads) : -1.0;
         if (b > 0) std::printf("%6d %16.0f %16.0f %7.1fx\n", h, a, b, a / b);
@@ -90,6 +97,13 @@ int run_bench_train(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("bench-train", "training throughput beside PyTorch (frames/s)", run_bench_train);
+const char* kUsage =
+    "usage: intentbody bench-train [--hidden 256,1000] [--batch 32] [--steps 32] [--iters N] [--threads 2]\n"
+    "                              [--no-peer] [--python /usr/bin/python3]\n"
+    "  Training throughput (frames/s) of the pose-network shape 30 -> LSTM(H) -> 75, ours beside\n"
+    "  PyTorch 1.13 (same model, batch, chunk length and threads) in one run, and the ratio.\n"
+    "  --no-peer: ours only. --iters: optimisation steps timed (default 30, 6 for H >= 512).\n";
+
+INTENTBODY_COMMAND("bench-train", "training throughput beside PyTorch (frames/s)", kUsage, run_bench_train);
 
 }  // namespace

@@ -29,19 +29,22 @@ JointMap map_for(const cli::Args& args, const Bvh& bvh, const std::string& path)
     JointMap map;
     if (!map_path.empty()) {
         map = read_joint_map(map_path);
-        map.unit_to_m = std::stod(cli::option(args, "--units", "0.01"));
-        map.drop_first_frames = std::stoi(cli::option(args, "--drop-first", "0"));
+        map.unit_to_m = cli::number_option(args, "--units", 0.01, 1e-6, 1e3);
     } else {
         const JointMap* m = detect_joint_map(bvh);
         if (!m) throw std::runtime_error(path + ": no built-in joint map fits this skeleton; pass --joint-map MAP.json");
         map = *m;
+        if (!cli::option(args, "--units").empty())  // was ignored silently
+            throw cli::UsageError("--units goes with --joint-map (built-in rig " + map.name + " has its own unit)");
     }
+    // Applies to a built-in rig too (it was read only with --joint-map and ignored otherwise).
+    map.drop_first_frames = int(cli::int_option(args, "--drop-first", map.drop_first_frames, 0, 1000000000));
     check_joint_map(map, bvh, path);
     return map;
 }
 
 int info(const cli::Args& args) {
-    if (args.size() < 2) return std::fprintf(stderr, "%s", kUsage), 2;
+    if (args.size() < 2) return cli::usage_error(kUsage);
     const Bvh bvh = read_bvh(args[1]);
     const JointMap* m = detect_joint_map(bvh);
     std::printf("%s: %zu joints, %d channels, %d frames, %.3f s at %.2f fps, rig: %s\n", args[1].c_str(),
@@ -52,15 +55,18 @@ int info(const cli::Args& args) {
 
 int retarget_cmd(const cli::Args& args) {
     const std::string out = cli::option(args, "--out");
-    if (args.size() < 2 || out.empty()) return std::fprintf(stderr, "%s", kUsage), 2;
+    if (args.size() < 2 || out.empty()) return cli::usage_error(kUsage);
     const Bvh bvh = read_bvh(args[1]);
     const JointMap map = map_for(args, bvh, args[1]);
     RetargetOptions opt;
     opt.keep_source_size = cli::flag(args, "--keep-size");
     RetargetStats st;
     MotionClip clip = retarget(bvh, map, opt, &st);
-    const std::string fps = cli::option(args, "--fps");
-    if (!fps.empty()) clip = resampled(clip, std::stod(fps));
+    if (clip.num_frames() == 0)
+        throw std::runtime_error(args[1] + ": no frames to write (" + std::to_string(bvh.num_frames()) +
+                                 " in the file, --drop-first " + std::to_string(map.drop_first_frames) +
+                                 "); expected a BVH with motion");
+    if (!cli::option(args, "--fps").empty()) clip = resampled(clip, cli::number_option(args, "--fps", 30, 1, 1000));
     write_bvh(out, avatar_bvh_from_clip(clip));
     std::printf("%s -> %s: rig %s, %d frames at %.2f fps; end-effector error max/mean (cm):", args[1].c_str(),
                 out.c_str(), map.name.c_str(), clip.num_frames(), clip.fps);
@@ -71,7 +77,7 @@ int retarget_cmd(const cli::Args& args) {
 
 int check(const cli::Args& args) {
     const fs::path dir = cli::option(args, "--mocap", INTENTBODY_SOURCE_DIR "/../shared/data/mocap");
-    const int per_rig = std::stoi(cli::option(args, "--files-per-rig", "1000000"));
+    const int per_rig = int(cli::int_option(args, "--files-per-rig", 1000000, 1, 1000000000));
     if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(dir))
@@ -131,8 +137,7 @@ int run_bvh(const cli::Args& args) {
     if (sub == "info") return info(args);
     if (sub == "retarget") return retarget_cmd(args);
     if (sub == "check") return check(args);
-    std::fprintf(stderr, "%s", kUsage);
-    return 2;
+    return cli::usage_error(kUsage);
 }
-INTENTBODY_COMMAND("bvh", "inspect, retarget and check BVH motion files", run_bvh);
+INTENTBODY_COMMAND("bvh", "inspect, retarget and check BVH motion files", kUsage, run_bvh);
 }  // namespace

@@ -25,10 +25,11 @@ const char* kUsage =
 int run_calibrate(const cli::Args& args) {
     const std::string rec_path = cli::option(args, "--recording"), config = cli::option(args, "--config");
     if (rec_path.empty() || (cli::flag(args, "--config") && config.empty())) {
-        std::fprintf(stderr, "%s", kUsage);
-        return 2;
+        return cli::usage_error(kUsage);
     }
     const Recording rec = read_recording(rec_path);
+    if (const std::string note = partial_line_note(rec, rec_path); !note.empty())
+        std::fprintf(stderr, "intentbody calibrate: warning: %s\n", note.c_str());
     const CalibrationResult r = calibrate_height(rec, rec_path);  // throws: main prints it, exit code 1
     if (!config.empty()) write_config_user_height(config, r.user_height_m);
     const double height = std::round(r.user_height_m * 1000.0) / 1000.0;  // as written to the config
@@ -57,6 +58,6 @@ int run_calibrate(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("calibrate", "measure the user's height from a standing recording", run_calibrate);
+INTENTBODY_COMMAND("calibrate", "measure the user's height from a standing recording", kUsage, run_calibrate);
 
 }  // namespace

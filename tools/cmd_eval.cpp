@@ -1,4 +1,4 @@
-// intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N] [--json] [--baseline]
+// intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline]
 // Runs every clip through the streaming estimator exactly as the layer does and prints MPJPE for
 // the creator group vs the others, per motion class and per operator, MPJRE, jitter and foot
 // sliding (inference/eval.h). --baseline evaluates the model's mean pose instead (its networks'
@@ -18,40 +18,29 @@ namespace {
 
 using namespace intentbody;
 
-float number_option(const cli::Args& args, const std::string& name, float fallback, float lo, float hi) {
-    const std::string v = cli::option(args, name);
-    if (v.empty()) return fallback;
-    size_t used = 0;
-    float x = 0.f;
-    try {
-        x = std::stof(v, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != v.size() || !(x >= lo && x <= hi))
-        throw std::invalid_argument(name + ": expected a number in [" + std::to_string(lo) + ", " +
-                                    std::to_string(hi) + "], found '" + v + "'");
-    return x;
-}
+const char* kUsage =
+    "usage: intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline]\n"
+    "                       [--smoothing S] [--head-follow SECONDS] [--head-follow-horizontal] [--no-hand-ik]\n"
+    "                       [--no-foot-lock]\n"
+    "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
+    "  held-out operators, per class and operator), MPJRE, jitter and foot sliding (docs/metrics.md).\n"
+    "  builtin:MODE[:N[:SEED]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
+    "  seated or direct (docs/training.md).\n"
+    "  --baseline: the mean pose (the networks' outputs zeroed) with the same head and hand fitting.\n";
 
 int run_eval(const cli::Args& args) {
     const std::string model_path = cli::option(args, "--model"), data = cli::option(args, "--data");
-    if (model_path.empty() || data.empty()) {
-        std::fprintf(stderr, "usage: intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N] [--json] "
-                             "[--baseline] [--smoothing S] [--head-follow SECONDS] "
-                             "[--head-follow-horizontal] [--no-hand-ik] [--no-foot-lock]\n");
-        return 2;
-    }
-    Model model = load_model(model_path);
-    if (cli::flag(args, "--baseline")) model = mean_pose_model(model);
-    const auto clips = load_clips(data);
+    if (model_path.empty() || data.empty()) return cli::usage_error(kUsage);
     EvalOptions eo;
     EstimatorOptions& est = eo.estimator;
-    est.smoothing = number_option(args, "--smoothing", est.smoothing, 0.f, 1.f);
-    est.head_follow_s = number_option(args, "--head-follow", est.head_follow_s, 0.f, 1e6f);
+    est.smoothing = float(cli::number_option(args, "--smoothing", est.smoothing, 0, 1));
+    est.head_follow_s = float(cli::number_option(args, "--head-follow", est.head_follow_s, 0, 1e6));
     if (cli::flag(args, "--head-follow-horizontal")) est.head_follow_vertical = false;
     if (cli::flag(args, "--no-hand-ik")) est.hands_follow_controllers = false;
     if (cli::flag(args, "--no-foot-lock")) est.foot_lock = false;
+    Model model = load_model(model_path);
+    if (cli::flag(args, "--baseline")) model = mean_pose_model(model);
+    const auto clips = load_clips(data);
     const EvalReport rep = evaluate(model, clips, eo);
     if (cli::flag(args, "--json")) {
         std::printf("%s\n", report_json(rep).c_str());
@@ -66,6 +55,6 @@ int run_eval(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("eval", "evaluate a model on a dataset as the layer runs it", run_eval);
+INTENTBODY_COMMAND("eval", "evaluate a model on a dataset as the layer runs it", kUsage, run_eval);
 
 }  // namespace

@@ -24,24 +24,31 @@ int run_record(const cli::Args& args) {
                       target = cli::option(args, "--target"), op = cli::option(args, "--operator"),
                       label = cli::option(args, "--label");
     if (dir.empty() || input.empty() || target.empty() || op.empty() || label.empty())
-        return std::fprintf(stderr, "%s", kUsage), 2;
+        return cli::usage_error(kUsage);
     std::string name = cli::option(args, "--name", fs::path(input).stem().string());
+    // The name becomes DIR/inputs/NAME.csv: "../x" or "a/b" would write outside the dataset.
+    if (!valid_clip_name(name))
+        throw cli::UsageError("--name is '" + name + "', expected a file name of A-Z a-z 0-9 _ - . (pass --name when the "
+                              "recording's own name has other characters)");
     const std::string group = cli::option(args, "--group");
     if (!group.empty() && group != kGroupCreator && group != kGroupHeldout)
         throw std::runtime_error("--group '" + group + "', expected creator or heldout");
     const Recording rec = read_recording(input);  // validates the CSV
+    if (const std::string note = partial_line_note(rec, input); !note.empty())
+        std::fprintf(stderr, "intentbody record: warning: %s\n", note.c_str());
     if (rec.samples.empty()) throw std::runtime_error(input + ": no samples");
     MotionClip clip;
     const std::string map_path = cli::option(args, "--joint-map");
     if (!map_path.empty()) {
         JointMap map = read_joint_map(map_path);
-        map.unit_to_m = std::stod(cli::option(args, "--units", "0.01"));
+        map.unit_to_m = cli::number_option(args, "--units", 0.01, 1e-6, 1e3);
         const Bvh bvh = read_bvh(target);
         check_joint_map(map, bvh, target);
         clip = retarget(bvh, map);
     } else {
         clip = load_target_bvh(target);
     }
+    if (clip.num_frames() == 0) throw std::runtime_error(target + ": no frames; expected a BVH with motion");
     std::vector<DatasetEntry> entries;
     if (fs::exists(fs::path(dir) / "dataset.json")) entries = read_dataset_index(dir);
     for (const auto& e : entries)
@@ -59,5 +66,5 @@ int run_record(const cli::Args& args) {
                 rec.samples.back().t - rec.samples.front().t, clip.num_frames(), clip.fps, entries.size());
     return 0;
 }
-INTENTBODY_COMMAND("record", "add a recording and the target clip shown into a dataset", run_record);
+INTENTBODY_COMMAND("record", "add a recording and the target clip shown into a dataset", kUsage, run_record);
 }  // namespace

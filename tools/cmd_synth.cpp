@@ -97,29 +97,21 @@ void print_operators() {
 int run_synth(const cli::Args& args) {
     if (cli::flag(args, "--list-operators")) return print_operators(), 0;
     const std::string out = cli::option(args, "--out");
-    if (out.empty()) return std::fprintf(stderr, "%s", kUsage), 2;
+    if (out.empty()) return cli::usage_error(kUsage);
     const auto t_start = std::chrono::steady_clock::now();
     const std::string mocap = cli::option(args, "--mocap", INTENTBODY_SOURCE_DIR "/../shared/data/mocap");
-    const int builtin = std::stoi(cli::option(args, "--builtin", "3"));
+    const int builtin = int(cli::int_option(args, "--builtin", 3, 0, 1000));
     const std::string mode_s = cli::option(args, "--mode", "both");
-    const double fps = std::stod(cli::option(args, "--fps", "30"));
-    const double rate = std::stod(cli::option(args, "--rate", "72"));
-    const double segment = std::stod(cli::option(args, "--segment", "10"));
-    const int augment = std::stoi(cli::option(args, "--augment", "1"));
-    const int splices = std::stoi(cli::option(args, "--splices", "4"));
-    const unsigned seed = unsigned(std::stoul(cli::option(args, "--seed", "1")));
+    const double fps = cli::number_option(args, "--fps", 30, 1, 1000);
+    const double rate = cli::number_option(args, "--rate", 72, 1, 2000);
+    const double segment = cli::number_option(args, "--segment", 10, 0.1, 1e5);
+    const int augment = int(cli::int_option(args, "--augment", 1, 0, 100));
+    const int splices = int(cli::int_option(args, "--splices", 4, 0, 100000));
+    const unsigned seed = unsigned(cli::int_option(args, "--seed", 1, 0, 4294967295LL));
     std::vector<OperatorStyle> styles;
     for (const OperatorStyle* o : pick_operators(cli::option(args, "--operators", "all"))) styles.push_back(*o);
-    const std::string latency_ms = cli::option(args, "--latency-ms");
-    if (!latency_ms.empty()) {
-        size_t used = 0;
-        double ms = -1.0;
-        try {
-            ms = std::stod(latency_ms, &used);
-        } catch (const std::exception&) {
-        }
-        if (used != latency_ms.size() || !(ms >= 0.0 && ms <= 1000.0))
-            throw std::runtime_error("--latency-ms is '" + latency_ms + "', expected milliseconds from 0 to 1000");
+    if (!cli::option(args, "--latency-ms").empty()) {
+        const double ms = cli::number_option(args, "--latency-ms", 0, 0, 1000);
         for (OperatorStyle& o : styles) o.latency_s = float(ms / 1000.0);
     }
     std::vector<OperatorMode> modes;
@@ -198,6 +190,9 @@ int run_synth(const cli::Args& args) {
             builtins.push_back({std::string("builtin_") + motion_label(mc) + "_" + std::to_string(k), motion_label(mc),
                                 generate_motion(mc, random_motion_params(rng, fps))});
     targets.insert(targets.end(), builtins.begin(), builtins.end());
+    if (targets.empty())
+        throw std::runtime_error("no target motions: " + (mocap == "none" ? std::string("--mocap none") : mocap + " gave no usable clip") +
+                                 " and --builtin 0; expected at least one");
 
     fs::create_directories(fs::path(out) / "inputs");
     fs::create_directories(fs::path(out) / "targets");
@@ -241,5 +236,5 @@ int run_synth(const cli::Args& args) {
                 bytes / 1e6, secs);
     return 0;
 }
-INTENTBODY_COMMAND("synth", "make a dataset from target motions and simulated operators", run_synth);
+INTENTBODY_COMMAND("synth", "make a dataset from target motions and simulated operators", kUsage, run_synth);
 }  // namespace

@@ -1,4 +1,4 @@
-// intentbody train --data DIR|builtin:MODE[:N] [--config train.json] --out MODEL.safetensors
+// intentbody train --data DIR|builtin:MODE[:N[:SEED]] [--config train.json] --out MODEL.safetensors
 //                  [--checkpoint FILE | --no-checkpoint] [--quiet]
 // Trains the pose network (operator features -> target joint rotations) and the root network
 // (target rotations -> target root steps), see inference/train_model.h and docs/training.md.
@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "inference/model_file.h"
+#include "inference/text_util.h"
 #include "inference/train_clips.h"
 #include "inference/train_model.h"
 
@@ -18,13 +19,12 @@ namespace {
 
 using namespace intentbody;
 
-std::string read_text(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot open");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+const char* kUsage =
+    "usage: intentbody train --data DIR|builtin:MODE[:N[:SEED]] [--config train.json] --out MODEL.safetensors\n"
+    "                        [--checkpoint FILE | --no-checkpoint] [--quiet]\n"
+    "  Trains the pose network (operator features -> joint rotations) and the root network (rotations ->\n"
+    "  root translation) on a dataset; the config's fields and defaults are in docs/training.md.\n"
+    "  --checkpoint: resumable state (default MODEL.safetensors.ckpt; a matching one is resumed).\n";
 
 std::string utc_now() {
     const std::time_t t = std::time(nullptr);
@@ -42,14 +42,9 @@ std::string duration(double s) {
 
 int run_train(const cli::Args& args) {
     const std::string data = cli::option(args, "--data"), out = cli::option(args, "--out");
-    if (data.empty() || out.empty()) {
-        std::fprintf(stderr,
-                     "usage: intentbody train --data DIR|builtin:MODE[:N] [--config train.json] --out MODEL.safetensors\n"
-                     "                        [--checkpoint FILE | --no-checkpoint] [--quiet]\n");
-        return 2;
-    }
+    if (data.empty() || out.empty()) return cli::usage_error(kUsage);
     const std::string config_path = cli::option(args, "--config");
-    TrainConfig cfg = config_path.empty() ? TrainConfig{} : TrainConfig::from_json(read_text(config_path), config_path);
+    TrainConfig cfg = config_path.empty() ? TrainConfig{} : TrainConfig::from_json(read_file(config_path, "a training config (JSON)"), config_path);
     const std::string ckpt = cli::flag(args, "--no-checkpoint") ? "" : cli::option(args, "--checkpoint", out + ".ckpt");
     const bool quiet = cli::flag(args, "--quiet");
 
@@ -83,6 +78,6 @@ int run_train(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("train", "train the pose and root networks on a dataset", run_train);
+INTENTBODY_COMMAND("train", "train the pose and root networks on a dataset", kUsage, run_train);
 
 }  // namespace

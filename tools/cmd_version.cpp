@@ -7,5 +7,5 @@ int run_version(const intentbody::cli::Args&) {
     std::printf("intentbody 0.1.0\n");
     return 0;
 }
-INTENTBODY_COMMAND("version", "print the version", run_version);
+INTENTBODY_COMMAND("version", "print the version", "usage: intentbody version\n", run_version);
 }  // namespace

@@ -15,6 +15,7 @@
 #include "inference/model.h"
 #include "inference/recording.h"
 #include "inference/retarget.h"
+#include "inference/text_util.h"
 #include "sheet_svg.h"
 
 namespace {
@@ -30,12 +31,6 @@ const char* kUsage =
     "  --recording: the tracked head (green) and hands (orange); with --model also the body the\n"
     "  estimator produces from the recording (--mode: default the model's own; --height: the user's\n"
     "  height in metres, default 1.70 as the layer's config).\n";
-
-std::string fmt(const char* format, double a, double b = 0, double c = 0) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, format, a, b, c);
-    return buf;
-}
 
 // Bones of a body on `skeleton` (joint positions `p`), coloured by the joint names' side.
 void add_body(const Skeleton& skeleton, const Eigen::Vector3f* p, sheet::Frame* out) {
@@ -60,7 +55,7 @@ sheet::Sheet bvh_sheet(const std::string& path, int n) {
     if (clip.num_frames() == 0) throw std::runtime_error(path + ": no frames; expected a BVH with motion");
     sheet::Sheet s;
     s.title = "IntentBody view: " + path + " (" + (map ? "rig " + map->name : std::string("avatar BVH")) + ", " +
-              std::to_string(clip.num_frames()) + fmt(" frames at %.1f fps) on the 25-joint avatar", clip.fps);
+              std::to_string(clip.num_frames()) + strprintf(" frames at %.1f fps) on the 25-joint avatar", clip.fps);
     s.subtitle = sheet::kLegend;
     std::vector<Eigen::Vector3f> p(size_t(clip.num_joints()));
     std::vector<Eigen::Quaternionf> q(size_t(clip.num_joints()));
@@ -68,7 +63,7 @@ sheet::Sheet bvh_sheet(const std::string& path, int n) {
         clip_pose(clip, int(f), p.data(), q.data());
         sheet::Frame fr;
         add_body(clip.skeleton, p.data(), &fr);
-        fr.label = fmt("t = %.2f s (frame %.0f)", double(f) / clip.fps, double(f));
+        fr.label = strprintf("t = %.2f s (frame %.0f)", double(f) / clip.fps, double(f));
         s.frames.push_back(std::move(fr));
     }
     return s;
@@ -77,11 +72,13 @@ sheet::Sheet bvh_sheet(const std::string& path, int n) {
 sheet::Sheet recording_sheet(const std::string& path, const std::string& model_path, const std::string& mode_arg,
                              float height, int n) {
     const Recording rec = read_recording(path);
+    if (const std::string note = partial_line_note(rec, path); !note.empty())
+        std::fprintf(stderr, "intentbody view: warning: %s\n", note.c_str());
     if (rec.samples.empty()) throw std::runtime_error(path + ": no samples; expected a recording with head/hand samples");
     const double t0 = rec.samples.front().t;
     sheet::Sheet s;
     s.title = "IntentBody view: " + path + " (" + std::to_string(rec.samples.size()) +
-              fmt(" samples, %.1f s)", rec.samples.back().t - t0);
+              strprintf(" samples, %.1f s)", rec.samples.back().t - t0);
     s.subtitle = sheet::kLegend;
     if (model_path.empty()) {
         s.title += ", tracked points only";
@@ -90,7 +87,7 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
             fr.centre = rec.samples[k].head.position;
             fr.has_tracked = true;
             fr.tracked = rec.samples[k];
-            fr.label = fmt("t = %.2f s", rec.samples[k].t - t0);
+            fr.label = strprintf("t = %.2f s", rec.samples[k].t - t0);
             s.frames.push_back(std::move(fr));
         }
         return s;
@@ -120,7 +117,7 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
     if (times.empty())
         throw std::runtime_error(path + ": the estimator produced no body frame from " +
                                  std::to_string(rec.samples.size()) + " samples; expected a longer recording");
-    s.title += "; model " + model_path + " (" + mode + fmt(", user height %.2f m)", height);
+    s.title += "; model " + model_path + " (" + mode + strprintf(", user height %.2f m)", height);
     for (size_t k : sheet::evenly_spaced(times.size(), n)) {
         sheet::Frame fr;
         add_body(sk, positions.data() + k * J, &fr);
@@ -128,53 +125,31 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
             fr.has_tracked = true;
             fr.tracked = *x;
         }
-        fr.label = fmt("t = %.2f s", times[k] - t0);
+        fr.label = strprintf("t = %.2f s", times[k] - t0);
         s.frames.push_back(std::move(fr));
     }
     return s;
 }
 
-int usage() {
-    std::fprintf(stderr, "%s", kUsage);
-    return 2;
-}
-
 int run_view(const cli::Args& args) {
     const std::string bvh = cli::option(args, "--bvh"), rec = cli::option(args, "--recording"),
                       out = cli::option(args, "--out"), model = cli::option(args, "--model"),
-                      mode = cli::option(args, "--mode"), frames = cli::option(args, "--frames", "8"),
-                      height = cli::option(args, "--height", "1.70");
+                      mode = cli::option(args, "--mode");
     if (out.empty() || bvh.empty() == rec.empty() || (!bvh.empty() && (!model.empty() || !mode.empty())) ||
         (model.empty() && (!mode.empty() || cli::flag(args, "--height"))))
-        return usage();
+        return cli::usage_error(kUsage);
     if (!mode.empty() && mode != "seated-intent" && mode != "standing-direct") {
         std::fprintf(stderr, "intentbody view: --mode is '%s', expected seated-intent or standing-direct\n", mode.c_str());
         return 2;
     }
-    int n = 0;
-    float h = 0.f;
-    try {
-        size_t used = 0;
-        n = std::stoi(frames, &used);
-        if (used != frames.size()) n = 0;
-        h = std::stof(height, &used);
-        if (used != height.size()) h = 0.f;
-    } catch (const std::exception&) {
-    }
-    if (n < 1 || n > 100) {
-        std::fprintf(stderr, "intentbody view: --frames is '%s', expected a whole number 1..100\n", frames.c_str());
-        return 2;
-    }
-    if (!(h >= 0.5f && h <= 3.0f)) {
-        std::fprintf(stderr, "intentbody view: --height is '%s', expected metres in 0.5..3.0\n", height.c_str());
-        return 2;
-    }
+    const int n = int(cli::int_option(args, "--frames", 8, 1, 100));
+    const float h = float(cli::number_option(args, "--height", 1.70, 0.5, 3.0));  // metres
     const sheet::Sheet s = bvh.empty() ? recording_sheet(rec, model, mode, h, n) : bvh_sheet(bvh, n);
     sheet::write_svg(out, s);
     std::printf("%s: %zu frames of %s\n", out.c_str(), s.frames.size(), (bvh.empty() ? rec : bvh).c_str());
     return 0;
 }
 
-INTENTBODY_COMMAND("view", "draw frames of a BVH or a recording (and a model's body) as an SVG sheet", run_view);
+INTENTBODY_COMMAND("view", "draw frames of a BVH or a recording (and a model's body) as an SVG sheet", kUsage, run_view);
 
 }  // namespace

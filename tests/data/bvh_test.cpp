@@ -108,3 +108,26 @@ TEST(BvhErrors, MissingFileNamesThePath) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/x.bvh"), std::string::npos);
     }
 }
+
+// A lying 'Frames:' must not size the allocation (it threw std::bad_alloc / length_error).
+TEST(BvhErrors, EnormousFramesCountIsAMismatchNotAnAllocation) {
+    for (const char* n : {"Frames: 2000000000", "Frames: 999999999999", "Frames: 9223372036854775807"})
+        expect_error(replace(kGood, "Frames: 2", n), "", "but the file has 2 frame lines");
+}
+
+// Deep nesting recursed once per level until the stack ran out (a segfault at ~10^5 levels).
+TEST(BvhErrors, DeepNestingIsRefusedNotAStackOverflow) {
+    std::string t = "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+    const int depth = 100000;
+    for (int i = 0; i < depth; ++i) t += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\n";
+    for (int i = 0; i <= depth; ++i) t += "}\n";
+    t += "MOTION\nFrames: 0\nFrame Time: 0.1\n";
+    expect_error(t, "", "levels");
+}
+
+// Frame times far outside real capture rates made resampling allocate or loop without end.
+TEST(BvhErrors, FrameTimeOutsideRealRatesIsRefused) {
+    for (const char* ft : {"Frame Time: 1e300", "Frame Time: 100000", "Frame Time: 1e-300"})
+        expect_error(replace(kGood, "Frame Time: 0.0333333", ft), "18", "expected 'Frame Time: T' with T from 0.0001 to 10 seconds");
+    EXPECT_NO_THROW(parse_bvh(replace(kGood, "Frame Time: 0.0333333", "Frame Time: .0083333"), "t.bvh"));
+}

@@ -8,6 +8,7 @@
 
 #include "inference/eval.h"
 #include "inference/model_file.h"
+#include "inference/train_clips.h"
 #include "inference/train_lstm.h"
 #include "inference/train_model.h"
 #include "toy_dataset.h"
@@ -122,6 +123,46 @@ TEST(TrainEval, ConfigErrorsNameTheField) {
     EXPECT_NE(message(R"({"hidden": 0})").find("cfg.json: hidden: expected an integer >= 1, found 0"), std::string::npos);
     EXPECT_NE(message(R"({"rotation": "euler"})").find("rotation: expected \"axis_angle\" or \"6d\""), std::string::npos);
     EXPECT_NE(message("{").find("cfg.json: not valid JSON"), std::string::npos);
+    // Sizes that cannot be allocated are refused by name (they gave std::bad_alloc, and 3e9 wrapped to a
+    // negative hidden size).
+    EXPECT_NE(message(R"({"hidden": 3000000000})").find("cfg.json: hidden: expected an integer <= 4096, found 3000000000"),
+              std::string::npos);
+    EXPECT_NE(message(R"({"hidden": 100000000})").find("cfg.json: hidden: expected an integer <= 4096"), std::string::npos);
+    EXPECT_NE(message(R"({"layers": 1000000})").find("cfg.json: layers: expected an integer <= 16"), std::string::npos);
+    EXPECT_NE(message(R"({"threads": 100000})").find("cfg.json: threads: expected an integer <= 256"), std::string::npos);
+    EXPECT_NE(message(R"({"hidden": -5})").find("cfg.json: hidden: expected an integer >= 1, found -5"), std::string::npos);
+    EXPECT_NE(message(R"({"batch": 4096, "steps": 4096})").find("cfg.json: batch, steps, hidden, layers: expected 4 x hidden"),
+              std::string::npos);
+    EXPECT_EQ(message(R"({"hidden": 1000, "batch": 32, "steps": 64})"), "no error");  // the published size
+}
+
+// builtin:MODE:N:SEED took "1x" as 1 and "-1" as seed 4294967295.
+TEST(TrainClips, BuiltinSpecNumbersAreWholeAndInRange) {
+    auto message = [](const std::string& spec) {
+        try {
+            load_clips(spec);
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    for (const char* bad : {"builtin:seated:1x", "builtin:seated:1:-1", "builtin:seated:0", "builtin:seated:100000",
+                            "builtin:seated:1:2:3", "builtin:seated:"})
+        EXPECT_NE(message(bad).find(std::string("--data ") + bad + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED]]"),
+                  std::string::npos) << bad << ": " << message(bad);
+}
+
+// An empty dataset trained and evaluated nothing and said so only by a table of zeros.
+TEST(TrainClips, EmptyDatasetIsAnError) {
+    const auto dir = std::filesystem::temp_directory_path() / "ib_empty_dataset";
+    std::filesystem::create_directories(dir);
+    { std::FILE* f = std::fopen((dir / "dataset.json").c_str(), "wb"); std::fputs("{\"clips\": []}", f); std::fclose(f); }
+    try {
+        load_clips(dir.string());
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("dataset.json: clips: expected at least one clip, found none"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

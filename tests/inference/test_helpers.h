@@ -69,22 +69,13 @@ inline NetworkWeights seeded_network(int in, int hidden, int out, int layers, ui
         }
         ++stream;
     };
-    NetworkWeights w;
-    for (int l = 0; l < layers; ++l) {
-        LstmLayerWeights L;
-        L.w_ih.resize(4 * hidden, l == 0 ? in : hidden);
-        L.w_hh.resize(4 * hidden, hidden);
-        L.b_ih.resize(4 * hidden);
-        L.b_hh.resize(4 * hidden);
+    NetworkWeights w = sized_network(in, hidden, layers, out);
+    for (LstmLayerWeights& L : w.lstm) {
         fill(L.w_ih.data(), L.w_ih.size(), 0);
         fill(L.w_hh.data(), L.w_hh.size(), 0);
         fill(L.b_ih.data(), L.b_ih.size(), 0);
         fill(L.b_hh.data(), L.b_hh.size(), 0);
-        w.lstm.push_back(std::move(L));
     }
-    w.fc.weight.resize(out, hidden);
-    w.fc.bias.resize(out);
-    w.in_mean.resize(in), w.in_std.resize(in), w.out_mean.resize(out), w.out_std.resize(out);
     fill(w.fc.weight.data(), w.fc.weight.size(), 0);
     fill(w.fc.bias.data(), w.fc.bias.size(), 0);
     fill(w.in_mean.data(), in, 1);

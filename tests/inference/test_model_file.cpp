@@ -259,3 +259,43 @@ TEST(ModelFileCorrupt, Skeleton) {
                  }),
                  {"tensor pose.fc.weight", "expected shape [72, 8]"});
 }
+
+// A shape whose element count overflows size_t used to pass the byte-count check (the product
+// wrapped to a small number) and then sized a 2^66-element allocation: std::bad_alloc.
+TEST(ModelFileCorrupt, ShapeBeyondTheDataIsRefusedBeforeItOverflows) {
+    expect_error(edited([](Parts& p) {
+                     p.header["pose.lstm.weight_hh_l0"]["shape"] = {uint64_t(1) << 34, uint64_t(1) << 32};
+                     p.header["pose.lstm.weight_hh_l0"]["data_offsets"] = {0, 0};
+                 }),
+                 {"tensor pose.lstm.weight_hh_l0 shape", "elements (the data size)", "[17179869184,4294967296]"});
+    // 2^64 - 1 printed as -1 before.
+    expect_error(edited([](Parts& p) { p.header["pose.fc.bias"]["shape"] = {~uint64_t(0)}; }),
+                 {"tensor pose.fc.bias shape", "[18446744073709551615]"});
+}
+
+// nlohmann's get<int> wrapped 2^40 to 0 (a valid-looking parent) and read 1.7 as 1.
+TEST(ModelFileCorrupt, IntegersAreNotWrappedOrTruncated) {
+    expect_error(edited([](Parts& p) {
+                     json d = description(p);
+                     d["skeleton"]["parents"][3] = uint64_t(1) << 40;
+                     set_description(p, d);
+                 }),
+                 {"skeleton.parents[3]: expected an integer from -1 to 25, found 1099511627776"});
+    expect_error(edited([](Parts& p) {
+                     json d = description(p);
+                     d["format_version"] = 1.7;
+                     set_description(p, d);
+                 }),
+                 {"format_version: expected 1, found 1.7"});
+}
+
+// A directory "opened" and reported a size of 2^63 on ext4/overlay: std::bad_alloc.
+TEST(ModelFile, DirectoryIsNamedNotAllocated) {
+    try {
+        load_model(INTENTBODY_BINARY_DIR);
+        FAIL();
+    } catch (const ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(INTENTBODY_BINARY_DIR) + ": file: expected a readable safetensors model, found is a directory"),
+                  std::string::npos) << e.what();
+    }
+}

@@ -3,7 +3,7 @@
 # calibrate wrote.
 set(INTENTBODY_LAYER_SRC ${INTENTBODY_SOURCE_DIR}/layer)
 intentbody_add_test(tools_tests
-  SOURCES calibration_test.cpp view_test.cpp ${INTENTBODY_SOURCE_DIR}/tests/layer/process.cpp
+  SOURCES calibration_test.cpp view_test.cpp cli_options_test.cpp ${INTENTBODY_SOURCE_DIR}/tests/layer/process.cpp
           ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
   LIBS IntentBody::inference intentbody_sheet ${CMAKE_DL_LIBS})
 target_include_directories(tools_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
