@@ -96,7 +96,7 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
                                                    XrInstance* out_instance) {
     return guarded("xrCreateApiLayerInstance", [&]() -> XrResult {
         if (!check_create_info(li))
-            return fail(XR_ERROR_INITIALIZATION_FAILED, "xrCreateApiLayerInstance",
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrCreateApiLayerInstance",
                         "the loader's XrApiLayerCreateInfo/XrApiLayerNextInfo is malformed or not for this layer");
         if (!info || !out_instance) return XR_ERROR_VALIDATION_FAILURE;
         std::vector<std::string> messages;
@@ -295,18 +295,18 @@ XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderIn
         if (!loaderInfo || loaderInfo->structType != XR_LOADER_INTERFACE_STRUCT_LOADER_INFO ||
             loaderInfo->structVersion != XR_LOADER_INFO_STRUCT_VERSION ||
             loaderInfo->structSize != sizeof(XrNegotiateLoaderInfo))
-            return fail(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface", "malformed XrNegotiateLoaderInfo");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface", "malformed XrNegotiateLoaderInfo");
         if (!request || request->structType != XR_LOADER_INTERFACE_STRUCT_API_LAYER_REQUEST ||
             request->structVersion != XR_API_LAYER_INFO_STRUCT_VERSION ||
             request->structSize != sizeof(XrNegotiateApiLayerRequest))
-            return fail(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface",
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface",
                         "malformed XrNegotiateApiLayerRequest");
         if (!layerName || std::strcmp(layerName, kLayerName) != 0)
-            return fail(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface", "asked for another layer's name");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface", "asked for another layer's name");
         if (loaderInfo->minInterfaceVersion > XR_CURRENT_LOADER_API_LAYER_VERSION ||
             loaderInfo->maxInterfaceVersion < XR_CURRENT_LOADER_API_LAYER_VERSION ||
             loaderInfo->minApiVersion > XR_CURRENT_API_VERSION || loaderInfo->maxApiVersion < XR_MAKE_VERSION(1, 0, 0))
-            return fail(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface",
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface",
                         "no interface/API version in common with the loader");
         request->layerInterfaceVersion = XR_CURRENT_LOADER_API_LAYER_VERSION;
         request->layerApiVersion = XR_CURRENT_API_VERSION;

@@ -18,6 +18,8 @@
 #include "inference/model.h"
 #include "layer/body_tracking_ext.h"
 #include "layer/body_tracking_session.h"
+#include "layer/guard.h"
+#include "layer/log.h"
 #include "layer/instance.h"
 #include "layer/loader_interfaces.h"
 #include "layer/session.h"
@@ -468,3 +470,25 @@ TEST(LayerInProcess, WaitFrameAndSyncActionsOnTwoThreads) {
 }
 
 }  // namespace
+
+// An app that repeats a refused call every frame: each refusal still returns its XrResult, but
+// only the first few are logged (and one note that it repeats), not a stderr line per frame.
+TEST(LayerInProcess, RepeatedValidationErrorsAreLoggedAFewTimesOnly) {
+    InProcess l;
+    const std::string log = testing_support::make_temp_dir("inprocess-log") + "/layer.log";
+    ASSERT_EQ(l.create_instance(R"({"log_level": "error", "log_file": ")" + log + R"("})", {XR_HTC_BODY_TRACKING_EXTENSION_NAME}),
+              XR_SUCCESS);
+    ASSERT_TRUE(l.create_session());
+    auto create = l.fn<PFN_xrCreateBodyTrackerHTC>("xrCreateBodyTrackerHTC");
+    XrBodyTrackerCreateInfoHTC ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC};
+    ci.bodyJointSet = XrBodyJointSetHTC(7);  // not a joint set
+    XrBodyTrackerHTC t = XR_NULL_HANDLE;
+    for (int i = 0; i < 200; ++i) ASSERT_EQ(create(l.session, &ci, &t), XR_ERROR_VALIDATION_FAILURE);
+    intentbody::log_set_file("");  // flush and close
+    const std::string text = testing_support::read_text(log);
+    size_t lines = 0, repeated = 0;
+    for (size_t at = 0; (at = text.find("xrCreateBodyTrackerHTC", at)) != std::string::npos; ++at) ++lines;
+    for (size_t at = 0; (at = text.find("(repeated; not logged again)", at)) != std::string::npos; ++at) ++repeated;
+    EXPECT_EQ(lines, size_t(intentbody::kFailLogLines) + 1) << text;
+    EXPECT_EQ(repeated, 1u) << text;
+}
