@@ -135,8 +135,12 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
         if (missing) IB_DEBUG("next layer lacks %d core functions", missing);
         g_last_next_gipa.store(state->next_gipa);
         if (!g_instances.insert(*out_instance, state.get())) {
-            IB_ERROR("too many live instances; the layer passes this one through untouched");
-            return res;
+            // Without its state the layer could not dispatch this instance's calls (each would be
+            // XR_ERROR_HANDLE_INVALID): undo it and say so instead.
+            IB_ERROR("too many live instances in this process; xrCreateInstance fails with XR_ERROR_LIMIT_REACHED");
+            if (state->next.xrDestroyInstance) state->next.xrDestroyInstance(*out_instance);
+            *out_instance = XR_NULL_HANDLE;
+            return XR_ERROR_LIMIT_REACHED;
         }
         IB_INFO("active in '%s' (%zu extensions enabled, %zu served by the layer)", state->app_name.c_str(),
                 state->enabled_extensions.size(), served.size());

@@ -129,6 +129,9 @@ void create_session_state(InstanceState& inst, XrSession session) {
     SessionState* raw = s.get();
     if (!inst.sessions.insert(session, raw)) {
         IB_ERROR("too many live sessions; the layer passes this one through");
+        if (s->recorder) s->recorder->stop();
+        for (XrSpace sp : {s->view_space, s->base_space})  // what the layer made for it
+            if (sp != XR_NULL_HANDLE) inst.next.xrDestroySpace(sp);
         return;
     }
     s.release();

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <new>
 #include <string>
 #include <thread>
@@ -47,7 +48,11 @@ H new_handle() {
     return reinterpret_cast<H>(++g_next_handle);
 }
 
-XrResult XRAPI_CALL f_success_instance(XrInstance) { return XR_SUCCESS; }
+int g_instances_destroyed = 0;
+XrResult XRAPI_CALL f_destroy_instance(XrInstance) {
+    ++g_instances_destroyed;
+    return XR_SUCCESS;
+}
 XrResult XRAPI_CALL f_string_to_path(XrInstance, const char* s, XrPath* out) {
     *out = std::hash<std::string>{}(s) | 1;
     return XR_SUCCESS;
@@ -70,7 +75,11 @@ XrResult XRAPI_CALL f_create_action_space(XrSession, const XrActionSpaceCreateIn
     *out = new_handle<XrSpace>();
     return XR_SUCCESS;
 }
-XrResult XRAPI_CALL f_destroy_space(XrSpace) { return XR_SUCCESS; }
+int g_spaces_destroyed = 0;
+XrResult XRAPI_CALL f_destroy_space(XrSpace) {
+    ++g_spaces_destroyed;
+    return XR_SUCCESS;
+}
 XrSpace g_first_action_space = XR_NULL_HANDLE;
 XrSpace g_nan_space = XR_NULL_HANDLE;  // located from: a NaN pose flagged valid
 XrResult XRAPI_CALL f_locate(XrSpace space, XrSpace, XrTime, XrSpaceLocation* loc) {
@@ -106,7 +115,7 @@ XrResult XRAPI_CALL f_sysprops(XrInstance, XrSystemId, XrSystemProperties*) { re
 
 const std::map<std::string, PFN_xrVoidFunction>& fake_table() {
     static const std::map<std::string, PFN_xrVoidFunction> t = {
-        {"xrDestroyInstance", reinterpret_cast<PFN_xrVoidFunction>(&f_success_instance)},
+        {"xrDestroyInstance", reinterpret_cast<PFN_xrVoidFunction>(&f_destroy_instance)},
         {"xrStringToPath", reinterpret_cast<PFN_xrVoidFunction>(&f_string_to_path)},
         {"xrCreateSession", reinterpret_cast<PFN_xrVoidFunction>(&f_create_session)},
         {"xrDestroySession", reinterpret_cast<PFN_xrVoidFunction>(&f_destroy_session)},
@@ -491,4 +500,42 @@ TEST(LayerInProcess, RepeatedValidationErrorsAreLoggedAFewTimesOnly) {
     for (size_t at = 0; (at = text.find("(repeated; not logged again)", at)) != std::string::npos; ++at) ++repeated;
     EXPECT_EQ(lines, size_t(intentbody::kFailLogLines) + 1) << text;
     EXPECT_EQ(repeated, 1u) << text;
+}
+
+// The layer keeps state for 8 live instances. A 9th used to be created with no layer state, so
+// every later call on it (xrDestroyInstance too) was XR_ERROR_HANDLE_INVALID and the runtime's
+// instance leaked; now its creation is undone downstream and the app gets XR_ERROR_LIMIT_REACHED.
+TEST(LayerInProcess, NinthLiveInstanceIsRefusedAndUndone) {
+    std::vector<std::unique_ptr<InProcess>> live;
+    for (int i = 0; i < 8; ++i) {
+        live.push_back(std::make_unique<InProcess>());
+        ASSERT_EQ(live.back()->create_instance(R"({"log_level": "error"})"), XR_SUCCESS) << i;
+    }
+    InProcess ninth;
+    const int destroyed = g_instances_destroyed;
+    EXPECT_EQ(ninth.create_instance(R"({"log_level": "error"})"), XR_ERROR_LIMIT_REACHED);
+    EXPECT_EQ(ninth.inst, XrInstance(XR_NULL_HANDLE));
+    EXPECT_EQ(g_instances_destroyed, destroyed + 1);  // the runtime's instance did not leak
+    live.pop_back();                                  // one destroyed: a new one fits again
+    InProcess again;
+    EXPECT_EQ(again.create_instance(R"({"log_level": "error"})"), XR_SUCCESS);
+}
+
+// A session beyond the layer's 64 is passed through without layer state; the two reference
+// spaces the layer had made for it are destroyed again (they leaked).
+TEST(LayerInProcess, SessionBeyondTheTableIsPassedThroughWithoutLeaks) {
+    InProcess l;
+    ASSERT_EQ(l.create_instance(R"({"log_level": "error"})"), XR_SUCCESS);
+    auto create = l.fn<PFN_xrCreateSession>("xrCreateSession");
+    auto destroy = l.fn<PFN_xrDestroySession>("xrDestroySession");
+    std::vector<XrSession> sessions(64);
+    XrSessionCreateInfo sci{XR_TYPE_SESSION_CREATE_INFO};
+    for (XrSession& s : sessions) ASSERT_EQ(create(l.inst, &sci, &s), XR_SUCCESS);
+    const int destroyed = g_spaces_destroyed;
+    XrSession extra = XR_NULL_HANDLE;
+    EXPECT_EQ(create(l.inst, &sci, &extra), XR_SUCCESS);
+    EXPECT_EQ(intentbody::find_session(extra), nullptr);
+    EXPECT_EQ(g_spaces_destroyed, destroyed + 2);
+    EXPECT_EQ(destroy(extra), XR_SUCCESS);
+    for (XrSession s : sessions) EXPECT_EQ(destroy(s), XR_SUCCESS);
 }
