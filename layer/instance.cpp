@@ -7,6 +7,7 @@
 
 #include "layer/guard.h"
 #include "layer/loader_interfaces.h"
+#include "layer/platform.h"
 #include "layer/registry.h"
 #include "layer/session.h"
 
@@ -287,12 +288,7 @@ SessionState* find_session(XrSession session) {
 }  // namespace intentbody
 
 extern "C" {
-#if defined(_WIN32)
-__declspec(dllexport)
-#else
-__attribute__((visibility("default")))
-#endif
-XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderInfo* loaderInfo, const char* layerName,
+INTENTBODY_EXPORT XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderInfo* loaderInfo, const char* layerName,
                                                        XrNegotiateApiLayerRequest* request) {
     using namespace intentbody;
     return guarded("xrNegotiateLoaderApiLayerInterface", [&]() -> XrResult {

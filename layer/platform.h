@@ -4,6 +4,13 @@
 #include <optional>
 #include <string>
 
+// Marks the loader's entry point as exported from the layer library.
+#if defined(_WIN32)
+#define INTENTBODY_EXPORT __declspec(dllexport)
+#else
+#define INTENTBODY_EXPORT __attribute__((visibility("default")))
+#endif
+
 namespace intentbody::platform {
 
 // The variable's value, or nullopt when unset. Empty values count as set.
