@@ -86,8 +86,14 @@ bool load_checkpoint(const std::string& path, const std::string& config_json, in
         f.read(reinterpret_cast<char*>(&s->iteration), 4);
         f.read(reinterpret_cast<char*>(&s->adam_steps), 8);
         f.read(reinterpret_cast<char*>(&s->best_val), 8);
-        for (NetworkWeights* w : {&s->current, &s->best, &s->m, &s->v})
+        for (NetworkWeights* w : {&s->current, &s->best, &s->m, &s->v}) {
             if (!read_tensors(f, *w)) throw std::runtime_error(path + ": checkpoint is truncated");
+            // A run that diverged (or a damaged file) must not be resumed into a model of NaNs.
+            for (const TensorSpan& t : trainable_tensors(*w))
+                for (size_t i = 0; i < t.size; ++i)
+                    if (!std::isfinite(t.data[i]))
+                        throw std::runtime_error(path + ": checkpoint holds non-finite values (delete it to start over)");
+        }
     }
     return true;
 }

@@ -71,10 +71,16 @@ int run_train(const cli::Args& args) {
     };
     TrainResult r = train_model(clips, cfg, ckpt, prov.dump(), progress);
     save_model(out, r.model);
+    auto loss = [](double v) {  // no validation ran (0 iterations, or no validation clips): say so
+        char buf[32];
+        if (v >= 1e300) return std::string("-");
+        std::snprintf(buf, sizeof buf, "%.4f", v);
+        return std::string(buf);
+    };
     std::printf("trained %s in %s: %d training clips (%lld frames), %d validation clips (%lld frames); "
-                "best validation loss pose %.4f, root %.4f\n",
+                "best validation loss pose %s, root %s\n",
                 out.c_str(), duration(r.seconds).c_str(), r.training_clips, r.training_frames, r.validation_clips,
-                r.validation_frames, r.pose_validation_loss, r.root_validation_loss);
+                r.validation_frames, loss(r.pose_validation_loss).c_str(), loss(r.root_validation_loss).c_str());
     return 0;
 }
 

@@ -2,7 +2,9 @@
 // estimator, beat the mean-pose baseline clearly; checkpoints resume; config errors are precise.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -100,6 +102,18 @@ TEST(TrainEval, CheckpointResumesAndRefusesAnotherConfig) {
     EXPECT_EQ(reports, 0);
     EXPECT_EQ(a.model.pose.fc.weight, b.model.pose.fc.weight);
     EXPECT_EQ(a.model.root.lstm[0].w_hh, b.model.root.lstm[0].w_hh);
+    {  // a NaN in the checkpoint (its last float) is refused, not resumed into a model of NaNs
+        std::fstream f(ckpt, std::ios::binary | std::ios::in | std::ios::out);
+        f.seekp(-4, std::ios::end);
+        const float nan = std::nanf("");
+        f.write(reinterpret_cast<const char*>(&nan), 4);
+    }
+    try {
+        train_model(train, cfg, ckpt, "{}");
+        ADD_FAILURE() << "a checkpoint with a NaN was resumed";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("non-finite values"), std::string::npos) << e.what();
+    }
     cfg.hidden = 16;
     EXPECT_THROW(train_model(train, cfg, ckpt, "{}"), std::runtime_error);
     std::filesystem::remove(ckpt);
