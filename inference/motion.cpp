@@ -126,6 +126,26 @@ MotionClip sub_clip(const MotionClip& clip, int first, int count) {
     return out;
 }
 
+MotionClip arms_swapped(const MotionClip& body, const MotionClip& arms) {
+    if (body.num_joints() != arms.num_joints() || std::abs(body.fps - arms.fps) > 1e-9)
+        throw std::invalid_argument("arms_swapped: clips differ in fps or joint count");
+    MotionClip out = body;
+    if (arms.num_frames() == 0) return out;
+    std::vector<int> arm_joints;
+    for (const char* side : {"Left", "Right"})
+        for (const char* part : {"Shoulder", "Arm", "ForeArm", "Hand"}) {
+            const int j = body.skeleton.index_of(std::string(side) + part);
+            if (j < 0) throw std::invalid_argument(std::string("arms_swapped: the skeleton has no ") + side + part);
+            arm_joints.push_back(j);
+        }
+    for (int f = 0; f < out.num_frames(); ++f) {
+        const Eigen::Quaternionf* src = arms.frame_rotations(f % arms.num_frames());
+        Eigen::Quaternionf* dst = out.frame_rotations(f);
+        for (int j : arm_joints) dst[j] = src[j];
+    }
+    return out;
+}
+
 MotionClip spliced(const MotionClip& a, const MotionClip& b, double blend_seconds) {
     if (a.num_joints() != b.num_joints() || std::abs(a.fps - b.fps) > 1e-9)
         throw std::invalid_argument("spliced: clips differ in fps or joint count");

@@ -53,6 +53,12 @@ MotionClip sub_clip(const MotionClip& clip, int first, int count);
 // two are cross-faded over `blend_seconds`. Both must have the same fps and joint count.
 MotionClip spliced(const MotionClip& a, const MotionClip& b, double blend_seconds);
 
+// `body` with the arms (both clavicles, upper arms, forearms and hands: their local rotations) of
+// `arms`, frame by frame (`arms` looped when shorter). The arms move on the body's own chest; head,
+// spine, legs and root stay `body`'s, so the tracked head still says what the legs do while the
+// controllers do something else. Both must have the same fps and joint count.
+MotionClip arms_swapped(const MotionClip& body, const MotionClip& arms);
+
 // Avatar joint index of the mirror partner (Left* <-> Right*, others map to themselves).
 int mirror_joint(int avatar_joint);
 

@@ -31,6 +31,8 @@ const char* kUsage =
     "  --segment S         cut mocap clips into pieces of at most S seconds (default 10)\n"
     "  --augment N         augmented variants per mocap piece: mirror, tempo, body size, heading (default 1)\n"
     "  --splices N         extra targets spliced from two random pieces (default 4)\n"
+    "  --arm-swaps N       extra targets per mocap piece: its body with the arms of another random\n"
+    "                      piece (default 0; named armswap_BODY+ARMS_K)\n"
     "  --latency-ms MS     every operator's tracking latency (default: each its own, 10-30 ms; 0 = poses as\n"
     "                      an OpenXR runtime predicts them for the requested time)\n"
     "  --seed N            (default 1)\n"
@@ -107,6 +109,7 @@ int run_synth(const cli::Args& args) {
     const double segment = cli::number_option(args, "--segment", 10, 0.1, 1e5);
     const int augment = int(cli::int_option(args, "--augment", 1, 0, 100));
     const int splices = int(cli::int_option(args, "--splices", 4, 0, 100000));
+    const int arm_swaps = int(cli::int_option(args, "--arm-swaps", 0, 0, 100));
     const unsigned seed = unsigned(cli::int_option(args, "--seed", 1, 0, 4294967295LL));
     std::vector<OperatorStyle> styles;
     for (const OperatorStyle* o : pick_operators(cli::option(args, "--operators", "all"))) styles.push_back(*o);
@@ -123,7 +126,7 @@ int run_synth(const cli::Args& args) {
     std::mt19937 rng(seed);
 
     // Targets shared by every operator and mode (one BVH each).
-    std::vector<Target> targets;
+    std::vector<Target> targets, swapped;
     double mocap_seconds = 0;
     int mocap_files = 0, skipped = 0;
     if (mocap != "none") {
@@ -182,6 +185,19 @@ int run_synth(const cli::Args& args) {
             targets.push_back({"splice" + std::to_string(s) + "_" + pieces[i].name + "+" + pieces[j].name, "mocap",
                                spliced(pieces[i].clip, pieces[j].clip, 0.5)});
         }
+        // Its own generator, and appended last: a dataset with arm swaps has every other target
+        // (and every operator input) of the same seed without them.
+        std::mt19937 swap_rng(seed ^ 0x9e3779b9u);
+        std::uniform_real_distribution<double> swap_yaw(-M_PI, M_PI);
+        for (size_t i = 0; i < pieces.size() && pieces.size() >= 2; ++i)
+            for (int k = 0; k < arm_swaps; ++k) {
+                size_t j = swap_rng() % (pieces.size() - 1);
+                if (j >= i) ++j;  // another piece
+                MotionClip c = arms_swapped(pieces[i].clip, pieces[j].clip);
+                if (swap_rng() % 2) c = mirrored(c);
+                c = heading_rotated(c, float(swap_yaw(swap_rng)));
+                swapped.push_back({"armswap_" + pieces[i].name + "+" + pieces[j].name + "_" + std::to_string(k), "mocap", c});
+            }
     }
     const auto class_list = classes == "all" ? all_motion_classes() : paper_motion_classes();
     std::vector<Target> builtins;
@@ -190,6 +206,7 @@ int run_synth(const cli::Args& args) {
             builtins.push_back({std::string("builtin_") + motion_label(mc) + "_" + std::to_string(k), motion_label(mc),
                                 generate_motion(mc, random_motion_params(rng, fps))});
     targets.insert(targets.end(), builtins.begin(), builtins.end());
+    targets.insert(targets.end(), swapped.begin(), swapped.end());
     if (targets.empty())
         throw std::runtime_error("no target motions: " + (mocap == "none" ? std::string("--mocap none") : mocap + " gave no usable clip") +
                                  " and --builtin 0; expected at least one");
@@ -228,7 +245,8 @@ int run_synth(const cli::Args& args) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     std::printf("synth: %s\n", out.c_str());
     std::printf("  mocap: %d files (%d duplicate takes skipped), %.1f min -> %zu targets incl. augmented and spliced\n",
-                mocap_files, skipped, mocap_seconds / 60, targets.size() - builtins.size());
+                mocap_files, skipped, mocap_seconds / 60, targets.size() - builtins.size() - swapped.size());
+    if (!swapped.empty()) std::printf("  arm swaps: %zu targets\n", swapped.size());
     std::printf("  built-in: %zu targets (%zu classes x %d)\n", builtins.size(), class_list.size(), builtin);
     std::printf("  targets: %zu, %.1f min; clips: %zu (", targets.size(), target_seconds / 60, entries.size());
     for (const auto& [m, n] : per_mode) std::printf(" %s %d", m.c_str(), n);

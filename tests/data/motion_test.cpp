@@ -82,6 +82,28 @@ TEST(Motion, SpliceIsContinuous) {
     EXPECT_NEAR(s.root.back().x(), a.root.back().x(), 0.02f);
 }
 
+TEST(Motion, ArmSwapTakesTheArmsAndKeepsTheRest) {
+    const MotionClip body = generate_motion(MotionClass::kSquat, {});
+    const MotionClip arms = sub_clip(generate_motion(MotionClass::kRaiseBothHands, {}), 0, 20);  // shorter: looped
+    const MotionClip s = arms_swapped(body, arms);
+    ASSERT_EQ(s.num_frames(), body.num_frames());
+    EXPECT_EQ(s.root, body.root);
+    int arm_joints = 0;
+    for (int j = 0; j < s.num_joints(); ++j) {
+        const std::string& n = s.skeleton.names[j];
+        const bool arm = n.find("Shoulder") != std::string::npos || n.find("Arm") != std::string::npos ||
+                         n.find("Hand") != std::string::npos;
+        arm_joints += arm;
+        for (int f : {0, 19, 20, 45}) {
+            if (f >= s.num_frames()) continue;
+            const Eigen::Quaternionf want = arm ? arms.frame_rotations(f % 20)[j] : body.frame_rotations(f)[j];
+            EXPECT_LT(rotation_angle_between(s.frame_rotations(f)[j], want), 1e-6f) << n << " frame " << f;
+        }
+    }
+    EXPECT_EQ(arm_joints, 8);  // clavicle, upper arm, forearm, hand per side
+    EXPECT_THROW(arms_swapped(body, resampled(arms, 60.0)), std::invalid_argument);
+}
+
 TEST(Motion, ValidateRejectsBadClips) {
     MotionClip c = generate_motion(MotionClass::kSquat, {});
     c.root[3].x() = NAN;
