@@ -31,13 +31,13 @@ std::vector<DatasetClip> load_clips(const std::string& spec) {
         const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
         return !s.empty() && ec == std::errc() && p == s.data() + s.size() && *out <= hi;
     };
-    unsigned long long n = 0;
+    unsigned long long n = o.clips_per_class, seed = o.seed;
     if (parts.size() > 3 || (parts.size() > 1 && (!whole(parts[1], kMaxBuiltinClipsPerClass, &n) || n < 1)) ||
-        (parts.size() > 2 && !whole(parts[2], 4294967295ull, &n)))
+        (parts.size() > 2 && !whole(parts[2], 4294967295ull, &seed)))
         throw std::invalid_argument("--data " + spec + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED]], CLIPS_PER_CLASS 1 to " +
                                     std::to_string(kMaxBuiltinClipsPerClass) + ", SEED 0 to 4294967295");
-    if (parts.size() > 1) o.clips_per_class = std::stoi(parts[1]);
-    if (parts.size() > 2) o.seed = unsigned(std::stoul(parts[2]));
+    o.clips_per_class = int(n);
+    o.seed = unsigned(seed);
     return make_builtin_dataset(o);
 }
 

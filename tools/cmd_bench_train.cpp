@@ -77,8 +77,7 @@ int run_bench_train(const cli::Args& args) {
     const int batch = int(cli::int_option(args, "--batch", 32, 1, 4096));
     const int steps = int(cli::int_option(args, "--steps", 32, 1, 4096));
     const int threads = int(cli::int_option(args, "--threads", 2, 1, 256));
-    const std::string iters_opt = cli::option(args, "--iters");
-    const int iters = iters_opt.empty() ? 0 : int(cli::int_option(args, "--iters", 1, 1, 1000000));
+    const int iters = int(cli::int_option(args, "--iters", 0, 1, 1000000));  // 0: absent, per-H defaults
     const std::string python = cli::option(args, "--python", "/usr/bin/python3");
     const bool with_peer = !cli::flag(args, "--no-peer");
     std::printf("training throughput, pose-network shape 30 -> LSTM(H) -> 75, batch %d, chunk %d frames, %d threads\n",
@@ -86,8 +85,8 @@ int run_bench_train(const cli::Args& args) {
     std::printf("%6s %16s %16s %8s\n", "H", "intentbody f/s", "PyTorch f/s", "ratio");
     for (int h : hidden) {
         // Enough steps for a stable figure; PyTorch's generic-BLAS build is slow at large H.
-        const int it_ours = iters_opt.empty() ? (h >= 512 ? 6 : 30) : iters;
-        const int it_peer = iters_opt.empty() ? (h >= 512 ? 2 : 10) : iters;
+        const int it_ours = iters ? iters : (h >= 512 ? 6 : 30);
+        const int it_peer = iters ? iters : (h >= 512 ? 2 : 10);
         const double a = ours(h, batch, steps, it_ours, threads);
         const double b = with_peer ? peer(python, h, batch, steps, it_peer, threads) : -1.0;
         if (b > 0) std::printf("%6d %16.0f %16.0f %7.1fx\n", h, a, b, a / b);

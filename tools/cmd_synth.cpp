@@ -15,6 +15,7 @@
 #include "inference/operator_sim.h"
 #include "inference/retarget.h"
 #include "inference/rotation.h"
+#include "inference/text_util.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -67,12 +68,6 @@ std::string take_id(const fs::path& p) {
         return x;
     };
     return strip(s.substr(0, u)) + "_" + strip(s.substr(u + 1));
-}
-
-std::string fmt_latency(float seconds) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " tracking latency %.1f ms", double(seconds) * 1000.0);
-    return buf;
 }
 
 std::string safe(std::string s) {
@@ -227,7 +222,7 @@ int run_synth(const cli::Args& args) {
                 so.seed = rng();
                 Recording rec = simulate_operator(t.clip, *op, m, so);
                 rec.comments.push_back(" target " + target_rel);
-                rec.comments.push_back(fmt_latency(op->latency_s));
+                rec.comments.push_back(strprintf(" tracking latency %.1f ms", double(op->latency_s) * 1000.0));
                 const std::string name = op->id + "_" + operator_mode_name(m) + "_" + t.name;
                 const std::string input_rel = "inputs/" + name + ".csv";
                 write_recording((fs::path(out) / input_rel).string(), rec);

@@ -72,10 +72,7 @@ int run_train(const cli::Args& args) {
     TrainResult r = train_model(clips, cfg, ckpt, prov.dump(), progress);
     save_model(out, r.model);
     auto loss = [](double v) {  // no validation ran (0 iterations, or no validation clips): say so
-        char buf[32];
-        if (v >= 1e300) return std::string("-");
-        std::snprintf(buf, sizeof buf, "%.4f", v);
-        return std::string(buf);
+        return v >= 1e300 ? std::string("-") : strprintf("%.4f", v);
     };
     std::printf("trained %s in %s: %d training clips (%lld frames), %d validation clips (%lld frames); "
                 "best validation loss pose %s, root %s\n",
