@@ -90,7 +90,7 @@ bool load_checkpoint(const std::string& path, const std::string& config_json, in
             if (!read_tensors(f, *w)) throw std::runtime_error(path + ": checkpoint is truncated");
             // A run that diverged (or a damaged file) must not be resumed into a model of NaNs.
             for (const TensorSpan& t : trainable_tensors(*w))
-                for (size_t i = 0; i < t.size; ++i)
+                for (Eigen::Index i = 0; i < t.size; ++i)
                     if (!std::isfinite(t.data[i]))
                         throw std::runtime_error(path + ": checkpoint holds non-finite values (delete it to start over)");
         }

@@ -100,7 +100,7 @@ XrResult XRAPI_CALL layer_xrGetBodySkeletonFB(XrBodyTrackerFB handle, XrBodySkel
             return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonFB",
                         "jointCount does not match the tracker's joint set, or joints is null");
         std::array<XrPosef, kMaxSetJoints> poses;
-        const XrResult r = skeleton_poses(*t, XR_NULL_HANDLE, poses.data(), nullptr);
+        const XrResult r = skeleton_poses(*t, XR_NULL_HANDLE, 0, poses.data());
         if (XR_FAILED(r)) return r;
         const JointMap& map = tracker_map(*t);
         for (uint32_t j = 0; j < n; ++j) {

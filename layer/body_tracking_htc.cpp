@@ -93,7 +93,7 @@ XrResult XRAPI_CALL layer_xrGetBodySkeletonHTC(XrBodyTrackerHTC handle, XrSpace 
             return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
                         "skeletonGenerationId was not returned by xrLocateBodyJointsHTC in this session");
         std::array<XrPosef, kMaxSetJoints> poses;
-        const XrResult r = skeleton_poses(*t, base_space, poses.data(), nullptr);
+        const XrResult r = skeleton_poses(*t, base_space, generation, poses.data());
         if (XR_FAILED(r)) return r;
         for (uint32_t j = 0; j < XR_BODY_JOINT_COUNT_HTC; ++j) skeleton->joints[j].pose = poses[j];
         return XR_SUCCESS;

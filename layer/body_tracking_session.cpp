@@ -178,10 +178,10 @@ XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time,
     return XR_SUCCESS;
 }
 
-XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, XrPosef* out, uint32_t* out_generation) {
-    const BodyRig& rig = tracker.worker->rig();
+XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, uint32_t generation, XrPosef* out) {
+    const BodyRig* asked = generation ? tracker.worker->rig(generation) : nullptr;
+    const BodyRig& rig = asked ? *asked : tracker.worker->rig();
     const JointMap& map = rig.map(tracker.set);
-    if (out_generation) *out_generation = rig.generation;
     Rigid place;
     if (app_space != XR_NULL_HANDLE) {
         // T-pose standing where the body is now: at its root (floor under the hips, their heading).

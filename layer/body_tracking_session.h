@@ -63,8 +63,9 @@ struct LocatedBody {
 XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time, LocatedBody* out);
 
 // The tracker's T-pose skeleton joint poses: in the body frame (app_space == XR_NULL_HANDLE), or
-// placed at the body's current root in `app_space` (HTC). `out` holds the set's joint count.
-XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, XrPosef* out, uint32_t* out_generation);
+// placed at the body's current root in `app_space` (HTC); of skeleton `generation`, 0 = the current
+// one (HTC asks for the generation it was given). `out` holds the set's joint count.
+XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, uint32_t generation, XrPosef* out);
 const JointMap& tracker_map(const BodyTracker& tracker);
 
 // HTC skeleton generations: noted when xrLocateBodyJointsHTC returns one, checked by

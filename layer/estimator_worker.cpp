@@ -57,15 +57,23 @@ Skeleton initial_skeleton(float user_height_m) {
 
 EstimatorWorker::EstimatorWorker(const TrackingBuffer& input, WorkerOptions options)
     : input_(input), opt_(std::move(options)) {
-    rigs_.reserve(4);
-    rigs_.push_back(std::make_unique<BodyRig>(initial_skeleton(opt_.user_height_m), 1));
-    rig_.store(rigs_.back().get(), std::memory_order_release);
+    publish_rig(initial_skeleton(opt_.user_height_m));
     thread_ = std::thread([this] { run(); });
 }
 
 EstimatorWorker::~EstimatorWorker() {
     stop_.store(true, std::memory_order_release);
     if (thread_.joinable()) thread_.join();
+}
+
+// Called by the constructor, then at most once by the worker thread (when the model loads).
+void EstimatorWorker::publish_rig(const Skeleton& avatar) {
+    const BodyRig* current = rig_.load(std::memory_order_relaxed);
+    const uint32_t generation = current ? current->generation + 1 : 1;
+    if (generation > kMaxRigs) return;  // cannot happen: the model loads once
+    rigs_[generation - 1] = std::make_unique<BodyRig>(avatar, generation);
+    by_generation_[generation - 1].store(rigs_[generation - 1].get(), std::memory_order_release);
+    rig_.store(rigs_[generation - 1].get(), std::memory_order_release);
 }
 
 void EstimatorWorker::publish(const Snapshot& s, uint32_t flags) {
@@ -183,10 +191,7 @@ void EstimatorWorker::run() {
     // app. Whatever is thrown (the estimator says it never throws; bad_alloc of a new rig can), the
     // body goes inactive with one log line and the thread ends; locate() keeps answering.
     try {
-        if (!same_skeleton(est->skeleton(), rig().avatar)) {
-            rigs_.push_back(std::make_unique<BodyRig>(est->skeleton(), rig().generation + 1));
-            rig_.store(rigs_.back().get(), std::memory_order_release);
-        }
+        if (!same_skeleton(est->skeleton(), rig().avatar)) publish_rig(est->skeleton());
         IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights)", opt_.model_path.c_str(),
                 hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct", storage_name(opt_.storage));
         status_.store(Status::kActive, std::memory_order_release);

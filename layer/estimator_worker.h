@@ -78,6 +78,12 @@ public:
     // Any thread; lock-free, no allocation. False (and out->active false) when there is no frame yet.
     bool locate(double t, AvatarPose* out) const;
     const BodyRig& rig() const { return *rig_.load(std::memory_order_acquire); }
+    // The rig of an earlier or the current generation (xrGetBodySkeletonHTC asks for one by id);
+    // null for one never published.
+    const BodyRig* rig(uint32_t generation) const {
+        return generation >= 1 && generation <= kMaxRigs ? by_generation_[generation - 1].load(std::memory_order_acquire)
+                                                         : nullptr;
+    }
 
     uint64_t frames_published() const { return frames_.load(std::memory_order_relaxed); }
     uint64_t samples_skipped() const { return skipped_.load(std::memory_order_relaxed); }
@@ -99,13 +105,17 @@ private:
     };
     void run();
     void publish(const Snapshot& s, uint32_t flags);
+    void publish_rig(const Skeleton& avatar);
     bool read_published(Published* out) const;
 
     const TrackingBuffer& input_;
     WorkerOptions opt_;
     std::atomic<Status> status_{Status::kLoading};
+    // A worker publishes at most two rigs: the default avatar, then the model's if it differs.
+    static constexpr uint32_t kMaxRigs = 2;
     std::atomic<const BodyRig*> rig_{nullptr};
-    std::vector<std::unique_ptr<BodyRig>> rigs_;  // keeps every published rig alive
+    std::array<std::unique_ptr<BodyRig>, kMaxRigs> rigs_;  // keeps every published rig alive
+    std::array<std::atomic<const BodyRig*>, kMaxRigs> by_generation_{};
     // Seqlock over the published frames, stored as words so racing reads are not data races.
     static constexpr size_t kWords = (sizeof(Published) + 7) / 8;
     std::atomic<uint64_t> seq_{0};

@@ -256,6 +256,14 @@ TEST(EstimatorWorker, SkeletonGenerationChangesWhenTheModelsSkeletonDiffers) {
     EstimatorWorker b(buf, other);
     ASSERT_TRUE(b.wait_until_idle(10.0));
     EXPECT_EQ(b.rig().generation, 2u);
+    // The first generation stays available (xrGetBodySkeletonHTC may ask for it): the default avatar.
+    ASSERT_NE(b.rig(1), nullptr);
+    EXPECT_EQ(b.rig(1)->generation, 1u);
+    EXPECT_FLOAT_EQ(b.rig(1)->avatar.height(), a.rig().avatar.height());
+    EXPECT_EQ(b.rig(2), &b.rig());
+    EXPECT_EQ(b.rig(0), nullptr);
+    EXPECT_EQ(b.rig(3), nullptr);
+    EXPECT_EQ(a.rig(2), nullptr);
     EXPECT_GT(b.rig().avatar.height(), default_skeleton().height() * 1.05f);
     // The joint maps follow the new avatar: its T-pose head is higher.
     EXPECT_GT(b.rig().fb.rest_positions()[7].y(), a.rig().fb.rest_positions()[7].y() + 0.05f);
