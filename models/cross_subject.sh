@@ -5,16 +5,18 @@
 # the shipped direct configuration trained on the other subjects, then evaluated on the held-out
 # ones. Prints each fold and the frame-weighted mean over all held-out clips.
 # Usage: models/cross_subject.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR] [CONFIG]
+# TRAIN_FRACTION=F trains each fold on that fraction of its training subjects (the learning curve).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${1:-build}/tools/intentbody
 DATA=${2:-/tmp/direct-mix}
 OUT=${3:-/tmp/intentbody-cross-subject}
 CONFIG=${4:-$ROOT/models/standing-direct.train.json}
+FRACTION=${TRAIN_FRACTION:-1}
 FOLDS=("5,13" "8,14" "2,16,124" "1,6,10,12" "3,11,64,118")
 mkdir -p "$OUT"
 # A fold's model is trained once; an OUT made with another config or data is refused, not reused.
-STAMP="config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA")"
+STAMP="config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA"), training subjects x$FRACTION"
 if [ -f "$OUT/made-with" ] && [ "$(cat "$OUT/made-with")" != "$STAMP" ]; then
   echo "cross_subject.sh: $OUT was made with $(cat "$OUT/made-with"); this run is $STAMP: use another OUT_DIR" >&2
   exit 2
@@ -27,7 +29,7 @@ for k in "${!FOLDS[@]}"; do
   ln -sfn "$(realpath "$DATA/inputs")" "$dir/inputs"
   ln -sfn "$(realpath "$DATA/targets")" "$dir/targets"
   cp "$DATA/dataset.json" "$dir/dataset.json"
-  /usr/bin/python3 "$ROOT/models/split_by_subject.py" "$dir" --heldout "$held"
+  /usr/bin/python3 "$ROOT/models/split_by_subject.py" "$dir" --heldout "$held" --train-fraction "$FRACTION"
   [ -f "$dir/model.safetensors" ] ||
     "$BIN" train --data "$dir" --config "$CONFIG" --out "$dir/model.safetensors" --no-checkpoint --quiet | tail -1
   "$BIN" eval --model "$dir/model.safetensors" --data "$dir" --json > "$dir/eval.json"
