@@ -31,13 +31,24 @@ Model& checked(Model& m) {
     return m;
 }
 
+// The factor from the model's skeleton to the user (1 when user_height_m is not > 0).
+float user_scale(const Skeleton& s, float user_height_m) {
+    if (!(user_height_m > 0.f)) return 1.f;
+    const float h = s.height();
+    if (!std::isfinite(user_height_m) || !(h > 0.f) || !std::isfinite(user_height_m / h))
+        throw std::invalid_argument("user_height_m: expected a finite height for a skeleton taller than 0, found " +
+                                    std::to_string(user_height_m) + " m for a skeleton " + std::to_string(h) +
+                                    " m tall");
+    return user_height_m / h;
+}
+
 }  // namespace
 
 Estimator::Estimator(Model model, EstimatorOptions options)
     : model_(std::move(checked(model))),
       opt_(options),
-      skeleton_(options.user_height_m > 0.f ? model_.skeleton.scaled_to_height(options.user_height_m) : model_.skeleton),
-      scale_(options.user_height_m > 0.f ? options.user_height_m / model_.skeleton.height() : 1.f),
+      skeleton_(model_.skeleton.scaled(user_scale(model_.skeleton, options.user_height_m))),
+      scale_(user_scale(model_.skeleton, options.user_height_m)),
       resampler_(model_.meta.frame_rate_hz, options.resampler),
       features_(model_.meta),
       pose_net_(model_.pose, options.storage),
@@ -72,14 +83,18 @@ void Estimator::reset() {
     restart_state();
 }
 
-bool Estimator::push(const TrackingSample& s, BodyFrame* out) {
+int Estimator::push_frames(const TrackingSample& s, BodyFrame* out, bool every_frame) {
     const int n = resampler_.push(s, resampled_.data());
     for (int i = 0; i < n; ++i) {
         if (resampled_[size_t(i)].restart) restart_state();
-        step_model_frame(resampled_[size_t(i)].sample, out);
+        step_model_frame(resampled_[size_t(i)].sample, every_frame ? out + i : out);
     }
-    return n > 0;
+    return n;
 }
+
+bool Estimator::push(const TrackingSample& s, BodyFrame* out) { return push_frames(s, out, false) > 0; }
+
+int Estimator::push_all(const TrackingSample& s, BodyFrame* out) { return push_frames(s, out, true); }
 
 void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     const int J = skeleton_.size();
@@ -113,6 +128,11 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
     out->t = s.t;
     out->valid = true;
+    for (int j = 0; j < J && out->valid; ++j)
+        out->valid = out->positions[size_t(j)].allFinite() &&
+                     out->positions[size_t(j)].cwiseAbs().maxCoeff() <= kMaxTrackedDistanceM &&
+                     out->orientations[size_t(j)].coeffs().allFinite();
+    if (!out->valid) restart_state();  // nothing non-finite may stay in the networks, filters or pins
 }
 
 Model random_model(int hidden, uint32_t seed, int layers, RotationRep rep, const std::string& feature_set) {

@@ -42,7 +42,8 @@ struct EstimatorOptions {
 class Estimator {
 public:
     // Throws std::invalid_argument when the model's parts do not fit together (feature set vs
-    // pose input size, pose output vs skeleton, root input/output sizes, > 25 joints).
+    // pose input size, pose output vs skeleton, root input/output sizes, > 25 joints) or the
+    // skeleton cannot be scaled to user_height_m (not finite, or a skeleton of no height).
     explicit Estimator(Model model, EstimatorOptions options = {});
     double frame_rate_hz() const { return features_.frame_rate_hz(); }
     // The model's description. Its network weights are released once packed into the networks,
@@ -53,16 +54,25 @@ public:
     size_t memory_bytes() const;  // everything the estimator holds, weights included
     void reset();
     // Takes one sample at the app's time. Returns true with the newest produced model frame in
-    // *out whenever at least one model frame was produced. No allocation; never throws.
+    // *out whenever at least one model frame was produced (check its `valid`: see
+    // step_model_frame). No allocation; never throws.
     bool push(const TrackingSample& app_rate_sample, BodyFrame* out);
+    // The same, but every model frame the sample produced goes out, oldest first: out[0..n)
+    // (capacity kMaxFramesPerPush); returns n. For evaluation, which scores every frame (push()
+    // gives only the newest of the frames a late sample catches up on).
+    static constexpr int kMaxFramesPerPush = Resampler::kMaxOutputsPerPush;
+    int push_all(const TrackingSample& app_rate_sample, BodyFrame* out);
     // One model-rate sample straight into the networks (no resampling); used by push() and by
-    // offline evaluation on already resampled data. No allocation.
+    // offline evaluation on already resampled data. No allocation. A body that comes out
+    // non-finite or beyond kMaxTrackedDistanceM (resampler.h) is returned with valid = false and
+    // the recurrent, smoothing and foot state restart, so it cannot stay in the next frames.
     void step_model_frame(const TrackingSample& model_rate_sample, BodyFrame* out);
     // The last pose vector and root vector produced (network units, see pose_codec.h).
     const float* last_pose_vector() const { return pose_out_.data(); }
     const float* last_root_vector() const { return root_out_.data(); }
 
 private:
+    int push_frames(const TrackingSample& s, BodyFrame* out, bool every_frame);
     void restart_state();
     Model model_;
     EstimatorOptions opt_;

@@ -77,27 +77,31 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     pred.fps = gt.fps = model.meta.frame_rate_hz;
     std::vector<Eigen::Quaternionf> local(static_cast<size_t>(J)), world_q(static_cast<size_t>(J));
     std::vector<Eigen::Vector3f> world_p(static_cast<size_t>(J));
-    BodyFrame frame;
+    std::vector<BodyFrame> frames(size_t(Estimator::kMaxFramesPerPush));
     for (const TrackingSample& s : clip.input.samples) {
-        if (!est.push(s, &frame) || !frame.valid) continue;
-        for (int j = 0; j < J; ++j) {
-            pred.positions.push_back(frame.positions[size_t(j)]);
-            const int p = sk.parents[size_t(j)];
-            pred.rotations.push_back(p < 0 ? frame.orientations[size_t(j)]
-                                           : (frame.orientations[size_t(p)].conjugate() * frame.orientations[size_t(j)])
-                                                 .normalized());
+        const int produced = est.push_all(s, frames.data());
+        for (int i = 0; i < produced; ++i) {
+            const BodyFrame& frame = frames[size_t(i)];
+            if (!frame.valid) continue;
+            for (int j = 0; j < J; ++j) {
+                pred.positions.push_back(frame.positions[size_t(j)]);
+                const int p = sk.parents[size_t(j)];
+                pred.rotations.push_back(p < 0 ? frame.orientations[size_t(j)]
+                                               : (frame.orientations[size_t(p)].conjugate() * frame.orientations[size_t(j)])
+                                                     .normalized());
+            }
+            Eigen::Vector3f hips;
+            sample_clip(clip.target, frame.t - t0, local.data(), &hips);
+            hips = place.apply(hips);
+            local[0] = place.apply(local[0]);
+            forward_kinematics(sk, local.data(), hips, world_p.data(), world_q.data());
+            for (int j = 0; j < J; ++j) {
+                gt.positions.push_back(world_p[size_t(j)]);
+                gt.rotations.push_back(local[size_t(j)]);
+            }
+            ++pred.frames;
+            ++gt.frames;
         }
-        Eigen::Vector3f hips;
-        sample_clip(clip.target, frame.t - t0, local.data(), &hips);
-        hips = place.apply(hips);
-        local[0] = place.apply(local[0]);
-        forward_kinematics(sk, local.data(), hips, world_p.data(), world_q.data());
-        for (int j = 0; j < J; ++j) {
-            gt.positions.push_back(world_p[size_t(j)]);
-            gt.rotations.push_back(local[size_t(j)]);
-        }
-        ++pred.frames;
-        ++gt.frames;
     }
     if (pred.frames == 0) throw std::invalid_argument("clip '" + clip.name + "': the estimator produced no frame");
     ClipEval r{clip.name, clip.operator_id, clip.label, clip.group, {}};

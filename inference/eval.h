@@ -1,6 +1,6 @@
 // Evaluation of a model exactly as the layer runs it: every clip's input samples, at their own
-// (app) times, go through Estimator::push (resampler -> features -> pose network -> root network on
-// the predicted pose -> FK); each produced body frame is compared with the target at that time,
+// (app) times, go through Estimator::push_all (resampler -> features -> pose network -> root network
+// on the predicted pose -> FK); each produced body frame is compared with the target at that time,
 // placed in the room as the training targets are (train_data.h), with the metrics of metrics.h.
 // Aggregates are frame-weighted means over clips: overall, per group (creator / heldout), per
 // class label and per operator.

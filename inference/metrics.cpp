@@ -9,6 +9,12 @@
 namespace intentbody {
 namespace {
 
+void check_one(const JointSequence& s) {
+    if (s.frames < 0 || s.joints < 0 || s.positions.size() != size_t(s.frames) * size_t(s.joints))
+        throw std::invalid_argument("metrics: positions: expected frames * joints = " + std::to_string(s.frames) + " * " +
+                                    std::to_string(s.joints) + " entries, found " + std::to_string(s.positions.size()));
+}
+
 void check_pair(const JointSequence& a, const JointSequence& b, bool rotations = false) {
     if (a.frames != b.frames || a.joints != b.joints)
         throw std::invalid_argument("metrics: sequences differ: " + std::to_string(a.frames) + "x" +
@@ -69,6 +75,7 @@ double mpjve_cm_s(const JointSequence& p, const JointSequence& g) {
 }
 
 double jitter(const JointSequence& s) {
+    check_one(s);
     double sum = 0;
     size_t n = 0;
     const double fps3 = s.fps * s.fps * s.fps;
@@ -92,6 +99,7 @@ double joint_error_cm(const JointSequence& p, const JointSequence& g, const std:
 }
 
 double foot_sliding_cm_s(const JointSequence& s, const std::vector<int>& feet, float contact_height_m) {
+    check_one(s);
     double sum = 0;
     size_t n = 0;
     for (int j : feet) {

@@ -1,6 +1,7 @@
 // Evaluation metrics over sequences, following AGRoL utils/metrics.py conventions
 // (definitions in docs/metrics.md). Sequences are frame-major: frame f, joint j at [f * J + j].
-// All pairwise metrics require equal frames/joints (else they throw std::invalid_argument).
+// All pairwise metrics require equal frames/joints, and every metric frames * joints positions
+// (else they throw std::invalid_argument).
 // Positions in metres in, results in cm (positions), degrees (rotations), per second powers.
 #pragma once
 #include <Eigen/Core>

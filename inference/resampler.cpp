@@ -8,8 +8,9 @@
 namespace intentbody {
 namespace {
 
-bool pose_finite(const Pose& p) {
-    return p.position.allFinite() && p.orientation.coeffs().allFinite() && p.orientation.squaredNorm() > 1e-6f;
+bool pose_usable(const Pose& p) {
+    return p.position.allFinite() && p.position.cwiseAbs().maxCoeff() <= kMaxTrackedDistanceM &&
+           p.orientation.coeffs().allFinite() && p.orientation.squaredNorm() > 1e-6f;
 }
 
 // Where a lost hand goes: hanging beside the body, relative to the head's position and heading.
@@ -51,7 +52,7 @@ TrackingSample Resampler::sanitize(const TrackingSample& s) {
     Pose out[3];
     uint32_t flags = 0;
     for (int k = 0; k < 3; ++k) {
-        if ((s.flags & kBits[k]) && pose_finite(*in[k])) {
+        if ((s.flags & kBits[k]) && pose_usable(*in[k])) {
             out[k] = *in[k];
             out[k].orientation.normalize();
             last_valid_[k] = out[k];

@@ -2,16 +2,23 @@
 // fixed time grid t0 + k / rate, by linear interpolation of positions and slerp of orientations
 // between the two app samples around each grid time.
 //
-// Gaps, per tracked point (head, left, right): a point that is invalid (flag clear or non-finite)
-// keeps its last valid pose for hold_s, then decays over decay_s towards a neutral pose (hands:
-// hanging beside the body, relative to the head; head: held), and is reported valid again as
-// soon as the input is. A gap in time (no samples, or the head invalid) longer than reset_after_s
-// sets `restart` on the next output: the caller resets its recurrent state there, and the grid
-// restarts at that sample. Never produces NaN; does not allocate.
+// Gaps, per tracked point (head, left, right): a point that is invalid (flag clear, non-finite, or
+// farther than kMaxTrackedDistanceM from the base space's origin on an axis) keeps its last valid
+// pose for hold_s, then decays over decay_s towards a neutral pose (hands: hanging beside the
+// body, relative to the head; head: held), and is reported valid again as soon as the input is.
+// A gap in time (no samples, or the head invalid) longer than reset_after_s sets `restart` on the
+// next output: the caller resets its recurrent state there, and the grid restarts at that sample.
+// Never produces NaN; does not allocate.
 #pragma once
 #include "inference/tracking.h"
 
 namespace intentbody {
+
+// No tracked point is this far (metres, on any axis) from the base space's origin: a position
+// beyond it is garbage from the runtime and is treated as untracked. (One finite 1e38 m headset
+// position used to overflow the standing-direct body fit and left every later frame NaN.) The
+// estimator outputs no body beyond it either.
+inline constexpr float kMaxTrackedDistanceM = 1e4f;
 
 struct ResamplerOptions {
     double hold_s = 0.15;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "inference/eval.h"
+#include "inference/features.h"
 #include "inference/model_file.h"
 #include "inference/train_clips.h"
 #include "inference/train_lstm.h"
@@ -177,6 +178,22 @@ TEST(TrainClips, EmptyDatasetIsAnError) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("dataset.json: clips: expected at least one clip, found none"), std::string::npos) << e.what();
     }
+}
+
+// push() hands on only the newest of the frames one late sample catches up on; the evaluation
+// scored only those, so a hitch in the input (or an app rate under the model's) left frames out
+// and the velocity and jitter metrics took two frames apart for one.
+TEST(Eval, EveryProducedFrameIsScored) {
+    DatasetClip clip = toy::dataset(1, 5, "A", "creator")[0];
+    std::vector<TrackingSample> kept;
+    for (const TrackingSample& s : clip.input.samples)
+        if (s.t < 1.0 || s.t >= 1.5) kept.push_back(s);  // a 0.5 s hitch: 15 frames in one push
+    clip.input.samples = kept;
+    const Model m = random_model(16, 1);
+    std::vector<double> times;
+    features_for_recording(m.meta, clip.input.samples, &times);
+    const ClipEval e = evaluate_clip(m, clip);
+    EXPECT_EQ(e.metrics.frames, (long long)times.size());
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "inference/model_file.h"
 #include "inference/pose_codec.h"
 #include "inference/rotation.h"
+#include "inference/resampler.h"
 
 using namespace intentbody;
 
@@ -201,4 +202,112 @@ TEST(Estimator, SixDModelRuns) {
     for (int k = 0; k < 30; ++k) any |= est.push(seated_sample(k / 90.0), &f);
     ASSERT_TRUE(any);
     for (int j = 0; j < 25; ++j) EXPECT_TRUE(f.positions[size_t(j)].allFinite());
+}
+
+namespace {
+bool finite_body(const BodyFrame& f) {
+    for (int j = 0; j < f.joint_count; ++j)
+        if (!f.positions[size_t(j)].allFinite() || !f.orientations[size_t(j)].coeffs().allFinite()) return false;
+    return true;
+}
+}  // namespace
+
+TEST(Estimator, AbsurdTrackedPositionDoesNotPoisonLaterFrames) {
+    // One finite but absurd tracked position (a runtime's garbage) used to move the standing body
+    // by 3e38 m; the One-Euro filter's derivative then overflowed to NaN and stayed there, so
+    // every later frame was NaN (the layer's worker published nothing more).
+    for (bool seated : {false, true})
+        for (int part = 0; part < 3; ++part) {
+            EstimatorOptions o;
+            o.seated = seated;
+            Estimator est(still_root_model(16, 3), o), clean(still_root_model(16, 3), o);
+            BodyFrame f, c;
+            int frames = 0;
+            for (int k = 0; k <= 270; ++k) {
+                TrackingSample s = seated_sample(k / 90.0);
+                clean.push(s, &c);
+                Pose* p[3] = {&s.head, &s.left, &s.right};
+                if (k == 90) p[part]->position.setConstant(3e38f);
+                if (!est.push(s, &f)) continue;
+                ++frames;
+                ASSERT_TRUE(f.valid) << "seated " << seated << " part " << part << " t " << f.t;
+                ASSERT_TRUE(finite_body(f)) << "seated " << seated << " part " << part << " t " << f.t;
+                EXPECT_LT(f.positions[kHead].norm(), 3.f) << "seated " << seated << " part " << part << " t " << f.t;
+            }
+            EXPECT_GT(frames, 85);
+            // 2 s later the body is the one the same input without that sample gives, but for where
+            // a foot happened to be pinned (the seat frame did not follow the garbage either).
+            for (int j = 0; j < 25; ++j)
+                EXPECT_LT((f.positions[size_t(j)] - c.positions[size_t(j)]).norm(), 0.05f)
+                    << "seated " << seated << " part " << part << " joint " << j;
+        }
+}
+
+TEST(Estimator, BodyBeyondReachIsInvalidAndTheStateRestarts) {
+    // step_model_frame takes model-rate samples as they are (no resampler): a body that comes out
+    // absurd or non-finite is not handed on as valid, and the next frames recover.
+    EstimatorOptions o;
+    o.seated = false;
+    Estimator est(random_model(16, 3), o);
+    BodyFrame f;
+    int invalid = 0;
+    for (int k = 0; k <= 90; ++k) {
+        TrackingSample s = seated_sample(k / 30.0);
+        if (k == 30) s.head.position.setConstant(3e38f);
+        est.step_model_frame(s, &f);
+        if (!f.valid) {
+            ++invalid;
+            continue;
+        }
+        ASSERT_TRUE(finite_body(f)) << f.t;
+        ASSERT_LT(f.positions[kHips].norm(), kMaxTrackedDistanceM) << f.t;
+        if (k > 32) {
+            EXPECT_LT((f.positions[kHead] - head_joint_target(s.head, 1.f)).norm(), 0.02f) << f.t;
+        }
+    }
+    EXPECT_GE(invalid, 1);
+    EXPECT_LE(invalid, 2);
+}
+
+TEST(Estimator, PushAllGivesEveryFramePushProduces) {
+    const Model m = random_model(16, 4);
+    Estimator one(m), all(m);
+    BodyFrame newest;
+    BodyFrame frames[Estimator::kMaxFramesPerPush];
+    std::vector<double> ts;
+    for (int k = 0; k <= 60; ++k) {
+        const double t = k / 20.0 + (k > 30 ? 0.4 : 0.0);  // 20 Hz input and a 0.4 s hitch
+        const TrackingSample s = seated_sample(t);
+        const bool got = one.push(s, &newest);
+        const int n = all.push_all(s, frames);
+        ASSERT_EQ(got, n > 0);
+        for (int i = 0; i < n; ++i) {
+            EXPECT_TRUE(frames[i].valid);
+            if (!ts.empty()) {
+                EXPECT_NEAR(frames[i].t - ts.back(), 1.0 / 30, 1e-9);
+            }
+            ts.push_back(frames[i].t);
+        }
+        if (n > 0) {
+            EXPECT_EQ(frames[n - 1].t, newest.t);
+            for (int j = 0; j < 25; ++j) EXPECT_EQ(frames[n - 1].positions[size_t(j)], newest.positions[size_t(j)]);
+        }
+    }
+    EXPECT_EQ(ts.size(), size_t(std::floor((3.0 + 0.4) * 30 + 1e-9)) + 1);
+}
+
+TEST(Estimator, RejectsAUserHeightItCannotScaleTo) {
+    // A skeleton of no height (no joint above the floor) scaled to the user gave an infinite scale
+    // and NaN bodies; an infinite user height the same.
+    Model flat = random_model(8, 6);
+    for (size_t j = 1; j < flat.skeleton.offsets.size(); ++j) flat.skeleton.offsets[j].y() = -std::abs(flat.skeleton.offsets[j].y());
+    flat.skeleton.offsets[0].y() = 0.f;
+    EstimatorOptions o;
+    o.user_height_m = 1.7f;
+    EXPECT_THROW(Estimator(flat, o), std::invalid_argument);
+    EXPECT_NO_THROW(Estimator(flat, EstimatorOptions{}));  // no user height: the skeleton as it is
+    o.user_height_m = INFINITY;
+    EXPECT_THROW(Estimator(random_model(8, 6), o), std::invalid_argument);
+    o.user_height_m = 1.7f;
+    EXPECT_NEAR(Estimator(random_model(8, 6), o).skeleton().height(), 1.7f, 1e-5f);
 }

@@ -54,3 +54,13 @@ TEST(Metrics, VelocityJitterFootSliding) {
     EXPECT_NEAR(foot_sliding_cm_s(gt, {0}), 100.0, 1e-3);  // in contact and sliding 1 m/s
     EXPECT_EQ(foot_sliding_cm_s(pr, {0}), 0.0);            // never in contact
 }
+
+TEST(Metrics, SingleSequenceMetricsCheckTheirSize) {
+    // jitter and foot sliding read frames * joints positions; a sequence with fewer was read past
+    // its end (the pairwise metrics already checked).
+    JointSequence s = seq(10, 25);
+    s.positions.resize(24);
+    EXPECT_THROW(jitter(s), std::invalid_argument);
+    EXPECT_THROW(foot_sliding_cm_s(s, {0}), std::invalid_argument);
+    EXPECT_NO_THROW(jitter(seq(10, 25)));
+}

@@ -85,3 +85,25 @@ TEST(NoAllocation, EstimatorPushIncludingGapsAndRestarts) {
         EXPECT_GT(frames, 150);
     }
 }
+
+TEST(NoAllocation, EstimatorPushAllOtherFramesAndRootOutputs) {
+    // The variants the test above does not reach: the 46-D features in the head-following and room
+    // frames, a seat_offset root, a standing body following the head with a time constant, and
+    // push_all's several frames per sample (a 0.5 s hitch).
+    for (FeatureFrame frame : {FeatureFrame::kHead, FeatureFrame::kRoom}) {
+        Model m = random_model(32, 3, 1, RotationRep::kSixD, "paper30+ori+seat");
+        m.meta.feature_frame = frame;
+        m.meta.root_output = frame == FeatureFrame::kHead ? RootOutput::kSeatOffset : RootOutput::kStep;
+        EstimatorOptions opt;
+        opt.seated = frame == FeatureFrame::kRoom;
+        opt.head_follow_s = 0.3f;
+        opt.head_follow_vertical = false;
+        Estimator est(m, opt);
+        BodyFrame frames[Estimator::kMaxFramesPerPush];
+        int produced = 0;
+        Count c;
+        for (int k = 0; k < 400; ++k) produced += est.push_all(sample(k / 72.0 + (k > 200 ? 0.5 : 0.0)), frames);
+        EXPECT_EQ(c.n(), 0);
+        EXPECT_GT(produced, 150);
+    }
+}

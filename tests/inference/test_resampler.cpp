@@ -131,3 +131,26 @@ TEST(Resampler, CatchUpIsBounded) {
     EXPECT_EQ(rs.push(linear_sample(2.0 + 1.0 / 30 + 1e-4), out), 1);
     EXPECT_GT(out[0].sample.t, 2.0);
 }
+
+TEST(Resampler, FarOutPositionIsUntracked) {
+    // A finite but absurd position (garbage from a runtime) is not a measurement: the point is
+    // held as if its flag were clear.
+    Resampler rs(30.0);
+    ResampledSample out[Resampler::kMaxOutputsPerPush];
+    for (int k = 0; k <= 90; ++k) rs.push(linear_sample(k / 90.0), out);
+    const TrackingSample last = linear_sample(1.0);
+    for (float far : {3e38f, -2e4f}) {
+        for (int part = 0; part < 3; ++part) {
+            Resampler r2 = rs;
+            TrackingSample s = linear_sample(1.0 + 1.0 / 30 + 1e-6);
+            Pose* p[3] = {&s.head, &s.left, &s.right};
+            p[part]->position.y() = far;
+            ASSERT_EQ(r2.push(s, out), 1);
+            const uint32_t bit[3] = {kHeadValid, kLeftValid, kRightValid};
+            EXPECT_EQ(out[0].sample.flags & bit[part], 0u) << part;
+            const Pose* o[3] = {&out[0].sample.head, &out[0].sample.left, &out[0].sample.right};
+            const Pose* l[3] = {&last.head, &last.left, &last.right};
+            EXPECT_LT((o[part]->position - l[part]->position).norm(), 0.05f) << part << " " << far;
+        }
+    }
+}
