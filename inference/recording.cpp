@@ -130,7 +130,10 @@ void write_recording(const std::string& path, const Recording& rec) {
     RecordingWriter w;
     std::string err;
     if (!w.open(path, rec.comments, &err)) throw std::runtime_error(err);
-    for (const auto& s : rec.samples) w.append(s);
+    for (size_t i = 0; i < rec.samples.size(); ++i)
+        if (!w.append(rec.samples[i]))
+            throw std::runtime_error(path + ": sample " + std::to_string(i + 1) +
+                                     " not written: expected finite values, flags 0..7 and t not going backwards");
     if (!w.flush()) throw std::runtime_error(path + ": write failed");
     w.close();
 }
@@ -148,6 +151,7 @@ bool RecordingWriter::open(const std::string& path, const std::vector<std::strin
     buffer_.assign(256 * 1024, '\0');
     used_ = 0;
     count_ = 0;
+    last_t_ = 0.0;
     std::string head;
     for (const auto& c : comments) head += "#" + c + "\n";
     head += kRecordingHeader;
@@ -160,16 +164,25 @@ bool RecordingWriter::open(const std::string& path, const std::vector<std::strin
     return true;
 }
 
-void RecordingWriter::append(const TrackingSample& s) {
-    if (!file_) return;
-    if (count_ == 0) t0_ = s.t;
+bool RecordingWriter::append(const TrackingSample& s) {
+    if (!file_) return false;
+    // Never write a line the reader refuses: one such line would make the whole file unreadable.
+    const Pose* parts[3] = {&s.head, &s.left, &s.right};
+    for (const Pose* p : parts)
+        if (!p->position.allFinite() || !p->orientation.coeffs().allFinite()) return false;
+    if (!std::isfinite(s.t) || s.flags > kAllValid) return false;
+    const double t = count_ == 0 ? 0.0 : s.t - t0_;
+    if (count_ > 0 && !(t >= last_t_)) return false;
     char line[512];
-    const int n = format_sample(line, sizeof line, s, s.t - t0_);
-    if (n <= 0 || n >= int(sizeof line)) return;
-    if (used_ + n > buffer_.size() && !flush()) return;
+    const int n = format_sample(line, sizeof line, s, t);
+    if (n <= 0 || n >= int(sizeof line)) return false;
+    if (used_ + n > buffer_.size() && (!flush() || used_ + n > buffer_.size())) return false;
+    if (count_ == 0) t0_ = s.t;
+    last_t_ = t;
     std::memcpy(buffer_.data() + used_, line, n);
     used_ += n;
     ++count_;
+    return true;
 }
 
 void RecordingWriter::append_comment(const std::string& text) {
@@ -184,9 +197,17 @@ void RecordingWriter::append_comment(const std::string& text) {
 bool RecordingWriter::flush() {
     if (!file_) return false;
     if (used_ == 0) return true;
-    const bool ok = std::fwrite(buffer_.data(), 1, used_, file_) == used_;
+    const size_t written = std::fwrite(buffer_.data(), 1, used_, file_);
+    if (written < used_) {
+        // Cut short (disk full, file size limit): keep the rest, so the line that was cut is
+        // finished by the next flush rather than followed by other lines.
+        std::memmove(buffer_.data(), buffer_.data() + written, used_ - written);
+        used_ -= written;
+        std::clearerr(file_);
+        return false;
+    }
     used_ = 0;
-    return ok && std::fflush(file_) == 0;
+    return std::fflush(file_) == 0;
 }
 
 void RecordingWriter::close() {

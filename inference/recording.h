@@ -32,8 +32,12 @@ void write_recording(const std::string& path, const Recording& rec);
 std::string partial_line_note(const Recording& rec, const std::string& name);
 
 // Appends samples to a CSV. Lines are formatted into a preallocated buffer and written whole, so
-// the file on disk always ends at a line boundary (a crash loses at most the unflushed lines).
-// append() does not allocate while the buffer has room; flush() writes and fflushes.
+// the file on disk ends at a line boundary after every successful flush (a crash loses at most the
+// unflushed lines). When a write is cut short (disk full), the bytes not written stay in the buffer
+// and are written first by the next flush, so the file never gets a broken line in its middle;
+// samples that find the buffer full are dropped whole. append() refuses (returns false for) a
+// sample the reader would refuse: a non-finite value, flags above 7, or t before the previous
+// sample's. append() does not allocate; flush() writes and fflushes.
 class RecordingWriter {
 public:
     RecordingWriter() = default;
@@ -44,8 +48,9 @@ public:
     // Creates/truncates `path`, writes the comments and the header. False (with `out_error`) on failure.
     bool open(const std::string& path, const std::vector<std::string>& comments, std::string* out_error);
     bool is_open() const { return file_ != nullptr; }
-    // `t` is written relative to the first appended sample's time.
-    void append(const TrackingSample& s);
+    // `t` is written relative to the first appended sample's time. False when the sample was
+    // dropped (not open, refused as above, or the buffer is full and cannot be written out).
+    bool append(const TrackingSample& s);
     // Adds a '#' comment line at the current position (readers accept comments anywhere).
     void append_comment(const std::string& text);
     bool flush();
@@ -58,6 +63,7 @@ private:
     size_t used_ = 0;
     size_t count_ = 0;
     double t0_ = 0.0;
+    double last_t_ = 0.0;  // the last appended sample's t (file time)
 };
 
 }  // namespace intentbody

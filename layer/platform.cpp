@@ -5,9 +5,14 @@
 
 #if defined(_WIN32)
 #include <windows.h>
+#include <process.h>
 #else
 #include <dlfcn.h>
+#include <fcntl.h>
 #include <pthread.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #endif
 
 namespace intentbody::platform {
@@ -59,6 +64,49 @@ void set_current_thread_name(const char* name) {
     pthread_setname_np(pthread_self(), buf);
 #else
     (void)name;
+#endif
+}
+
+long process_id() {
+#if defined(_WIN32)
+    return static_cast<long>(_getpid());
+#else
+    return static_cast<long>(::getpid());
+#endif
+}
+
+FileLock lock_file(const std::string& path, int* handle) {
+    *handle = -1;
+#if defined(_WIN32)
+    (void)path;
+    return FileLock::kLocked;
+#else
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) return FileLock::kCannotOpen;
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd);
+        return FileLock::kHeldByOther;
+    }
+    *handle = fd;
+    return FileLock::kLocked;
+#endif
+}
+
+void unlock_file(int handle) {
+#if !defined(_WIN32)
+    if (handle >= 0) ::close(handle);  // closing drops the lock
+#else
+    (void)handle;
+#endif
+}
+
+bool locked_file_deleted(int handle) {
+#if defined(_WIN32)
+    (void)handle;
+    return false;
+#else
+    struct stat st {};
+    return handle >= 0 && ::fstat(handle, &st) == 0 && st.st_nlink == 0;
 #endif
 }
 

@@ -24,5 +24,15 @@ bool file_exists(const std::string& path);
 std::string this_library_path();
 // Names the calling thread (shown by top/gdb); at most 15 characters are kept on Linux.
 void set_current_thread_name(const char* name);
+long process_id();
+
+// An exclusive advisory lock on a file (created if missing), held until unlock_file: what keeps
+// two recorders from writing one file. Where the OS offers no such lock (Windows, for now) every
+// lock succeeds without locking anything.
+enum class FileLock { kLocked, kHeldByOther, kCannotOpen };
+FileLock lock_file(const std::string& path, int* handle);
+void unlock_file(int handle);
+// True when the locked file's last name has been removed while it is held (deleted under us).
+bool locked_file_deleted(int handle);
 
 }  // namespace intentbody::platform

@@ -120,7 +120,7 @@ void create_session_state(InstanceState& inst, XrSession session) {
             "source=intentbody-layer", "app=" + inst.app_name,
             std::string("space=") + (s->base_type == XR_REFERENCE_SPACE_TYPE_STAGE ? "STAGE" : "LOCAL")};
         if (rec->start(path, comments, &err)) {
-            IB_INFO("recording head and hands to %s", path.c_str());
+            IB_INFO("recording head and hands to %s", rec->path().c_str());
             s->recorder = std::move(rec);
         } else {
             IB_ERROR("recording disabled: %s", err.c_str());
@@ -158,7 +158,7 @@ void sample_tracking(SessionState& s, XrTime time) {
     // One producer at a time: apps may call xrSyncActions and xrWaitFrame from different threads.
     // last_sample_time and last_good are only touched while holding the flag.
     if (s.sampling.exchange(true, std::memory_order_acquire)) return;
-    if (time == s.last_sample_time) {
+    if (time <= s.last_sample_time) {  // already sampled, or older than a sample another thread took
         s.sampling.store(false, std::memory_order_release);
         return;
     }

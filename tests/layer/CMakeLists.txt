@@ -17,7 +17,8 @@ add_dependencies(intentbody_layer_app_tests XrApiLayer_intentbody intentbody_moc
 intentbody_add_test(intentbody_layer_unit_tests
   SOURCES test_config.cpp test_recording.cpp test_tracking_buffer.cpp process.cpp
           ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
-  LIBS IntentBody::inference ${CMAKE_DL_LIBS})
+          ${INTENTBODY_LAYER_SRC}/recorder.cpp
+  LIBS IntentBody::inference Threads::Threads ${CMAKE_DL_LIBS})
 target_include_directories(intentbody_layer_unit_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
 target_compile_definitions(intentbody_layer_unit_tests PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")

@@ -2,10 +2,18 @@
 // and a writer whose file always ends at a line boundary.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "inference/recording.h"
+#include "layer/recorder.h"
+#include "layer/tracking_buffer.h"
 #include "process.h"
 
 using namespace intentbody;
@@ -113,6 +121,189 @@ TEST(RecordingCsv, WriterLeavesWholeLinesAfterEachFlush) {
     EXPECT_EQ(r.comments.back(), "note=end");
     EXPECT_FALSE(w.open("/nonexistent-dir/w.csv", {}, &err));
     EXPECT_NE(err.find("/nonexistent-dir/w.csv: cannot create"), std::string::npos);
+}
+
+TrackingSample sample_at(double t) {
+    TrackingSample s;
+    s.t = t;
+    s.head.position = {0.f, 1.6f, 0.f};
+    s.flags = kAllValid;
+    return s;
+}
+
+// A file size limit stands in for a full disk: a write that crosses it is cut short (EFBIG, with
+// SIGXFSZ ignored) exactly as one that fills the disk is (ENOSPC).
+class FileSizeLimit {
+public:
+    explicit FileSizeLimit(rlim_t bytes) {
+        old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+        getrlimit(RLIMIT_FSIZE, &old_);
+        rlimit lim = old_;
+        lim.rlim_cur = bytes;
+        ok_ = setrlimit(RLIMIT_FSIZE, &lim) == 0;
+    }
+    ~FileSizeLimit() { lift(); }
+    void lift() {
+        if (lifted_) return;
+        setrlimit(RLIMIT_FSIZE, &old_);
+        std::signal(SIGXFSZ, old_handler_);
+        lifted_ = true;
+    }
+    bool ok() const { return ok_; }
+
+private:
+    rlimit old_{};
+    void (*old_handler_)(int) = SIG_DFL;
+    bool ok_ = false, lifted_ = false;
+};
+
+TEST(RecordingCsv, WriteCutShortByAFullDiskLeavesNoBrokenLineInTheMiddle) {
+    const std::string dir = testing_support::make_temp_dir("csvfull");
+    const std::string path = dir + "/full.csv";
+    RecordingWriter w;
+    std::string err;
+    ASSERT_TRUE(w.open(path, {"source=writer"}, &err)) << err;
+    for (int i = 0; i < 5; ++i) ASSERT_TRUE(w.append(sample_at(i * 0.01)));
+    ASSERT_TRUE(w.flush());
+    const size_t size = testing_support::read_text(path).size();
+    {
+        FileSizeLimit full(size + 100);  // the disk fills up 100 bytes into the next line
+        ASSERT_TRUE(full.ok());
+        for (int i = 5; i < 10; ++i) ASSERT_TRUE(w.append(sample_at(i * 0.01)));
+        EXPECT_FALSE(w.flush());
+        // What a crash now leaves: the whole lines before, the cut line reported as unfinished.
+        const Recording now = read_recording(path);
+        EXPECT_EQ(now.samples.size(), 5u);
+        EXPECT_EQ(now.partial_last_line, 8u);
+    }  // space again
+    for (int i = 10; i < 15; ++i) ASSERT_TRUE(w.append(sample_at(i * 0.01)));
+    EXPECT_TRUE(w.flush());
+    w.close();
+    Recording r;
+    ASSERT_NO_THROW(r = read_recording(path));
+    EXPECT_EQ(r.partial_last_line, 0u);
+    ASSERT_EQ(r.samples.size(), 15u);
+    for (size_t i = 0; i < r.samples.size(); ++i) EXPECT_NEAR(r.samples[i].t, i * 0.01, 1e-6);
+}
+
+TEST(RecordingCsv, WriterRefusesSamplesTheReaderWouldRefuse) {
+    const std::string dir = testing_support::make_temp_dir("csvrefuse");
+    RecordingWriter w;
+    std::string err;
+    ASSERT_TRUE(w.open(dir + "/r.csv", {}, &err)) << err;
+    EXPECT_TRUE(w.append(sample_at(10.0)));
+    EXPECT_TRUE(w.append(sample_at(10.5)));
+    EXPECT_FALSE(w.append(sample_at(10.2)));  // t going backwards
+    EXPECT_TRUE(w.append(sample_at(10.5)));   // the same t again is fine
+    TrackingSample nan = sample_at(11.0);
+    nan.left.position.x() = std::nanf("");
+    EXPECT_FALSE(w.append(nan));
+    TrackingSample bad_flags = sample_at(11.0);
+    bad_flags.flags = 9;
+    EXPECT_FALSE(w.append(bad_flags));
+    EXPECT_TRUE(w.append(sample_at(11.0)));
+    w.close();
+    Recording r;
+    ASSERT_NO_THROW(r = read_recording(dir + "/r.csv"));
+    ASSERT_EQ(r.samples.size(), 4u);
+    EXPECT_NEAR(r.samples[3].t, 1.0, 1e-6);
+
+    Recording backwards;
+    backwards.samples = {sample_at(1.0), sample_at(0.5)};
+    try {
+        write_recording(dir + "/b.csv", backwards);
+        ADD_FAILURE() << "write_recording wrote t going backwards";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find(dir + "/b.csv: sample 2 not written"), std::string::npos) << e.what();
+    }
+}
+
+// docs/formats.md: a crash loses at most the last half second. The recorder writes what it drains
+// (every 50 ms) straight away, so samples are on disk well within that.
+TEST(Recorder, SamplesReachTheFileWithinAFewDrainIntervals) {
+    const std::string dir = testing_support::make_temp_dir("recorder");
+    const std::string path = dir + "/rec.csv";
+    auto buffer = std::make_unique<TrackingBuffer>();
+    Recorder rec(*buffer);
+    std::string err;
+    ASSERT_TRUE(rec.start(path, {"source=test"}, &err)) << err;
+    for (int i = 0; i < 9; ++i) buffer->push(sample_at(100.0 + i / 90.0));
+    const auto start = std::chrono::steady_clock::now();
+    size_t on_disk = 0;
+    while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(450)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        on_disk = read_recording(path).samples.size();
+        if (on_disk == 9) break;
+    }
+    const double waited_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(on_disk, 9u) << "after " << waited_ms << " ms";
+    EXPECT_LT(waited_ms, 4 * Recorder::kDrainIntervalMs);
+    rec.stop();
+    EXPECT_EQ(rec.samples_written(), 9u);
+    EXPECT_EQ(rec.samples_lost(), 0u);
+    EXPECT_EQ(read_recording(path).samples.size(), 9u);
+}
+
+}  // namespace
+
+namespace {
+
+// Two apps (or two instances in one app) configured with the same "record" path: the second
+// recorder must not truncate and overwrite the file the first is writing.
+TEST(Recorder, AFileAnotherRecorderIsWritingIsLeftAlone) {
+    const std::string dir = testing_support::make_temp_dir("recorder2");
+    const std::string path = dir + "/rec.csv";
+    auto first_buffer = std::make_unique<TrackingBuffer>(), second_buffer = std::make_unique<TrackingBuffer>();
+    Recorder first(*first_buffer), second(*second_buffer);
+    std::string err;
+    ASSERT_TRUE(first.start(path, {"source=first"}, &err)) << err;
+    for (int i = 0; i < 30; ++i) first_buffer->push(sample_at(10.0 + i / 90.0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    ASSERT_TRUE(second.start(path, {"source=second"}, &err)) << err;
+    for (int i = 0; i < 20; ++i) second_buffer->push(sample_at(50.0 + i / 90.0));
+    for (int i = 30; i < 60; ++i) first_buffer->push(sample_at(10.0 + i / 90.0));
+    second.stop();
+    first.stop();
+    const Recording a = read_recording(path);
+    EXPECT_EQ(a.comments.front(), "source=first");
+    EXPECT_EQ(a.samples.size(), 60u);
+    const std::string other = dir + "/rec-p" + std::to_string(static_cast<long>(getpid())) + ".csv";
+    ASSERT_TRUE(testing_support::exists(other));
+    const Recording b = read_recording(other);
+    EXPECT_EQ(b.comments.front(), "source=second");
+    EXPECT_EQ(b.samples.size(), 20u);
+    // Once the first recording has ended its file may be recorded over again (a new take).
+    Recorder third(*second_buffer);
+    ASSERT_TRUE(third.start(path, {"source=third"}, &err)) << err;
+    third.stop();
+    EXPECT_EQ(read_recording(path).comments.front(), "source=third");
+}
+
+}  // namespace
+
+namespace {
+
+// Deleted while recording (a clean-up script, a user clearing a folder): without a file to go to
+// every further sample would be written into the unlinked file and vanish.
+TEST(Recorder, AFileDeletedWhileRecordingIsCreatedAgainForTheRest) {
+    const std::string dir = testing_support::make_temp_dir("recorder3");
+    const std::string path = dir + "/rec.csv";
+    auto buffer = std::make_unique<TrackingBuffer>();
+    Recorder rec(*buffer);
+    std::string err;
+    ASSERT_TRUE(rec.start(path, {"source=test"}, &err)) << err;
+    for (int i = 0; i < 10; ++i) buffer->push(sample_at(10.0 + i / 90.0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    ASSERT_EQ(std::remove(path.c_str()), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    for (int i = 10; i < 25; ++i) buffer->push(sample_at(10.0 + i / 90.0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    rec.stop();
+    ASSERT_TRUE(testing_support::exists(path));
+    const Recording r = read_recording(path);
+    EXPECT_EQ(r.comments.front(), "source=test");
+    EXPECT_EQ(r.samples.size(), 15u);
 }
 
 }  // namespace
