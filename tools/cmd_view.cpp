@@ -92,6 +92,9 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
         }
         return s;
     }
+    if (std::none_of(rec.samples.begin(), rec.samples.end(), [](const TrackingSample& x) { return x.flags & kHeadValid; }))
+        throw std::runtime_error(path + ": the head is not tracked in any of the " + std::to_string(rec.samples.size()) +
+                                 " samples (flags bit 1 never set); expected the headset tracked for the model to run");
     Model model = load_model(model_path);
     std::string mode = mode_arg.empty() ? model.meta.mode : mode_arg;
     if (mode != "standing-direct") mode = "seated-intent";

@@ -41,7 +41,8 @@ void append(std::string& out, const char* format, ...) {
 }  // namespace
 
 const char* const kLegend =
-    "front view (top) and side view (bottom, forward to the right). Avatar: blue = left, red = right. "
+    "front view (top, room axes: the user's left on the right) and side view (bottom, forward to the right). "
+    "Avatar: blue = left, red = right. "
     "Tracked: green = head, orange = hands.";
 
 std::vector<size_t> evenly_spaced(size_t count, int n) {
@@ -62,9 +63,12 @@ const TrackingSample* sample_near(const std::vector<TrackingSample>& samples, do
 std::string to_svg(const Sheet& sheet) {
     const int n = int(sheet.frames.size());
     const float W = 170.f, H = 250.f, S = 105.f, top = 40.f;
+    // Wide enough for the title and subtitle too (they name the file, model, mode and height; a
+    // sheet of a few frames cut them off): ~0.55 em a character, 14 and 11 px fonts.
+    const float text_w = 20.f + std::max(7.7f * float(sheet.title.size()), 6.1f * float(sheet.subtitle.size()));
     std::string f;
     append(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\">\n",
-           W * n + 20, top + 2 * H + 60);
+           std::max(W * n + 20, text_w), top + 2 * H + 60);
     append(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
     f += "<text x=\"10\" y=\"20\" font-size=\"14\">" + escaped(sheet.title) + "</text>\n";
     f += "<text x=\"10\" y=\"34\" font-size=\"11\" fill=\"#444\">" + escaped(sheet.subtitle) + "</text>\n";
@@ -75,7 +79,9 @@ std::string to_svg(const Sheet& sheet) {
         for (int view = 0; view < 2; ++view) {
             const float ox = 10.f + W * i + W / 2, oy = top + H * (view + 1) - 10.f;
             auto proj = [&](const Eigen::Vector3f& p) {
-                const float h = view == 0 ? p.x() - root.x() : -(p.z() - root.z());
+                // Front view: seen from in front of a user facing -z (the user's left, -x, on the
+                // picture's right). Side view: seen from the user's right, forward (-z) to the right.
+                const float h = view == 0 ? -(p.x() - root.x()) : -(p.z() - root.z());
                 return P2{ox + S * h, oy - S * p.y()};
             };
             append(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"#ddd\"/>\n",

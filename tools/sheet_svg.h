@@ -1,5 +1,6 @@
-// An SVG sheet of body frames side by side: each frame's front view (x, y) above its side view
-// (forward, -z, to the right), the body's bones coloured by side, its head joint circled, and the
+// An SVG sheet of body frames side by side: each frame's front view (in room axes, as seen from
+// in front of a user facing -z: -x to the right, y up) above its side view (seen from the user's
+// right: forward, -z, to the right), the body's bones coloured by side, its head joint circled, and the
 // tracked head (green) and hands (orange) drawn over it. Used by intentbody-demo (the joints the
 // layer located) and `intentbody view` (a BVH, or a recording with the estimator's body).
 // Every frame is one <g class="frame"> element.

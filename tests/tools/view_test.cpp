@@ -9,6 +9,7 @@
 #include "inference/operator_sim.h"
 #include "inference/retarget.h"
 #include "sheet_svg.h"
+#include "tools/demo_client/fb_joint_side.h"
 #include "tests/layer/process.h"
 
 using namespace intentbody;
@@ -270,4 +271,46 @@ TEST(ViewCommand, BadInputFailsNamingTheFile) {
     expect_fail({"view", "--recording", dir + "/good.csv", "--model", dir + "/model.safetensors", "--mode", "sitting",
                  "--out", out},
                 2, "--mode is 'sitting'");
+}
+
+TEST(ViewCommand, ModelOnARecordingWithoutTheHeadSaysSo) {
+    const std::string dir = ts::make_temp_dir("view");
+    Recording rec = simulate_operator(generate_motion(MotionClass::kSquat, {}), default_operators()[0],
+                                      OperatorMode::kSeated);
+    for (auto& s : rec.samples) s.flags = kLeftValid | kRightValid;  // headset never tracked
+    write_recording(dir + "/nohead.csv", rec);
+    const auto r = run_cli({"view", "--recording", dir + "/nohead.csv", "--model",
+                            INTENTBODY_SOURCE_DIR "/models/seated-intent.safetensors", "--out", dir + "/sheet.svg"});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(dir + "/nohead.csv: the head is not tracked in any of the " + std::to_string(rec.samples.size()) +
+                         " samples"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(ts::exists(dir + "/sheet.svg"));
+}
+
+// The demo's sheet colours the FB/META joints by index (a user facing +Z had a grey left side
+// when the colour also asked for the joint to be left of the root).
+TEST(SheetSvg, DemoColoursEveryLeftAndRightJointByItsIndex) {
+    using sheet::Side;
+    for (uint32_t j : {8u, 10u, 12u, 18u, 43u, 70u, 76u}) EXPECT_EQ(demo::fb_joint_side(j), Side::kLeft) << j;
+    for (uint32_t j : {13u, 17u, 44u, 69u, 77u, 83u}) EXPECT_EQ(demo::fb_joint_side(j), Side::kRight) << j;
+    for (uint32_t j : {0u, 1u, 5u, 7u}) EXPECT_EQ(demo::fb_joint_side(j), Side::kCentre) << j;
+    EXPECT_TRUE(demo::fb_joint_is_finger(18));
+    EXPECT_FALSE(demo::fb_joint_is_finger(12));
+}
+
+// A sheet of one or two frames was 190 or 360 px wide: the title (file, model, mode, user height)
+// and the legend were cut off.
+TEST(SheetSvg, WideEnoughForItsTitleAndLegend) {
+    sheet::Sheet s;
+    s.title = "IntentBody view: " + std::string(120, 'x') + "; model m.safetensors (seated-intent, user height 1.70 m)";
+    s.subtitle = sheet::kLegend;
+    s.frames.resize(1);
+    const std::string svg = sheet::to_svg(s);
+    const size_t at = svg.find("width=\"");
+    ASSERT_NE(at, std::string::npos);
+    const double width = std::stod(svg.substr(at + 7));
+    EXPECT_GE(width, 7.0 * s.title.size()) << svg.substr(0, 200);
+    EXPECT_GE(width, 5.5 * s.subtitle.size());
 }

@@ -11,6 +11,7 @@
 #include "inference/estimator.h"
 #include "inference/model.h"
 #include "inference/recording.h"
+#include "fb_joint_side.h"
 #include "sheet_svg.h"
 
 namespace demo {
@@ -198,14 +199,8 @@ bool BodyDemo::finish(const std::string& recording_path) {
         for (uint32_t j = 0; j < joint_count_ && j < parents_.size(); ++j) {
             const int p = parents_[j];
             if (p < 0) continue;
-            const auto& a = fr.joints[j].pose.position;
-            const bool left = a.x < root.x - 0.03f && ((j >= 8 && j <= 12) || (j >= 18 && j <= 43) || (j >= 70 && j <= 76));
-            const bool right = (j >= 13 && j <= 17) || (j >= 44 && j <= 69) || (j >= 77 && j <= 83);
-            out.bones.push_back({v3(a), v3(fr.joints[size_t(p)].pose.position),
-                                 left    ? intentbody::sheet::Side::kLeft
-                                 : right ? intentbody::sheet::Side::kRight
-                                         : intentbody::sheet::Side::kCentre,
-                                 j >= 18 && j <= 69});
+            out.bones.push_back({v3(fr.joints[j].pose.position), v3(fr.joints[size_t(p)].pose.position), fb_joint_side(j),
+                                 fb_joint_is_finger(j)});
         }
         out.has_head = true;
         out.head = v3(fr.joints[XR_BODY_JOINT_HEAD_FB].pose.position);
