@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include <Eigen/Geometry>
+
 #include "inference/skeleton.h"
 #include "inference/tracking.h"
 #include "loader_fixture.h"
@@ -132,6 +134,23 @@ TEST_F(BodyTrackingLoader, FBFlowEnumerateCreateLocateSkeletonDestroy) {
     };
     EXPECT_NEAR(dist(l.joints[XR_BODY_JOINT_HEAD_FB], l.joints[XR_BODY_JOINT_HIPS_FB]),
                 dist(in_local.joints[XR_BODY_JOINT_HEAD_FB], in_local.joints[XR_BODY_JOINT_HIPS_FB]), 1e-4f);
+    // And every joint is where that transform puts it (the runtime's STAGE pose in LOCAL applied
+    // to the STAGE joints): a distance alone would not see a base offset added with the wrong sign.
+    XrSpaceLocation stage_in_local{XR_TYPE_SPACE_LOCATION};
+    ASSERT_EQ(xrLocateSpace(app.stage, app.local, l.info.time, &stage_in_local), XR_SUCCESS);
+    const Eigen::Quaternionf sq(stage_in_local.pose.orientation.w, stage_in_local.pose.orientation.x,
+                                stage_in_local.pose.orientation.y, stage_in_local.pose.orientation.z);
+    const Eigen::Vector3f sp(stage_in_local.pose.position.x, stage_in_local.pose.position.y, stage_in_local.pose.position.z);
+    ASSERT_GT(sp.norm(), 0.1f);  // the mock's LOCAL is not STAGE (its origin is at eye height)
+    for (int j = 0; j < XR_BODY_JOINT_COUNT_FB; ++j) {
+        const auto& a = l.joints[size_t(j)].pose;
+        const auto& b = in_local.joints[size_t(j)].pose;
+        const Eigen::Vector3f want = sq * Eigen::Vector3f(a.position.x, a.position.y, a.position.z) + sp;
+        EXPECT_LT((Eigen::Vector3f(b.position.x, b.position.y, b.position.z) - want).norm(), 1e-4f) << "joint " << j;
+        const Eigen::Quaternionf qa(a.orientation.w, a.orientation.x, a.orientation.y, a.orientation.z);
+        const Eigen::Quaternionf qb(b.orientation.w, b.orientation.x, b.orientation.y, b.orientation.z);
+        EXPECT_LT(qb.angularDistance(sq * qa), 1e-3f) << "joint " << j;
+    }
 
     std::vector<XrBodySkeletonJointFB> sk(XR_BODY_JOINT_COUNT_FB);
     ASSERT_EQ(get_skeleton_fb(f, t, sk), XR_SUCCESS);

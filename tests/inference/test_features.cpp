@@ -170,6 +170,8 @@ TEST(Features, SeatFeaturesShowTheOffsetFromTheSeatFollowingFrame) {
         s.head.orientation = yaw_quat(0.9f);  // turning the head shows in the angle in the head frame only
         fb.push(s, f);
         EXPECT_NEAR(std::asin(f[44]), frame == FeatureFrame::kHead ? -0.5f : 0.f, 0.02f) << int(frame);
+        EXPECT_NEAR(f[44] * f[44] + f[45] * f[45], 1.f, 1e-4f) << int(frame);  // sin and cos of one angle
+        EXPECT_NEAR(f[45], frame == FeatureFrame::kHead ? std::cos(0.5f) : 1.f, 0.02f) << int(frame);
     }
 }
 
@@ -206,6 +208,48 @@ TEST(Features, OrientationSetAndNonFinite) {
     EXPECT_NEAR(f[30], 1.f, 1e-6);  // identity: first column (1, 0, 0)
     meta.feature_set = "paper99";
     EXPECT_THROW(FeatureBuilder{meta}, std::invalid_argument);
+}
+
+// "+ori": each controller's orientation as a 6-D rotation in the feature frame (the seat's
+// heading taken out), left at 30..35 and right at 36..41. Two different hand orientations, and a
+// seat turned away from the room's axes, so that neither a missing frame change nor one hand
+// written twice goes unseen.
+TEST(Features, HandOrientationsAreEachInTheFeatureFrame) {
+    ModelMetadata meta;
+    meta.feature_set = "paper30+ori";
+    FeatureBuilder fb(meta);
+    ASSERT_EQ(fb.dims(), 42);
+    const float yaw = 1.1f;
+    const Eigen::Quaternionf left = yaw_quat(yaw) * Eigen::Quaternionf(Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitX()));
+    const Eigen::Quaternionf right = yaw_quat(yaw) * Eigen::Quaternionf(Eigen::AngleAxisf(-0.9f, Eigen::Vector3f(0.f, 0.6f, 0.8f)));
+    float f[42];
+    for (int k = 0; k < 5; ++k) {
+        TrackingSample s = sample_at(k / 30.0, yaw_quat(yaw));
+        s.left.orientation = left;
+        s.right.orientation = right;
+        fb.push(s, f);
+        ASSERT_NEAR(fb.seat_frame().yaw, yaw, 1e-5f);
+        const Eigen::Matrix<float, 6, 1> l = sixd_from_quat(Eigen::Quaternionf(yaw_quat(-yaw) * left));
+        const Eigen::Matrix<float, 6, 1> r = sixd_from_quat(Eigen::Quaternionf(yaw_quat(-yaw) * right));
+        for (int i = 0; i < 6; ++i) {
+            EXPECT_NEAR(f[30 + i], l[i], 1e-5f) << "left " << i;
+            EXPECT_NEAR(f[36 + i], r[i], 1e-5f) << "right " << i;
+        }
+    }
+}
+
+// The seat's heading follows the head's by how level the head looks: looking (almost) straight
+// down, the head's heading says little and the seat must not swing round with it.
+TEST(Features, SeatIgnoresTheHeadingOfAHeadLookingStraightDown) {
+    ModelMetadata meta;
+    FeatureBuilder fb(meta);
+    float f[30];
+    TrackingSample s = sample_at(0, Eigen::Quaternionf::Identity());
+    fb.push(s, f);
+    const float pitch = -1.5620f;  // 89.5 degrees down: forward axis 0.0087 off vertical
+    s.head.orientation = yaw_quat(1.5f) * Eigen::Quaternionf(Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitX()));
+    for (int k = 0; k < int(5 * kSeatTimeConstantS * 30); ++k) fb.push(s, f);
+    EXPECT_LT(std::abs(fb.seat_frame().yaw), 0.2f);  // a level head would have taken it to 1.5
 }
 
 TEST(Features, ForRecordingResamplesToModelRate) {

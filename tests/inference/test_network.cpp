@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstring>
 #include <random>
 
 #include "inference/estimator.h"
@@ -28,7 +30,79 @@ double stream_error(const NetworkWeights& w, WeightStorage storage, int frames, 
     return worst;
 }
 
+// max |a - b| / max(|b|, 1) over a streamed run: `storage` vs the double reference run on
+// `ref_weights` (the weights as that storage should hold them).
+double stream_error_vs(const NetworkWeights& w, WeightStorage storage, const NetworkWeights& ref_weights, int frames,
+                       uint32_t seed) {
+    LstmNetwork net(w, storage);
+    test::ReferenceNetwork ref(ref_weights);
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> n;
+    std::vector<float> in(size_t(net.input_size())), out(size_t(net.output_size()));
+    double worst = 0;
+    for (int t = 0; t < frames; ++t) {
+        for (float& v : in) v = 2.f * n(rng);
+        net.step(in.data(), out.data());
+        const Eigen::VectorXd r = ref.step(Eigen::Map<Eigen::VectorXf>(in.data(), net.input_size()).cast<double>());
+        for (int i = 0; i < net.output_size(); ++i)
+            worst = std::max(worst, std::abs(out[size_t(i)] - r[i]) / std::max(1.0, std::abs(r[i])));
+    }
+    return worst;
+}
+
+// bfloat16 = the top 16 bits of a float, rounded to the nearer of its two neighbours (ties to
+// an even last bit). Written from that definition, not from the library's bit trick.
+float bf16_nearest(float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    const uint32_t down = u & 0xffff0000u, up = down + 0x10000u;
+    float fd, fu;
+    std::memcpy(&fd, &down, 4);
+    std::memcpy(&fu, &up, 4);
+    const double dd = std::abs(double(f) - double(fd)), du = std::abs(double(fu) - double(f));
+    if (dd < du) return fd;
+    if (du < dd) return fu;
+    return ((down >> 16) & 1u) ? fu : fd;
+}
+
+// int8 weights: per gate row of [W_ih | W_hh], scale = max |w| / 127, w ~ round(w / scale) * scale.
+NetworkWeights rounded_weights(const NetworkWeights& w, WeightStorage storage) {
+    NetworkWeights r = w;
+    for (LstmLayerWeights& L : r.lstm) {
+        for (Eigen::Index row = 0; row < L.w_ih.rows(); ++row) {
+            if (storage == WeightStorage::kBFloat16) {
+                for (Eigen::Index k = 0; k < L.w_ih.cols(); ++k) L.w_ih(row, k) = bf16_nearest(L.w_ih(row, k));
+                for (Eigen::Index k = 0; k < L.w_hh.cols(); ++k) L.w_hh(row, k) = bf16_nearest(L.w_hh(row, k));
+            } else {
+                const float amax = std::max(L.w_ih.row(row).cwiseAbs().maxCoeff(), L.w_hh.row(row).cwiseAbs().maxCoeff());
+                const float scale = amax / 127.f;
+                auto q = [&](float v) { return scale > 0.f ? float(std::round(double(v) / double(scale))) * scale : 0.f; };
+                for (Eigen::Index k = 0; k < L.w_ih.cols(); ++k) L.w_ih(row, k) = q(L.w_ih(row, k));
+                for (Eigen::Index k = 0; k < L.w_hh.cols(); ++k) L.w_hh(row, k) = q(L.w_hh(row, k));
+            }
+        }
+    }
+    return r;
+}
+
 }  // namespace
+
+// The reduced storages are exactly their rounding of the weights, no more: run against the
+// reference on the rounded weights, the error is float arithmetic only (int8 on VNNI CPUs also
+// rounds the activations to 14 bits), far below the error of the rounding itself.
+TEST(LstmNetwork, ReducedStoragesRoundTheWeightsAsSpecified) {
+    const Model m = random_model(64, 21);
+    const double bf16_exact = stream_error_vs(m.pose, WeightStorage::kBFloat16, rounded_weights(m.pose, WeightStorage::kBFloat16), 60, 22);
+    const double bf16_vs_fp32 = stream_error(m.pose, WeightStorage::kBFloat16, 60, 22);
+    const double int8_exact = stream_error_vs(m.pose, WeightStorage::kInt8, rounded_weights(m.pose, WeightStorage::kInt8), 60, 23);
+    const double int8_vs_fp32 = stream_error(m.pose, WeightStorage::kInt8, 60, 23);
+    std::printf("bf16: %.3g vs its rounding, %.3g vs fp32; int8: %.3g vs its rounding, %.3g vs fp32\n", bf16_exact,
+                bf16_vs_fp32, int8_exact, int8_vs_fp32);
+    EXPECT_LT(bf16_exact, 1e-4);
+    EXPECT_LT(bf16_exact, 0.1 * bf16_vs_fp32);
+    EXPECT_LT(int8_exact, 1e-3);
+    EXPECT_LT(int8_exact, 0.2 * int8_vs_fp32);
+}
 
 TEST(LstmNetwork, MatchesReferenceForOddSizesAndStackedLayers) {
     for (int H : {1, 16, 37, 64, 100}) {

@@ -71,6 +71,7 @@ TEST(Resampler, DroppedHandHoldsThenDecaysWithoutNaN) {
     const double lost_at = 1.0;
     Eigen::Vector3f last_left;
     std::vector<ResampledSample> after;
+    int easing = 0;
     for (int k = 0; k <= 90 * 3; ++k) {
         const double t = k / 90.0;
         TrackingSample s = linear_sample(t);
@@ -93,12 +94,39 @@ TEST(Resampler, DroppedHandHoldsThenDecaysWithoutNaN) {
         const double age = r.sample.t - (lost_at - 1.0 / 90);
         const float moved = (r.sample.left.position - last_left).norm();
         if (age < opt.hold_s - 0.02) EXPECT_LT(moved, 1e-6) << "held at age " << age;
+        // Where the hand goes: 0.2 m to the head's left (-X in its heading), 0.6 m below, 0.1 m ahead.
+        const Eigen::Vector3f neutral =
+            r.sample.head.position + yaw_quat(heading_of(r.sample.head.orientation)) * Eigen::Vector3f(-0.2f, -0.6f, -0.1f);
         if (age > opt.hold_s + opt.decay_s + 0.05) {
             // Fully decayed: hanging beside the body, below and left of the head.
             const Eigen::Vector3f rel = r.sample.left.position - r.sample.head.position;
             EXPECT_NEAR(rel.y(), -0.6f, 1e-4);
+            EXPECT_LT((r.sample.left.position - neutral).norm(), 1e-4f) << "age " << age;
+        } else if (age > opt.hold_s + 0.02 && age < opt.hold_s + opt.decay_s - 0.02) {
+            // Easing out with a smoothstep of the time since the hold ended (no velocity jump).
+            const double u = (age - opt.hold_s) / opt.decay_s;
+            const float w = float(u * u * (3.0 - 2.0 * u));
+            const Eigen::Vector3f want = last_left + w * (neutral - last_left);
+            EXPECT_LT((r.sample.left.position - want).norm(), 2e-3f) << "age " << age << " u " << u;
+            ++easing;
         }
     }
+    EXPECT_GT(easing, 5);
+}
+
+// A grid sample between an untracked and a tracked input sample is interpolated from a held
+// value: it is flagged untracked (both ends must be tracked for the flag to be set).
+TEST(Resampler, InterpolatedSampleIsTrackedOnlyWhenBothEndsAre) {
+    Resampler rs(30.0);
+    ResampledSample out[Resampler::kMaxOutputsPerPush];
+    ASSERT_EQ(rs.push(linear_sample(0.0), out), 1);
+    TrackingSample lost = linear_sample(0.02);
+    lost.flags = kHeadValid | kLeftValid;  // right hand lost
+    EXPECT_EQ(rs.push(lost, out), 0);      // before the next grid time (1/30 s)
+    ASSERT_EQ(rs.push(linear_sample(0.04), out), 1);  // the grid time 1/30 s lies between them
+    EXPECT_EQ(out[0].sample.flags, uint32_t(kHeadValid | kLeftValid));
+    ASSERT_EQ(rs.push(linear_sample(0.07), out), 1);  // both ends tracked again
+    EXPECT_EQ(out[0].sample.flags, uint32_t(kAllValid));
 }
 
 TEST(Resampler, LongGapRestarts) {

@@ -109,6 +109,32 @@ TEST(ForwardKinematics, ElbowBendAndHipsYaw) {
     EXPECT_TRUE(o[kRightHand].isApprox(q[kHips], 1e-6f));
 }
 
+// Two rotations on one chain that do not commute (hips yawed about +Y, right elbow bent about +Z):
+// the world rotation of a joint is parent * local (in that order), and a child's offset is turned
+// by its parent's world rotation, not its own. Single-joint cases cannot tell these orders apart.
+TEST(ForwardKinematics, RotationsComposeParentThenLocal) {
+    const Skeleton& s = default_skeleton();
+    std::vector<Eigen::Quaternionf> q(25, Eigen::Quaternionf::Identity());
+    const Eigen::Quaternionf hips(Eigen::AngleAxisf(float(kPi / 2), Eigen::Vector3f::UnitY()));
+    const Eigen::Quaternionf elbow(Eigen::AngleAxisf(float(kPi / 2), Eigen::Vector3f::UnitZ()));
+    q[kHips] = hips;
+    q[kRightForeArm] = elbow;
+    std::vector<Eigen::Vector3f> p(25);
+    std::vector<Eigen::Quaternionf> o(25);
+    const Eigen::Vector3f root(0.f, 0.95f, 0.f);
+    forward_kinematics(s, q.data(), root, p.data(), o.data());
+    // Forearm (0.26 m along +X locally): the elbow turns it to +Y, the hips' yaw keeps +Y as it is.
+    const Eigen::Vector3f forearm = p[kRightHand] - p[kRightForeArm];
+    EXPECT_LT((forearm - Eigen::Vector3f(0.f, 0.26f, 0.f)).norm(), 1e-5f) << forearm.transpose();
+    // The upper arm is not bent: it follows the hips only (+X turned to -Z).
+    const Eigen::Vector3f upper = p[kRightForeArm] - p[kRightArm];
+    EXPECT_LT((upper - Eigen::Vector3f(0.f, 0.f, -0.28f)).norm(), 1e-5f) << upper.transpose();
+    EXPECT_TRUE(o[kRightForeArm].isApprox(hips * elbow, 1e-6f));
+    EXPECT_TRUE(o[kRightHand].isApprox(hips * elbow, 1e-6f));
+    EXPECT_FALSE(o[kRightHand].isApprox(elbow * hips, 1e-3f));  // the test really distinguishes the orders
+    EXPECT_TRUE(o[kLeftHand].isApprox(hips, 1e-6f));
+}
+
 TEST(Skeleton, ScalingToHeight) {
     const Skeleton s = default_skeleton().scaled_to_height(1.60f);
     EXPECT_NEAR(s.height(), 1.60f, 1e-5);

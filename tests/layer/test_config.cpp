@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <tuple>
 
 #include "layer/config.h"
 #include "process.h"
@@ -23,14 +24,14 @@ bool any_contains(const std::vector<std::string>& v, const std::string& s) {
 TEST(LayerConfig, GoodFileIsReadCompletely) {
     std::vector<std::string> msgs;
     const Config c = parse_config(R"({
-        "record": "rec.csv", "log_level": "debug", "log_file": "/tmp/x.log", "model": "../models/m.safetensors",
+        "record": "rec.csv", "log_level": "debug", "log_file": "logs/x.log", "model": "../models/m.safetensors",
         "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8", "foot_lock": false,
         "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
                                   "cfg.json", "/etc/ib", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
     EXPECT_EQ(c.record, "/etc/ib/rec.csv");
     EXPECT_EQ(c.log_level, LogLevel::Debug);
-    EXPECT_EQ(c.log_file, "/tmp/x.log");
+    EXPECT_EQ(c.log_file, "/etc/ib/logs/x.log");  // relative, like record: against the config's folder
     EXPECT_EQ(c.model, "/etc/models/m.safetensors");
     EXPECT_EQ(c.mode, "standing-direct");
     EXPECT_DOUBLE_EQ(c.user_height_m, 1.82);
@@ -65,6 +66,30 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_EQ(c.mode, d.mode);
     EXPECT_EQ(c.user_height_m, d.user_height_m);
     EXPECT_EQ(c.extensions, d.extensions);
+    // Every rejected key keeps its default, including those out of range (smoothing 2) and of the
+    // wrong type (foot_lock 1, a number, is not a boolean).
+    EXPECT_EQ(c.smoothing, d.smoothing);
+    EXPECT_EQ(c.weights, d.weights);
+    EXPECT_EQ(c.foot_lock, d.foot_lock);
+    EXPECT_EQ(c.override_runtime_body_tracking, d.override_runtime_body_tracking);
+    EXPECT_EQ(c.model, d.model);
+}
+
+TEST(LayerConfig, RangeEndsAreAcceptedAndJustOutsideIsNot) {
+    for (const auto& [text, height, smoothing] :
+         {std::tuple{R"({"user_height_m": 0.5, "smoothing": 0})", 0.5, 0.0},
+          std::tuple{R"({"user_height_m": 3, "smoothing": 1})", 3.0, 1.0}}) {
+        std::vector<std::string> msgs;
+        const Config c = parse_config(text, "ends.json", "/", &msgs);
+        EXPECT_TRUE(msgs.empty()) << text << ": " << msgs.front();
+        EXPECT_DOUBLE_EQ(c.user_height_m, height) << text;
+        EXPECT_DOUBLE_EQ(c.smoothing, smoothing) << text;
+    }
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({"user_height_m": 0.49, "smoothing": -0.01})", "out.json", "/", &msgs);
+    EXPECT_EQ(msgs.size(), 2u);
+    EXPECT_EQ(c.user_height_m, Config{}.user_height_m);
+    EXPECT_EQ(c.smoothing, Config{}.smoothing);
 }
 
 TEST(LayerConfig, OnlyExtensionsTheLayerImplementsAreAccepted) {
@@ -128,6 +153,13 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     EXPECT_EQ(c.source, dir + "/c.json");
     EXPECT_EQ(c.record, "/tmp/override.csv");
     EXPECT_EQ(c.log_level, LogLevel::Debug);
+    // A log level the layer does not know is reported and the file's level kept.
+    setenv("INTENTBODY_LOG", "verbose", 1);
+    msgs.clear();
+    c = intentbody::load_layer_config(&msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("INTENTBODY_LOG is \"verbose\""), std::string::npos) << msgs[0];
+    EXPECT_EQ(c.log_level, LogLevel::Warn);
     unsetenv("INTENTBODY_RECORD");
     unsetenv("INTENTBODY_LOG");
     setenv("INTENTBODY_CONFIG", (dir + "/missing.json").c_str(), 1);

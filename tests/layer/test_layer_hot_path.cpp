@@ -103,7 +103,21 @@ XrResult XRAPI_CALL f_create_action(XrActionSet, const XrActionCreateInfo*, XrAc
 }
 XrResult XRAPI_CALL f_suggest(XrInstance, const XrInteractionProfileSuggestedBinding*) { return XR_SUCCESS; }
 XrResult XRAPI_CALL f_attach(XrSession, const XrSessionActionSetsAttachInfo*) { return XR_SUCCESS; }
-XrResult XRAPI_CALL f_sync(XrSession, const XrActionsSyncInfo*) { return XR_SUCCESS; }
+// What the layer passed down in its xrSyncActions calls (fixed storage: the hot path counts
+// allocations), and a runtime that refuses any call naming one given set (the layer's) when asked to.
+int g_sync_calls = 0;
+uint32_t g_last_sync_count = 0;
+XrActiveActionSet g_last_sync_sets[8] = {};
+XrActionSet g_refuse_sync_with = XR_NULL_HANDLE;
+XrResult XRAPI_CALL f_sync(XrSession, const XrActionsSyncInfo* info) {
+    ++g_sync_calls;
+    g_last_sync_count = info->countActiveActionSets;
+    for (uint32_t i = 0; i < info->countActiveActionSets && i < 8; ++i) g_last_sync_sets[i] = info->activeActionSets[i];
+    for (uint32_t i = 0; i < info->countActiveActionSets; ++i)
+        if (g_refuse_sync_with != XR_NULL_HANDLE && info->activeActionSets[i].actionSet == g_refuse_sync_with)
+            return XR_ERROR_ACTIONSET_NOT_ATTACHED;
+    return XR_SUCCESS;
+}
 XrResult XRAPI_CALL f_wait(XrSession, const XrFrameWaitInfo*, XrFrameState* fs) {
     g_time += 11'111'111;
     fs->predictedDisplayTime = g_time;
@@ -430,6 +444,58 @@ TEST(LayerInProcess, NaNBaseSpaceLocationNeverReachesTheApp) {
                     std::isfinite(p.orientation.z) && std::isfinite(p.orientation.w));
     }
     EXPECT_EQ(destroy(t), XR_SUCCESS);
+}
+
+// xrSyncActions: the app's sets go down with the layer's set appended (the app's own array left
+// as it was) and the layer samples the tracking; if the runtime refuses that merged call, the
+// app's own call is made unchanged and its result is what the app gets.
+TEST(LayerInProcess, SyncActionsAppendsTheLayerSetAndFallsBackToTheAppsOwnCall) {
+    InProcess l;
+    ASSERT_EQ(l.create_instance(R"({"log_level": "error"})"), XR_SUCCESS);
+    ASSERT_TRUE(l.create_session());
+    intentbody::SessionState* s = intentbody::find_session(l.session);
+    XrActionSet app_sets[2] = {reinterpret_cast<XrActionSet>(0x71), reinterpret_cast<XrActionSet>(0x72)};
+    XrSessionActionSetsAttachInfo ai{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
+    ai.countActionSets = 2;
+    ai.actionSets = app_sets;
+    ASSERT_EQ(l.fn<PFN_xrAttachSessionActionSets>("xrAttachSessionActionSets")(l.session, &ai), XR_SUCCESS);
+    ASSERT_TRUE(s->layer_set_attached);
+    const XrActionSet layer_set = s->instance->action_set;
+    ASSERT_NE(layer_set, XR_NULL_HANDLE);
+    const XrPath left = 0x1234;
+    const XrActiveActionSet active[2] = {{app_sets[0], XR_NULL_PATH}, {app_sets[1], left}};
+    XrActionsSyncInfo si{XR_TYPE_ACTIONS_SYNC_INFO};
+    si.countActiveActionSets = 2;
+    si.activeActionSets = active;
+
+    l.frame();
+    int calls = g_sync_calls;
+    ASSERT_EQ(l.sync(l.session, &si), XR_SUCCESS);
+    EXPECT_EQ(g_sync_calls, calls + 1);
+    ASSERT_EQ(g_last_sync_count, 3u);
+    EXPECT_EQ(g_last_sync_sets[0].actionSet, app_sets[0]);
+    EXPECT_EQ(g_last_sync_sets[1].actionSet, app_sets[1]);
+    EXPECT_EQ(g_last_sync_sets[1].subactionPath, left);
+    EXPECT_EQ(g_last_sync_sets[2].actionSet, layer_set);
+    EXPECT_EQ(g_last_sync_sets[2].subactionPath, XR_NULL_PATH);
+    EXPECT_EQ(si.countActiveActionSets, 2u);  // the app's struct is not changed
+    EXPECT_EQ(si.activeActionSets, active);
+    // Now that the app syncs, the layer samples in its xrSyncActions (not at xrWaitFrame).
+    const uint64_t samples = s->buffer.count();
+    l.frame();
+    EXPECT_EQ(s->buffer.count(), samples);
+    ASSERT_EQ(l.sync(l.session, &si), XR_SUCCESS);
+    EXPECT_EQ(s->buffer.count(), samples + 1);
+
+    g_refuse_sync_with = layer_set;
+    l.frame();
+    calls = g_sync_calls;
+    EXPECT_EQ(l.sync(l.session, &si), XR_SUCCESS);  // the app's own call succeeds
+    EXPECT_EQ(g_sync_calls, calls + 2);
+    ASSERT_EQ(g_last_sync_count, 2u);
+    EXPECT_EQ(g_last_sync_sets[0].actionSet, app_sets[0]);
+    EXPECT_EQ(g_last_sync_sets[1].actionSet, app_sets[1]);
+    g_refuse_sync_with = XR_NULL_HANDLE;
 }
 
 // Apps may wait for frames on one thread and attach / sync on another: the session's bookkeeping

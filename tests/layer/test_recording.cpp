@@ -245,6 +245,63 @@ TEST(Recorder, SamplesReachTheFileWithinAFewDrainIntervals) {
     EXPECT_EQ(read_recording(path).samples.size(), 9u);
 }
 
+// A sample the writer refuses (its t goes backwards) is counted lost, not written.
+TEST(Recorder, RefusedSamplesAreCountedLostNotWritten) {
+    const std::string dir = testing_support::make_temp_dir("recorder5");
+    const std::string path = dir + "/rec.csv";
+    auto buffer = std::make_unique<TrackingBuffer>();
+    Recorder rec(*buffer);
+    std::string err;
+    ASSERT_TRUE(rec.start(path, {"source=test"}, &err)) << err;
+    for (int i = 0; i < 5; ++i) buffer->push(sample_at(20.0 + i / 90.0));
+    buffer->push(sample_at(19.0));  // backwards
+    for (int i = 5; i < 8; ++i) buffer->push(sample_at(20.0 + i / 90.0));
+    rec.stop();
+    EXPECT_EQ(rec.samples_written(), 8u);
+    EXPECT_EQ(rec.samples_lost(), 1u);
+    EXPECT_EQ(read_recording(path).samples.size(), 8u);
+}
+
+// The recorder writes each sample it drains once, in order, with its values, t counted from the
+// first one, and one xr_time_origin_ns comment giving that first sample's XrTime.
+TEST(Recorder, WritesEachSampleOnceWithItsValuesAndOneTimeOrigin) {
+    const std::string dir = testing_support::make_temp_dir("recorder4");
+    const std::string path = dir + "/rec.csv";
+    auto buffer = std::make_unique<TrackingBuffer>();
+    Recorder rec(*buffer);
+    std::string err;
+    ASSERT_TRUE(rec.start(path, {"source=test"}, &err)) << err;
+    auto moving = [](int i) {
+        TrackingSample s = sample_at(100.0 + i / 90.0);
+        s.head.position = {0.01f * float(i), 1.6f, -0.02f * float(i)};
+        s.left.position = {-0.3f, 1.f + 0.005f * float(i), -0.2f};
+        s.flags = i % 3 ? kAllValid : kHeadValid;
+        return s;
+    };
+    for (int i = 0; i < 12; ++i) buffer->push(moving(i));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2 * Recorder::kDrainIntervalMs));
+    for (int i = 12; i < 20; ++i) buffer->push(moving(i));
+    rec.stop();
+    EXPECT_EQ(rec.samples_written(), 20u);
+    const Recording r = read_recording(path);
+    ASSERT_EQ(r.samples.size(), 20u);
+    int origins = 0;
+    for (const std::string& c : r.comments)
+        if (c.rfind("xr_time_origin_ns=", 0) == 0) {
+            ++origins;
+            EXPECT_EQ(c, "xr_time_origin_ns=100000000000");
+        }
+    EXPECT_EQ(origins, 1);
+    for (int i = 0; i < 20; ++i) {
+        const TrackingSample want = moving(i);
+        const TrackingSample& got = r.samples[size_t(i)];
+        EXPECT_NEAR(got.t, i / 90.0, 1e-6) << i;
+        EXPECT_LT((got.head.position - want.head.position).norm(), 1e-5f) << i;
+        EXPECT_LT((got.left.position - want.left.position).norm(), 1e-5f) << i;
+        EXPECT_EQ(got.flags, want.flags) << i;
+    }
+}
+
 }  // namespace
 
 namespace {
@@ -304,6 +361,18 @@ TEST(Recorder, AFileDeletedWhileRecordingIsCreatedAgainForTheRest) {
     const Recording r = read_recording(path);
     EXPECT_EQ(r.comments.front(), "source=test");
     EXPECT_EQ(r.samples.size(), 15u);
+    // The new file says so and has its own time origin: the XrTime of its first sample.
+    int continued = 0, origins = 0;
+    for (const std::string& c : r.comments) {
+        if (c.rfind("continued=", 0) == 0) ++continued;
+        if (c.rfind("xr_time_origin_ns=", 0) == 0) {
+            ++origins;
+            EXPECT_EQ(std::stoll(c.substr(18)), std::llround((10.0 + 10 / 90.0) * 1e9)) << c;
+        }
+    }
+    EXPECT_EQ(continued, 1);
+    EXPECT_EQ(origins, 1);
+    if (!r.samples.empty()) EXPECT_NEAR(r.samples.front().t, 0.0, 1e-9);
 }
 
 }  // namespace
