@@ -13,6 +13,11 @@ option(INTENTBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INTENTBODY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(INTENTBODY_NATIVE "Compile for this CPU (-march=native); off for portable builds" ON)
 option(INTENTBODY_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+# Only the inference library and the layer: no tools, tests or benchmarks (scripts/check-windows).
+option(INTENTBODY_LIBRARIES_ONLY "Build only the inference library and the layer" OFF)
+# Cross builds: Eigen, nlohmann/json and the OpenXR headers (all header-only) from this one folder
+# instead of find_package, so the host's /usr/include never reaches the cross compiler.
+set(INTENTBODY_DEPS_INCLUDE_DIR "" CACHE PATH "Folder holding Eigen/, nlohmann/ and openxr/ (cross builds)")
 
 if(MSVC)
   add_compile_options(/W4)
@@ -27,9 +32,16 @@ if(INTENTBODY_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(OpenXR REQUIRED)
+if(INTENTBODY_DEPS_INCLUDE_DIR)
+  foreach(dep Eigen3::Eigen nlohmann_json::nlohmann_json OpenXR::headers)
+    add_library(${dep} INTERFACE IMPORTED)
+    set_target_properties(${dep} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES ${INTENTBODY_DEPS_INCLUDE_DIR})
+  endforeach()
+else()
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(OpenXR REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 
 # The shipped models and the default config, known to every part at build time.
@@ -37,6 +49,9 @@ set(INTENTBODY_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(inference)
 add_subdirectory(layer)
+if(INTENTBODY_LIBRARIES_ONLY)
+  return()
+endif()
 add_subdirectory(tools)
 if(INTENTBODY_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -343,7 +344,7 @@ void write_bvh(const std::string& path, const Bvh& bvh) {
 Eigen::Quaterniond bvh_local_rotation(const Bvh& bvh, int joint, const double* v) {
     const BvhJoint& j = bvh.joints[joint];
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-    constexpr double kDeg = M_PI / 180.0;
+    constexpr double kDeg = std::numbers::pi / 180.0;
     for (size_t c = 0; c < j.channels.size(); ++c) {
         const double a = v ? v[j.first_channel + c] * kDeg : 0.0;
         switch (j.channels[c]) {

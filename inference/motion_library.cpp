@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstring>
 
 #include "inference/pose_solver.h"
@@ -12,7 +13,7 @@ namespace {
 
 using Vec = Eigen::Vector3f;
 using Quat = Eigen::Quaternionf;
-constexpr float kDeg = float(M_PI / 180.0);
+constexpr float kDeg = float(std::numbers::pi / 180.0);
 
 const char* const kLabels[kNumMotionClasses] = {
     "shallow_lunge_left", "shallow_lunge_right", "deep_lunge_left", "deep_lunge_right", "raise_both_hands",
@@ -211,7 +212,7 @@ MotionClip generate_motion(MotionClass c, const MotionParams& prm) {
             const float progress = trailing ? smoothstep(float(t / move) * 1.6f - 0.6f) : std::abs(e);
             const bool travels = k.foot[sd].norm() > 1e-4f && progress > 0.f && progress < 1.f;
             Vec fp = ankle[sd] + k.foot[sd] * (progress * a * s);
-            if (travels) fp.y() += 0.07f * s * std::sin(float(M_PI) * progress);
+            if (travels) fp.y() += 0.07f * s * std::sin(float(std::numbers::pi) * progress);
             tg.set_position(foot[sd], fp);
             tg.set_position(knee[sd], Vec(0, -0.4f * s, -0.6f * s), hip[sd]);
             tg.set_world(foot[sd], yaw_quat(k.hips_yaw * w * 0.3f));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "inference/rotation.h"
@@ -76,7 +77,7 @@ Recording simulate_operator(const MotionClip& target, const OperatorStyle& st, O
     const float ts = target.skeleton.height() / default_skeleton().height();  // target body scale
     std::mt19937 rng(opt.seed);
     std::normal_distribution<float> gauss(0.f, 1.f);
-    std::uniform_real_distribution<float> phase(0.f, float(2 * M_PI)), freq(8.f, 12.f);
+    std::uniform_real_distribution<float> phase(0.f, float(2 * std::numbers::pi)), freq(8.f, 12.f);
     float tremor_f[3][2], tremor_p[3][3];
     for (auto& f : tremor_f) f[0] = freq(rng), f[1] = freq(rng);
     for (auto& p : tremor_p) p[0] = phase(rng), p[1] = phase(rng), p[2] = phase(rng);
@@ -167,9 +168,9 @@ Recording simulate_operator(const MotionClip& target, const OperatorStyle& st, O
         Pose* out[3] = {&s.head, &s.left, &s.right};
         for (int k = 0; k < 3; ++k) {
             const float tr = st.tremor_m * (k == 0 ? 0.3f : 1.f);
-            const Vec tremor(std::sin(float(2 * M_PI) * tremor_f[k][0] * float(t) + tremor_p[k][0]),
-                             std::sin(float(2 * M_PI) * tremor_f[k][1] * float(t) + tremor_p[k][1]),
-                             std::sin(float(2 * M_PI) * tremor_f[k][0] * float(t) + tremor_p[k][2]));
+            const Vec tremor(std::sin(float(2 * std::numbers::pi) * tremor_f[k][0] * float(t) + tremor_p[k][0]),
+                             std::sin(float(2 * std::numbers::pi) * tremor_f[k][1] * float(t) + tremor_p[k][1]),
+                             std::sin(float(2 * std::numbers::pi) * tremor_f[k][0] * float(t) + tremor_p[k][2]));
             out[k]->position = p[k].position + tremor * (mode == OperatorMode::kSeated ? tr : 0.f) +
                                Vec(gauss(rng), gauss(rng), gauss(rng)) * st.noise_m;
             const Vec dn(gauss(rng) * st.noise_rad, gauss(rng) * st.noise_rad, gauss(rng) * st.noise_rad);

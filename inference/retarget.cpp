@@ -1,6 +1,7 @@
 #include "inference/retarget.h"
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -271,7 +272,7 @@ Bvh avatar_bvh_from_clip(const MotionClip& clip) {
         b.joints.push_back(jt);
     }
     b.values.resize(size_t(clip.num_frames()) * b.num_channels);
-    constexpr double kDeg = 180.0 / M_PI;
+    constexpr double kDeg = 180.0 / std::numbers::pi;
     for (int f = 0; f < clip.num_frames(); ++f) {
         double* v = b.values.data() + size_t(f) * b.num_channels;
         for (int i = 0; i < 3; ++i) v[i] = clip.root[f][i] * 100.0;

@@ -4,6 +4,13 @@
 include(GNUInstallDirs)
 file(GLOB INTENTBODY_LAYER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(XrApiLayer_intentbody MODULE ${INTENTBODY_LAYER_SOURCES})
+# Named as OpenXR layers are on each OS: libXrApiLayer_intentbody.so, XrApiLayer_intentbody.dll.
+if(WIN32)
+  set(INTENTBODY_LAYER_PREFIX "")
+else()
+  set(INTENTBODY_LAYER_PREFIX "lib")
+endif()
+set(INTENTBODY_LAYER_FILE_NAME ${INTENTBODY_LAYER_PREFIX}XrApiLayer_intentbody${CMAKE_SHARED_MODULE_SUFFIX})
 target_include_directories(XrApiLayer_intentbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # OpenXR idiom "XrFoo x{XR_TYPE_FOO};" zero-fills the rest on purpose.
 if(NOT MSVC)
@@ -13,7 +20,7 @@ target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::inference OpenXR
 target_compile_definitions(XrApiLayer_intentbody PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
 set_target_properties(XrApiLayer_intentbody PROPERTIES
-  PREFIX "lib"
+  PREFIX "${INTENTBODY_LAYER_PREFIX}"
   OUTPUT_NAME XrApiLayer_intentbody
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   CXX_VISIBILITY_PRESET hidden
@@ -24,7 +31,7 @@ if(NOT WIN32 AND NOT APPLE)
   set_property(TARGET XrApiLayer_intentbody APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/layer.map)
 endif()
 
-set(INTENTBODY_LAYER_FILE ${CMAKE_CURRENT_BINARY_DIR}/${CMAKE_SHARED_MODULE_PREFIX}XrApiLayer_intentbody${CMAKE_SHARED_MODULE_SUFFIX})
+set(INTENTBODY_LAYER_FILE ${CMAKE_CURRENT_BINARY_DIR}/${INTENTBODY_LAYER_FILE_NAME})
 set(INTENTBODY_MANIFEST_TEMPLATE ${INTENTBODY_SOURCE_DIR}/manifest/XrApiLayer_intentbody.json.in)
 set(INTENTBODY_LAYER_LIBRARY_PATH ${INTENTBODY_LAYER_FILE})
 configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/XrApiLayer_intentbody.json @ONLY)
@@ -33,7 +40,7 @@ configure_file(${INTENTBODY_MANIFEST_TEMPLATE}
 # Installed: relative to the manifest's folder (<prefix>/share/openxr/1/api_layers/implicit.d), so
 # it is right for any --prefix chosen at install time.
 file(RELATIVE_PATH INTENTBODY_LAYER_LIBRARY_PATH
-  /prefix/${CMAKE_INSTALL_DATADIR}/openxr/1/api_layers/implicit.d /prefix/${CMAKE_INSTALL_LIBDIR}/libXrApiLayer_intentbody.so)
+  /prefix/${CMAKE_INSTALL_DATADIR}/openxr/1/api_layers/implicit.d /prefix/${CMAKE_INSTALL_LIBDIR}/${INTENTBODY_LAYER_FILE_NAME})
 configure_file(${INTENTBODY_MANIFEST_TEMPLATE} ${CMAKE_CURRENT_BINARY_DIR}/install/XrApiLayer_intentbody.json @ONLY)
 
 install(TARGETS XrApiLayer_intentbody LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

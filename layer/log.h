@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "inference/text_util.h"  // INTENTBODY_PRINTF
+
 namespace intentbody {
 
 enum class LogLevel { Error = 0, Warn = 1, Info = 2, Debug = 3 };
@@ -20,11 +22,6 @@ LogLevel log_level();
 // Also append lines to `path` ("" closes the file). False (and a stderr line) if it cannot open.
 bool log_set_file(const std::string& path);
 
-#if defined(__GNUC__)
-#define INTENTBODY_PRINTF(a, b) __attribute__((format(printf, a, b)))
-#else
-#define INTENTBODY_PRINTF(a, b)
-#endif
 void log_line(LogLevel level, const char* fmt, ...) INTENTBODY_PRINTF(2, 3);
 
 // Lets the first `max_lines` through, then one "(further lines suppressed)" note.
