@@ -12,24 +12,6 @@ using namespace intentbody;
 
 namespace {
 
-// max |a - b| / max(|b|, 1) over a streamed run: C++ step vs the double reference.
-double stream_error(const NetworkWeights& w, WeightStorage storage, int frames, uint32_t seed) {
-    LstmNetwork net(w, storage);
-    test::ReferenceNetwork ref(w);
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> n;
-    std::vector<float> in(size_t(net.input_size())), out(size_t(net.output_size()));
-    double worst = 0;
-    for (int t = 0; t < frames; ++t) {
-        for (float& v : in) v = 2.f * n(rng);
-        net.step(in.data(), out.data());
-        const Eigen::VectorXd r = ref.step(Eigen::Map<Eigen::VectorXf>(in.data(), net.input_size()).cast<double>());
-        for (int i = 0; i < net.output_size(); ++i)
-            worst = std::max(worst, std::abs(out[size_t(i)] - r[i]) / std::max(1.0, std::abs(r[i])));
-    }
-    return worst;
-}
-
 // max |a - b| / max(|b|, 1) over a streamed run: `storage` vs the double reference run on
 // `ref_weights` (the weights as that storage should hold them).
 double stream_error_vs(const NetworkWeights& w, WeightStorage storage, const NetworkWeights& ref_weights, int frames,
@@ -48,6 +30,11 @@ double stream_error_vs(const NetworkWeights& w, WeightStorage storage, const Net
             worst = std::max(worst, std::abs(out[size_t(i)] - r[i]) / std::max(1.0, std::abs(r[i])));
     }
     return worst;
+}
+
+// The same against the weights themselves: C++ step vs the double reference.
+double stream_error(const NetworkWeights& w, WeightStorage storage, int frames, uint32_t seed) {
+    return stream_error_vs(w, storage, w, frames, seed);
 }
 
 // bfloat16 = the top 16 bits of a float, rounded to the nearer of its two neighbours (ties to
