@@ -68,15 +68,6 @@ XrPosef to_xr(const Vector3f& p, const Quaternionf& q) {
     return out;
 }
 
-bool finite_pose(const XrPosef& p) {
-    const float v[7] = {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z,
-                        p.orientation.w};
-    for (float x : v)
-        if (!std::isfinite(x)) return false;
-    const float n2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6];
-    return n2 > 0.25f && n2 < 2.25f;
-}
-
 struct Rigid {
     Quaternionf q = Quaternionf::Identity();
     Vector3f p = Vector3f::Zero();
@@ -154,7 +145,7 @@ XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time,
         constexpr XrSpaceLocationFlags need = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
         // A runtime may flag a NaN / inf / zero-quaternion pose valid: that body is not placed
         // (else NaN joints would reach the app flagged valid).
-        placed = (loc.locationFlags & need) == need && finite_pose(loc.pose);
+        placed = (loc.locationFlags & need) == need && usable_pose(loc.pose);
         if (placed) {
             base_in_app.p = to_eigen(loc.pose.position);
             base_in_app.q = to_eigen(loc.pose.orientation).normalized();

@@ -11,6 +11,16 @@
 #include "layer/registry.h"
 
 namespace intentbody {
+
+bool usable_pose(const XrPosef& p) {
+    const float v[7] = {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z,
+                        p.orientation.w};
+    for (float x : v)
+        if (!std::isfinite(x)) return false;
+    const float n2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6];
+    return n2 > 0.25f && n2 < 2.25f;
+}
+
 namespace {
 
 constexpr XrPosef kIdentity{{0, 0, 0, 1}, {0, 0, 0}};
@@ -45,13 +55,7 @@ std::string recording_path(const std::string& path, int session_number) {
 
 bool usable(const XrSpaceLocation& loc) {
     constexpr XrSpaceLocationFlags need = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
-    const XrPosef& p = loc.pose;
-    const float v[7] = {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z,
-                        p.orientation.w};
-    for (float x : v)
-        if (!std::isfinite(x)) return false;
-    const float n2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6];
-    return (loc.locationFlags & need) == need && n2 > 0.25f && n2 < 2.25f;
+    return (loc.locationFlags & need) == need && usable_pose(loc.pose);
 }
 
 // Writes the located pose into `out` when usable; otherwise leaves the last good pose there.

@@ -53,6 +53,10 @@ struct SessionState {
 void create_session_state(InstanceState& inst, XrSession session);
 void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_spaces);
 
+// A pose the layer can use: every component finite and a quaternion of norm 0.5-1.5 (runtimes
+// may flag NaN, inf or zero-quaternion poses valid).
+bool usable_pose(const XrPosef& p);
+
 // Locates head and hands at `time` and pushes one sample (at most one per distinct time).
 // App thread only; no allocation.
 void sample_tracking(SessionState& s, XrTime time);
