@@ -35,6 +35,10 @@ int format_sample(char* out, size_t cap, const TrackingSample& s, double t) {
                          r[1], r[2], r[3], r[4], r[5], r[6], static_cast<unsigned>(s.flags));
 }
 
+// A stored orientation is a unit quaternion up to rounding: the reader refuses a norm outside
+// this, so the writer never writes one.
+bool storable_orientation(float norm) { return norm > 0.5f && norm < 1.5f; }
+
 // One sample line; empty on success, else the reason it is refused.
 std::string parse_sample(const std::string& line, double last_t, TrackingSample* out) {
     double v[kColumns];
@@ -56,7 +60,7 @@ std::string parse_sample(const std::string& line, double last_t, TrackingSample*
     }
     if (v[0] < last_t) return "t goes backwards (" + std::to_string(v[0]) + " after " + std::to_string(last_t) + ")";
     const double flags = v[kColumns - 1];
-    if (flags < 0 || flags > 7 || flags != std::floor(flags))
+    if (flags < 0 || flags > kAllValid || flags != std::floor(flags))
         return "flags is " + std::to_string(flags) + ", expected an integer bitmask 0..7";
     TrackingSample s;
     s.t = v[0];
@@ -66,7 +70,7 @@ std::string parse_sample(const std::string& line, double last_t, TrackingSample*
         poses[k]->position = Eigen::Vector3f(float(b[0]), float(b[1]), float(b[2]));
         Eigen::Quaternionf q{float(b[6]), float(b[3]), float(b[4]), float(b[5])};
         const float n = q.norm();
-        if (!(n > 0.5f && n < 1.5f))
+        if (!storable_orientation(n))
             return "quaternion " + std::to_string(k + 1) + " has norm " + std::to_string(n) + ", expected 1";
         poses[k]->orientation = q.normalized();
     }
@@ -133,7 +137,7 @@ void write_recording(const std::string& path, const Recording& rec) {
     for (size_t i = 0; i < rec.samples.size(); ++i)
         if (!w.append(rec.samples[i]))
             throw std::runtime_error(path + ": sample " + std::to_string(i + 1) +
-                                     " not written: expected finite values, flags 0..7 and t not going backwards");
+                                     " not written: expected finite values, unit quaternions, flags 0..7 and t not going backwards");
     if (!w.flush()) throw std::runtime_error(path + ": write failed");
     w.close();
 }
@@ -169,7 +173,9 @@ bool RecordingWriter::append(const TrackingSample& s) {
     // Never write a line the reader refuses: one such line would make the whole file unreadable.
     const Pose* parts[3] = {&s.head, &s.left, &s.right};
     for (const Pose* p : parts)
-        if (!p->position.allFinite() || !p->orientation.coeffs().allFinite()) return false;
+        if (!p->position.allFinite() || !p->orientation.coeffs().allFinite() ||
+            !storable_orientation(p->orientation.norm()))
+            return false;
     if (!std::isfinite(s.t) || s.flags > kAllValid) return false;
     const double t = count_ == 0 ? 0.0 : s.t - t0_;
     if (count_ > 0 && !(t >= last_t_)) return false;

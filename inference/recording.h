@@ -36,8 +36,8 @@ std::string partial_line_note(const Recording& rec, const std::string& name);
 // unflushed lines). When a write is cut short (disk full), the bytes not written stay in the buffer
 // and are written first by the next flush, so the file never gets a broken line in its middle;
 // samples that find the buffer full are dropped whole. append() refuses (returns false for) a
-// sample the reader would refuse: a non-finite value, flags above 7, or t before the previous
-// sample's. append() does not allocate; flush() writes and fflushes.
+// sample the reader would refuse: a non-finite value, a quaternion whose norm is not near 1,
+// flags above 7, or t before the previous sample's. append() does not allocate; flush() writes and fflushes.
 class RecordingWriter {
 public:
     RecordingWriter() = default;

@@ -198,6 +198,9 @@ TEST(RecordingCsv, WriterRefusesSamplesTheReaderWouldRefuse) {
     TrackingSample nan = sample_at(11.0);
     nan.left.position.x() = std::nanf("");
     EXPECT_FALSE(w.append(nan));
+    TrackingSample zero_quaternion = sample_at(11.0);
+    zero_quaternion.right.orientation.coeffs().setZero();
+    EXPECT_FALSE(w.append(zero_quaternion));  // the reader refuses a norm away from 1
     TrackingSample bad_flags = sample_at(11.0);
     bad_flags.flags = 9;
     EXPECT_FALSE(w.append(bad_flags));
