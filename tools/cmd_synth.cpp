@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <random>
 #include <set>
 
@@ -157,7 +158,7 @@ int run_synth(const cli::Args& args) {
                 pieces.push_back(std::move(t));
             }
         }
-        std::uniform_real_distribution<double> tempo(0.8, 1.25), scale(0.88, 1.12), yaw(-M_PI, M_PI);
+        std::uniform_real_distribution<double> tempo(0.8, 1.25), scale(0.88, 1.12), yaw(-std::numbers::pi, std::numbers::pi);
         for (const auto& p : pieces) {
             targets.push_back(p);
             for (int a = 0; a < augment; ++a) {
@@ -183,7 +184,7 @@ int run_synth(const cli::Args& args) {
         // Its own generator, and appended last: a dataset with arm swaps has every other target
         // (and every operator input) of the same seed without them.
         std::mt19937 swap_rng(seed ^ 0x9e3779b9u);
-        std::uniform_real_distribution<double> swap_yaw(-M_PI, M_PI);
+        std::uniform_real_distribution<double> swap_yaw(-std::numbers::pi, std::numbers::pi);
         for (size_t i = 0; i < pieces.size() && pieces.size() >= 2; ++i)
             for (int k = 0; k < arm_swaps; ++k) {
                 size_t j = swap_rng() % (pieces.size() - 1);
