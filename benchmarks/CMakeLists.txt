@@ -1,7 +1,7 @@
 file(GLOB INTENTBODY_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(INTENTBODY_BENCH_SOURCES)
   add_executable(intentbody_bench ${INTENTBODY_BENCH_SOURCES})
-  target_link_libraries(intentbody_bench PRIVATE IntentBody::inference benchmark::benchmark OpenXR::openxr_loader OpenXR::headers)
+  target_link_libraries(intentbody_bench PRIVATE IntentBody::estimator IntentBody::training IntentBody::xr benchmark::benchmark OpenXR::openxr_loader)
   if(TARGET XrApiLayer_intentbody AND TARGET intentbody_mock_runtime)  # bench_layer_overhead.cpp runs both
     add_dependencies(intentbody_bench XrApiLayer_intentbody intentbody_mock_runtime)
   endif()

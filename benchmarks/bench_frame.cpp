@@ -19,7 +19,8 @@
 
 #include "bench_models.h"
 #include "bench_motion.h"
-#include "inference/estimator.h"
+#include "estimator/estimator.h"
+#include "training/random_model.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "layer/body_tracking_ext.h"
+#include "xr/body_tracking_ext.h"
 
 namespace {
 

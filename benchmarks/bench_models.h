@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "inference/model_file.h"
+#include "estimator/model_file.h"
 
 namespace intentbody {
 

@@ -2,8 +2,8 @@
 #pragma once
 #include <cmath>
 
-#include "inference/rotation.h"
-#include "inference/tracking.h"
+#include "estimator/rotation.h"
+#include "estimator/tracking.h"
 
 namespace intentbody {
 

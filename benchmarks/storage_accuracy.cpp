@@ -15,9 +15,10 @@
 
 #include "bench_models.h"
 #include "bench_motion.h"
-#include "inference/estimator.h"
-#include "inference/model_file.h"
-#include "inference/pose_codec.h"
+#include "estimator/estimator.h"
+#include "estimator/model_file.h"
+#include "estimator/pose_codec.h"
+#include "training/random_model.h"
 
 using namespace intentbody;
 

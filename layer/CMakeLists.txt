@@ -16,7 +16,8 @@ target_include_directories(XrApiLayer_intentbody PRIVATE ${CMAKE_CURRENT_SOURCE_
 if(NOT MSVC)
   target_compile_options(XrApiLayer_intentbody PRIVATE -Wno-missing-field-initializers)
 endif()
-target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::inference OpenXR::headers Threads::Threads ${CMAKE_DL_LIBS})
+# The estimator is the only project library the layer links (tests/layer checks the link line).
+target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::estimator IntentBody::xr Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(XrApiLayer_intentbody PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
 set_target_properties(XrApiLayer_intentbody PROPERTIES

@@ -4,7 +4,7 @@
 // nothing is written outside the app's arrays.
 #include <cstring>
 
-#include "layer/body_tracking_ext.h"
+#include "xr/body_tracking_ext.h"
 #include "layer/body_tracking_session.h"
 #include "layer/guard.h"
 #include "layer/instance.h"

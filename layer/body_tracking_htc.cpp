@@ -1,7 +1,7 @@
 // XR_HTC_body_tracking served by the layer: 26 joints, the same body as the FB endpoints. The
 // skeleton is reported in the app's base space (standing where the body is) and only for a
 // skeletonGenerationId this session has handed out, as the spec requires.
-#include "layer/body_tracking_ext.h"
+#include "xr/body_tracking_ext.h"
 #include "layer/body_tracking_session.h"
 #include "layer/guard.h"
 #include "layer/instance.h"

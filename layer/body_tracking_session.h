@@ -10,7 +10,7 @@
 #include <memory>
 #include <mutex>
 
-#include "layer/body_tracking_ext.h"
+#include "xr/body_tracking_ext.h"
 #include "layer/estimator_worker.h"
 #include "layer/joint_map.h"
 

@@ -17,9 +17,9 @@ struct Config {
     std::string model;                // model file (.safetensors); "" = none
     std::string mode = "seated-intent";  // "seated-intent" | "standing-direct"
     double user_height_m = 1.70;      // 0.5 .. 3.0
-    std::string weights = "fp32";     // weight storage: "fp32" | "bf16" | "int8" (inference/network.h)
-    double smoothing = 0.5;           // 0 .. 1 (0 = none): One-Euro strength (inference/body_fit.h)
-    bool foot_lock = true;            // planted feet stay put (inference/body_fit.h FootLock)
+    std::string weights = "fp32";     // weight storage: "fp32" | "bf16" | "int8" (estimator/network.h)
+    double smoothing = 0.5;           // 0 .. 1 (0 = none): One-Euro strength (estimator/body_fit.h)
+    bool foot_lock = true;            // planted feet stay put (estimator/body_fit.h FootLock)
     // Body-tracking extensions the layer serves (names as in the registry).
     std::vector<std::string> extensions = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body",
                                            "XR_HTC_body_tracking"};

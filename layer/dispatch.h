@@ -2,7 +2,7 @@
 #pragma once
 #include <openxr/openxr.h>
 
-#include "layer/xr_functions.h"
+#include "xr/core_functions.h"
 
 namespace intentbody {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <exception>
 
-#include "inference/estimator.h"
+#include "estimator/estimator.h"
 #include "layer/log.h"
 #include "layer/platform.h"
 

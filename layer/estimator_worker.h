@@ -1,5 +1,5 @@
 // The estimator off the app's threads. One worker per session: a thread reads the session's
-// tracking buffer, runs the Estimator (inference/estimator.h; it also smooths the body and, in
+// tracking buffer, runs the Estimator (estimator/estimator.h; it also smooths the body and, in
 // standing-direct mode, fits head and hands to the tracked points) and publishes the latest two
 // body frames in a seqlock. locate() - called from
 // any app thread, any number at once - copies them without locks or allocation and interpolates,
@@ -17,9 +17,9 @@
 #include <thread>
 #include <vector>
 
-#include "inference/model.h"
-#include "inference/network.h"
-#include "inference/skeleton.h"
+#include "estimator/model.h"
+#include "estimator/network.h"
+#include "estimator/skeleton.h"
 #include "layer/joint_map.h"
 #include "layer/tracking_buffer.h"
 
@@ -28,7 +28,7 @@ namespace intentbody::layer {
 struct WorkerOptions {
     std::string model_path;           // .safetensors; "" = no model (inactive)
     bool seated = true;               // seated-intent (true) or standing-direct
-    // EstimatorOptions (inference/estimator.h) of the same names:
+    // EstimatorOptions (estimator/estimator.h) of the same names:
     bool hands_follow_controllers = true;  // standing-direct only: wrists on the controllers
     float user_height_m = 0.f;        // 0 = the model's skeleton as is
     float smoothing = 0.f;            // 0 = off, (0, 1] = One-Euro, stronger towards 1

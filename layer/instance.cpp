@@ -6,7 +6,7 @@
 #include <string>
 
 #include "layer/guard.h"
-#include "layer/loader_interfaces.h"
+#include "xr/loader_interfaces.h"
 #include "layer/platform.h"
 #include "layer/registry.h"
 #include "layer/session.h"

@@ -1,8 +1,9 @@
 #include "layer/joint_map.h"
 
 #include <cmath>
+#include <numbers>
 
-#include "layer/body_tracking_ext.h"
+#include "xr/body_tracking_ext.h"
 
 namespace intentbody::layer {
 namespace {
@@ -10,7 +11,7 @@ namespace {
 using Eigen::Quaternionf;
 using Eigen::Vector3f;
 
-constexpr float kDeg = 3.14159265358979f / 180.f;
+constexpr float kDeg = std::numbers::pi_v<float> / 180.f;
 constexpr float kDefaultAvatarHeight = 1.75f;  // the hand below is sized for this avatar
 
 // ---- The neutral hand -------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-// From the 25-joint avatar (inference/skeleton.h) to the joint sets apps ask for:
+// From the 25-joint avatar (estimator/skeleton.h) to the joint sets apps ask for:
 // XR_FB_body_tracking (70), XR_META_body_tracking_full_body (84) and XR_HTC_body_tracking (26).
 // Every target joint is one rule over the avatar's world poses:
 //   position    = lerp(p[a], p[b], t) + q[a] * offset
@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "inference/skeleton.h"
+#include "estimator/skeleton.h"
 
 namespace intentbody::layer {
 

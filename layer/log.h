@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "inference/text_util.h"  // INTENTBODY_PRINTF
+#include "estimator/text_util.h"  // INTENTBODY_PRINTF
 
 namespace intentbody {
 

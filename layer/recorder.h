@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "inference/recording.h"
+#include "estimator/recording.h"
 #include "layer/tracking_buffer.h"
 
 namespace intentbody {

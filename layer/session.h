@@ -6,7 +6,7 @@
 #include <atomic>
 #include <memory>
 
-#include "inference/tracking.h"
+#include "estimator/tracking.h"
 #include "layer/tracking_buffer.h"
 
 namespace intentbody {

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <type_traits>
 
-#include "inference/tracking.h"
+#include "estimator/tracking.h"
 
 namespace intentbody {
 

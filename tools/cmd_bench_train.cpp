@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "cli.h"
-#include "inference/train_lstm.h"
-#include "inference/train_rng.h"
+#include "training/train_lstm.h"
+#include "training/train_rng.h"
 
 #ifdef _WIN32
 #define INTENTBODY_POPEN _popen

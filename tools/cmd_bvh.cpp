@@ -6,8 +6,8 @@
 #include <map>
 
 #include "cli.h"
-#include "inference/bvh.h"
-#include "inference/retarget.h"
+#include "motion/bvh.h"
+#include "motion/retarget.h"
 
 namespace {
 namespace fs = std::filesystem;

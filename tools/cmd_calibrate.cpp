@@ -1,13 +1,13 @@
 // intentbody calibrate --recording REC.csv [--config CONFIG.json] [--json]
 // The user's height from a recording of them standing upright and still, looking ahead
-// (inference/calibration.h); --config writes it to a layer config file as "user_height_m".
+// (motion/calibration.h); --config writes it to a layer config file as "user_height_m".
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
 
 #include "cli.h"
-#include "inference/calibration.h"
+#include "motion/calibration.h"
 
 namespace {
 

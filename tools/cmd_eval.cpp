@@ -1,18 +1,18 @@
 // intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline]
 // Runs every clip through the streaming estimator exactly as the layer does and prints MPJPE for
 // the creator group vs the others, per motion class and per operator, MPJRE, jitter and foot
-// sliding (inference/eval.h). --baseline evaluates the model's mean pose instead (its networks'
+// sliding (evaluation/eval.h). --baseline evaluates the model's mean pose instead (its networks'
 // output fixed at the training mean), the trivial reference a model must beat.
-// The estimator's post-processing (EstimatorOptions, inference/estimator.h) defaults to what the
+// The estimator's post-processing (EstimatorOptions, estimator/estimator.h) defaults to what the
 // layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik and
 // --no-foot-lock change it, to tune it.
 #include <cstdio>
 #include <stdexcept>
 
 #include "cli.h"
-#include "inference/eval.h"
-#include "inference/train_clips.h"
-#include "inference/train_model.h"
+#include "evaluation/eval.h"
+#include "training/train_clips.h"
+#include "training/train_model.h"
 
 namespace {
 

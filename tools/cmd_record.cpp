@@ -4,10 +4,10 @@
 #include <filesystem>
 
 #include "cli.h"
-#include "inference/bvh.h"
-#include "inference/dataset.h"
-#include "inference/recording.h"
-#include "inference/retarget.h"
+#include "motion/bvh.h"
+#include "motion/dataset.h"
+#include "estimator/recording.h"
+#include "motion/retarget.h"
 
 namespace {
 namespace fs = std::filesystem;

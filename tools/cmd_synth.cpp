@@ -10,13 +10,13 @@
 #include <set>
 
 #include "cli.h"
-#include "inference/bvh.h"
-#include "inference/dataset.h"
-#include "inference/motion_library.h"
-#include "inference/operator_sim.h"
-#include "inference/retarget.h"
-#include "inference/rotation.h"
-#include "inference/text_util.h"
+#include "motion/bvh.h"
+#include "motion/dataset.h"
+#include "motion/motion_library.h"
+#include "motion/operator_sim.h"
+#include "motion/retarget.h"
+#include "estimator/rotation.h"
+#include "estimator/text_util.h"
 
 namespace {
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 // intentbody train --data DIR|builtin:MODE[:N[:SEED]] [--config train.json] --out MODEL.safetensors
 //                  [--checkpoint FILE | --no-checkpoint] [--quiet]
 // Trains the pose network (operator features -> target joint rotations) and the root network
-// (target rotations -> target root steps), see inference/train_model.h and docs/training.md.
+// (target rotations -> target root steps), see training/train_model.h and docs/training.md.
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "cli.h"
-#include "inference/model_file.h"
-#include "inference/text_util.h"
-#include "inference/train_clips.h"
-#include "inference/train_model.h"
+#include "estimator/model_file.h"
+#include "estimator/text_util.h"
+#include "training/train_clips.h"
+#include "training/train_model.h"
 
 namespace {
 

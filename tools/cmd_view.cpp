@@ -11,11 +11,11 @@
 #include <stdexcept>
 
 #include "cli.h"
-#include "inference/estimator.h"
-#include "inference/model.h"
-#include "inference/recording.h"
-#include "inference/retarget.h"
-#include "inference/text_util.h"
+#include "estimator/estimator.h"
+#include "estimator/model.h"
+#include "estimator/recording.h"
+#include "motion/retarget.h"
+#include "estimator/text_util.h"
 #include "sheet_svg.h"
 
 namespace {

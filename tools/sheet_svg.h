@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "inference/tracking.h"
+#include "estimator/tracking.h"
 
 namespace intentbody::sheet {
 

@@ -1,47 +1,55 @@
-# Layer tests: unit tests (config, recording CSV, tracking buffer) and integration tests that run
-# the test app through the real loader with the layer as an implicit layer against the mock.
-add_executable(intentbody_test_app test_app.cpp)
-target_link_libraries(intentbody_test_app PRIVATE OpenXR::openxr_loader OpenXR::headers)
-if(NOT MSVC)
-  target_compile_options(intentbody_test_app PRIVATE -Wno-missing-field-initializers)
-endif()
+# Layer tests. Unit tests compile the layer sources they test (config, recorder, joint map, the
+# estimator worker, the tracking buffer); integration tests run apps through the real loader with
+# the layer found as an implicit layer, against the mock runtime.
 
-set(INTENTBODY_LAYER_SRC ${INTENTBODY_SOURCE_DIR}/layer)
-intentbody_add_test(intentbody_layer_app_tests
-  SOURCES test_layer_app.cpp app_harness.cpp process.cpp script_check.cpp
-  LIBS IntentBody::inference)
-target_include_directories(intentbody_layer_app_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
-# The app test needs the layer, its manifests, the mock runtime and the test app built.
-add_dependencies(intentbody_layer_app_tests XrApiLayer_intentbody intentbody_mock_runtime intentbody_test_app)
-
-intentbody_add_test(intentbody_layer_unit_tests
-  SOURCES test_config.cpp test_recording.cpp test_tracking_buffer.cpp process.cpp
+intentbody_add_test(layer_unit_tests
+  SOURCES config_test.cpp recording_test.cpp tracking_buffer_test.cpp
           ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
           ${INTENTBODY_LAYER_SRC}/recorder.cpp
-  LIBS IntentBody::inference Threads::Threads ${CMAKE_DL_LIBS})
-target_include_directories(intentbody_layer_unit_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
-target_compile_definitions(intentbody_layer_unit_tests PRIVATE
+  LIBS IntentBody::estimator intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(layer_unit_tests PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
 
-intentbody_add_test(intentbody_hello_xr_tests
-  SOURCES test_hello_xr.cpp app_harness.cpp process.cpp script_check.cpp
-  LIBS IntentBody::inference)
-target_include_directories(intentbody_hello_xr_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
-add_dependencies(intentbody_hello_xr_tests XrApiLayer_intentbody intentbody_mock_runtime)
+intentbody_add_test(layer_joint_map_tests
+  SOURCES joint_map_test.cpp ${INTENTBODY_LAYER_SRC}/joint_map.cpp
+  LIBS IntentBody::estimator IntentBody::xr)
 
-intentbody_add_test(intentbody_app_pattern_tests
-  SOURCES test_app_patterns.cpp app_harness.cpp process.cpp
-  LIBS IntentBody::inference)
-target_include_directories(intentbody_app_pattern_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
-add_dependencies(intentbody_app_pattern_tests XrApiLayer_intentbody intentbody_mock_runtime intentbody_test_app)
+intentbody_add_test(layer_worker_tests
+  SOURCES estimator_worker_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
+          ${INTENTBODY_LAYER_SRC}/estimator_worker.cpp ${INTENTBODY_LAYER_SRC}/joint_map.cpp
+          ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
+  LIBS IntentBody::estimator IntentBody::training IntentBody::xr ${CMAKE_DL_LIBS})
 
-# The layer's code linked in-process (over a fake next layer) to check its per-frame path.
+# The layer's entry points called in process with hand-built loader structs (no loader).
 file(GLOB INTENTBODY_LAYER_ALL_SOURCES CONFIGURE_DEPENDS ${INTENTBODY_LAYER_SRC}/*.cpp)
-intentbody_add_test(intentbody_layer_hot_path_tests
-  SOURCES test_layer_hot_path.cpp process.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
-  LIBS IntentBody::inference OpenXR::headers Threads::Threads ${CMAKE_DL_LIBS})
-target_include_directories(intentbody_layer_hot_path_tests PRIVATE ${INTENTBODY_SOURCE_DIR})
-target_compile_definitions(intentbody_layer_hot_path_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
-if(NOT MSVC)
-  target_compile_options(intentbody_layer_hot_path_tests PRIVATE -Wno-missing-field-initializers)
+intentbody_add_test(layer_hot_path_tests
+  SOURCES layer_hot_path_test.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
+  LIBS IntentBody::estimator IntentBody::training IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(layer_hot_path_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
+
+# Through the real loader, in process: body tracking, its allocations.
+function(layer_through_loader target)
+  add_dependencies(${target} XrApiLayer_intentbody intentbody_mock_runtime)
+endfunction()
+intentbody_add_test(layer_loader_tests
+  SOURCES loader_test.cpp
+  LIBS intentbody_test_xr_app)
+layer_through_loader(layer_loader_tests)
+intentbody_add_test(layer_loader_alloc_tests
+  SOURCES loader_alloc_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
+  LIBS intentbody_test_xr_app ${CMAKE_DL_LIBS})
+layer_through_loader(layer_loader_alloc_tests)
+
+# Through the real loader, as child processes: the test app, hello_xr, app patterns.
+foreach(t layer_app hello_xr app_patterns)
+  intentbody_add_test(layer_${t}_tests SOURCES ${t}_test.cpp LIBS intentbody_test_app_harness)
+  add_dependencies(layer_${t}_tests XrApiLayer_intentbody intentbody_mock_runtime intentbody_test_app)
+endforeach()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(body_tracking_bench bench_body_tracking.cpp)
+  target_link_libraries(body_tracking_bench PRIVATE benchmark::benchmark intentbody_test_xr_app)
+  target_compile_definitions(body_tracking_bench PRIVATE INTENTBODY_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  layer_through_loader(body_tracking_bench)
 endif()

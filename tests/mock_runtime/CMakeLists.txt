@@ -3,7 +3,7 @@
 file(GLOB MOCK_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(intentbody_mock_runtime MODULE ${MOCK_RUNTIME_SOURCES})
 target_include_directories(intentbody_mock_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${INTENTBODY_SOURCE_DIR})
-target_link_libraries(intentbody_mock_runtime PRIVATE IntentBody::inference OpenXR::headers Threads::Threads)
+target_link_libraries(intentbody_mock_runtime PRIVATE IntentBody::estimator IntentBody::xr Threads::Threads)
 set_target_properties(intentbody_mock_runtime PROPERTIES
   PREFIX "lib"
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

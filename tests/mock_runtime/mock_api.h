@@ -9,7 +9,7 @@
 // clang-format on
 #endif
 
-#include "layer/xr_functions.h"
+#include "xr/core_functions.h"
 #include "mock_state.h"
 
 // The core list is the one the layer's dispatch table uses (a plain list of OpenXR 1.0 names, no

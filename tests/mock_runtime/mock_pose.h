@@ -4,7 +4,7 @@
 
 #include <Eigen/Geometry>
 
-#include "inference/tracking.h"
+#include "estimator/tracking.h"
 
 namespace mock {
 

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "layer/loader_interfaces.h"
+#include "xr/loader_interfaces.h"
 #include "mock_api.h"
 #include "mock_state.h"
 

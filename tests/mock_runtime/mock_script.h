@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "inference/recording.h"
+#include "estimator/recording.h"
 
 namespace mock {
 

@@ -1,4 +1,4 @@
-// Height calibration (inference/calibration.h) and `intentbody calibrate`.
+// Height calibration (motion/calibration.h) and `intentbody calibrate`.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -8,12 +8,12 @@
 #include <limits>
 #include <random>
 
-#include "inference/calibration.h"
-#include "inference/motion_library.h"
-#include "inference/operator_sim.h"
-#include "inference/skeleton.h"
+#include "motion/calibration.h"
+#include "motion/motion_library.h"
+#include "motion/operator_sim.h"
+#include "estimator/skeleton.h"
 #include "layer/config.h"
-#include "tests/layer/process.h"
+#include "support/process.h"
 
 using namespace intentbody;
 namespace ts = testing_support;

@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "tests/layer/process.h"
+#include "support/process.h"
 
 namespace {
 namespace ts = testing_support;

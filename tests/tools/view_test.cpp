@@ -4,13 +4,13 @@
 #include <cctype>
 #include <filesystem>
 
-#include "inference/bvh.h"
-#include "inference/motion_library.h"
-#include "inference/operator_sim.h"
-#include "inference/retarget.h"
+#include "motion/bvh.h"
+#include "motion/motion_library.h"
+#include "motion/operator_sim.h"
+#include "motion/retarget.h"
 #include "sheet_svg.h"
 #include "tools/demo_client/fb_joint_side.h"
-#include "tests/layer/process.h"
+#include "support/process.h"
 
 using namespace intentbody;
 namespace ts = testing_support;

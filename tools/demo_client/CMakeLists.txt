@@ -2,7 +2,7 @@
 # through the loader, the layer and the mock runtime.
 file(GLOB INTENTBODY_DEMO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(intentbody-demo ${INTENTBODY_DEMO_SOURCES})
-target_link_libraries(intentbody-demo PRIVATE IntentBody::inference intentbody_sheet OpenXR::openxr_loader OpenXR::headers)
+target_link_libraries(intentbody-demo PRIVATE IntentBody::estimator IntentBody::xr intentbody_sheet OpenXR::openxr_loader)
 set_target_properties(intentbody-demo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
 if(NOT MSVC)
   target_compile_options(intentbody-demo PRIVATE -Wno-missing-field-initializers)

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "inference/estimator.h"
-#include "inference/model.h"
-#include "inference/recording.h"
+#include "estimator/estimator.h"
+#include "estimator/model.h"
+#include "estimator/recording.h"
 #include "fb_joint_side.h"
 #include "sheet_svg.h"
 
@@ -41,14 +41,12 @@ bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, con
                        ClientOptions* opt) {
     out_dir_ = out_dir;
     fs::create_directories(out_dir);
-    std::string path = model.empty() ? newest_shipped_model() : model;
+    const std::string path = model.empty() ? newest_shipped_model() : model;
     if (path.empty()) {
-        path = (fs::path(out_dir) / "random-model.safetensors").string();
-        intentbody::save_model(path, intentbody::random_model(256, 1));
-        model_note_ = "RANDOM model (no trained model in models/): the avatar moves but does not follow the user";
-    } else {
-        model_note_ = "model " + path;
+        std::fprintf(stderr, "demo: no model given and none in %s/models/: pass --model FILE\n", INTENTBODY_SOURCE_DIR);
+        return false;
     }
+    model_note_ = "model " + path;
     std::string use_mode = mode;
     if (use_mode.empty()) {  // the mode the model was trained for, else seated-intent
         try {

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <vector>
 
-#include "layer/body_tracking_ext.h"
+#include "xr/body_tracking_ext.h"
 
 namespace body_client {
 

@@ -3,7 +3,7 @@
 #pragma once
 #include <cstdio>
 
-#include "inference/recording.h"
+#include "estimator/recording.h"
 
 namespace demo {
 

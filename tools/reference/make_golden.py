@@ -1,9 +1,9 @@
 #!/usr/bin/python3
-"""PyTorch reference for the C++ estimator networks (inference/network.h).
+"""PyTorch reference for the C++ estimator networks (estimator/network.h).
 
 Builds the pose network (features -> nn.LSTM(H) -> nn.Linear -> pose) and the root network
 (pose -> nn.LSTM(H) -> nn.Linear -> 3) with torch.nn modules, fills them with seed-regenerable
-weights (splitmix64, mirrored by tests/inference/seeded_model.h), streams T frames through them
+weights (splitmix64, mirrored by tests/support/lstm_reference.h), streams T frames through them
 (the root network is fed the pose network's output, as at run time), and writes:
   <name>.golden.safetensors : input [T, in], pose_output [T, pose], root_output [T, 3]
   <name>.safetensors        : the model itself in the IntentBody model format (unless --no-model),
@@ -139,7 +139,7 @@ def main():
             for prefix, net in (("pose", pose.float()), ("root", root.float())):
                 for name, t in net.state_dict().items():
                     tensors[f"{prefix}.{name}"] = t.numpy()
-            # Reference frames the loader replays (inference/model_file.h): PyTorch's own outputs.
+            # Reference frames the loader replays (estimator/model_file.h): PyTorch's own outputs.
             tensors["check.input"] = x[:4, 0].numpy()
             tensors["check.pose_output"] = np.stack(pose_out[:4]).astype(np.float32)
             tensors["check.root_output"] = np.stack(root_out[:4]).astype(np.float32)

@@ -1,0 +1,247 @@
+#include "estimator/body_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace intentbody {
+
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+FitJoints::FitJoints(const Skeleton& s) {
+    head = s.index_of("Head");
+    const char* arms[2] = {"LeftArm", "RightArm"};
+    const char* forearms[2] = {"LeftForeArm", "RightForeArm"};
+    const char* hands[2] = {"LeftHand", "RightHand"};
+    const char* shoulders[2] = {"LeftShoulder", "RightShoulder"};
+    const char* up_legs[2] = {"LeftUpLeg", "RightUpLeg"};
+    const char* legs[2] = {"LeftLeg", "RightLeg"};
+    const char* feet[2] = {"LeftFoot", "RightFoot"};
+    const char* toes[2] = {"LeftToeBase", "RightToeBase"};
+    const char* toe_ends[2] = {"LeftToe_End", "RightToe_End"};
+    for (int k = 0; k < 2; ++k) {
+        up_leg[k] = s.index_of(up_legs[k]);
+        leg[k] = s.index_of(legs[k]);
+        foot[k] = s.index_of(feet[k]);
+        toe[k] = s.index_of(toes[k]);
+        toe_end[k] = s.index_of(toe_ends[k]);
+        if (up_leg[k] < 0 || leg[k] < 0 || foot[k] < 0 || toe[k] < 0 || s.parents[size_t(leg[k])] != up_leg[k] ||
+            s.parents[size_t(foot[k])] != leg[k] || s.parents[size_t(toe[k])] != foot[k])
+            up_leg[k] = leg[k] = foot[k] = toe[k] = -1;
+        if (toe[k] < 0 || (toe_end[k] >= 0 && s.parents[size_t(toe_end[k])] != toe[k])) toe_end[k] = -1;
+        arm[k] = s.index_of(arms[k]);
+        forearm[k] = s.index_of(forearms[k]);
+        hand[k] = s.index_of(hands[k]);
+        // The chain must be arm -> forearm -> hand for two-bone IK.
+        if (arm[k] < 0 || forearm[k] < 0 || hand[k] < 0 || s.parents[size_t(forearm[k])] != arm[k] ||
+            s.parents[size_t(hand[k])] != forearm[k])
+            arm[k] = forearm[k] = hand[k] = -1;
+        // The clavicle helps only when the skeleton has one as the arm's parent (LeftShoulder -> LeftArm).
+        shoulder[k] = s.index_of(shoulders[k]);
+        if (arm[k] < 0 || shoulder[k] < 0 || s.parents[size_t(arm[k])] != shoulder[k]) shoulder[k] = -1;
+    }
+}
+
+Vector3f head_joint_target(const Pose& hmd, float scale) {
+    return hmd.position - hmd.orientation * (hmd_offset() * scale);
+}
+
+Vector3f wrist_target(const Pose& c, bool left, float scale) {
+    return c.position - c.orientation * (grip_offset(left) * scale);
+}
+
+Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool vertical, const FitJoints& j,
+                     BodyFrame* body) {
+    if (j.head < 0 || j.head >= body->joint_count || !(in.flags & kHeadValid)) return Vector3f::Zero();
+    Vector3f d = (head_joint_target(in.head, scale) - body->positions[size_t(j.head)]) * amount;
+    if (!vertical) d.y() = 0.f;
+    if (!d.allFinite()) return Vector3f::Zero();
+    for (int k = 0; k < body->joint_count; ++k) body->positions[size_t(k)] += d;
+    return d;
+}
+
+namespace {
+
+// Two-bone IK: moves joint c (child of b, child of a) to `target`, keeping |ab|, |bc| and the plane
+// of the bend; returns the new b and c and the rotations applied to the bones ab and bc.
+struct TwoBone {
+    Vector3f b, c;
+    Quaternionf upper, lower;
+};
+bool two_bone(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, TwoBone* out) {
+    const float l1 = (b - a).norm(), l2 = (c - b).norm();
+    const Vector3f to_target = target - a;
+    float d = to_target.norm();
+    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return false;
+    const Vector3f u = to_target / d;
+    d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
+    Vector3f v = (b - a) - u * u.dot(b - a);  // bend direction, orthogonal to the reach line
+    if (v.norm() < 1e-5f) v = u.unitOrthogonal();
+    v.normalize();
+    const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
+    out->b = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
+    out->c = a + d * u;
+    out->upper = Quaternionf::FromTwoVectors(b - a, out->b - a);
+    out->lower = Quaternionf::FromTwoVectors(out->upper * (c - b), out->c - out->b) * out->upper;
+    return true;
+}
+
+// Out of the arm's reach, the clavicle turns the shoulder joint towards the target, by the least
+// angle that brings the target within reach and at most kMaxClavicleTurnRad (people shrug and
+// reach forward with the shoulder; the spine stays as estimated).
+constexpr float kMaxClavicleTurnRad = 0.45f;  // about 26 degrees
+
+void turn_clavicle(BodyFrame* s, int clavicle, int arm, int forearm, int hand, const Vector3f& target) {
+    auto& P = s->positions;
+    auto& Q = s->orientations;
+    const Vector3f pivot = P[size_t(clavicle)];
+    const float reach = (P[size_t(forearm)] - P[size_t(arm)]).norm() + (P[size_t(hand)] - P[size_t(forearm)]).norm();
+    if (!((target - P[size_t(arm)]).norm() > reach)) return;
+    const Vector3f a = P[size_t(arm)] - pivot, t = target - pivot;
+    const float c = a.norm(), tn = t.norm();
+    Vector3f axis = a.cross(t);
+    if (!(c > 1e-4f) || !(tn > 1e-4f) || !(axis.norm() > 1e-6f)) return;
+    axis.normalize();
+    const float phi = std::acos(std::clamp(a.dot(t) / (c * tn), -1.f, 1.f));
+    // |target - a'| = reach where a' is `a` turned by theta towards t: cos(phi - theta) = k.
+    const float k = (tn * tn + c * c - reach * reach) / (2.f * c * tn);
+    const float theta = std::min({kMaxClavicleTurnRad, phi, k >= 1.f ? phi : phi - std::acos(std::max(k, -1.f))});
+    if (!(theta > 0.f)) return;
+    const Quaternionf turn(Eigen::AngleAxisf(theta, axis));
+    for (int j : {clavicle, arm, forearm, hand}) {
+        P[size_t(j)] = pivot + turn * (P[size_t(j)] - pivot);
+        Q[size_t(j)] = (turn * Q[size_t(j)]).normalized();
+    }
+}
+
+void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, const Vector3f& target,
+                const Quaternionf& controller) {
+    auto& P = s->positions;
+    auto& Q = s->orientations;
+    if (clavicle >= 0) turn_clavicle(s, clavicle, arm, forearm, hand, target);
+    TwoBone r;
+    if (!two_bone(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, &r)) return;
+    Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
+    Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
+    // A controller's orientation is its wrist's (skeleton.h): the hand turns as the controller does.
+    const bool unit = std::fabs(controller.squaredNorm() - 1.f) < 1e-2f && controller.coeffs().allFinite();
+    Q[size_t(hand)] = unit ? controller.normalized() : (r.lower * Q[size_t(hand)]).normalized();
+    P[size_t(forearm)] = r.b;
+    P[size_t(hand)] = r.c;
+}
+
+}  // namespace
+
+void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body) {
+    const Pose* c[2] = {&in.left, &in.right};
+    const uint32_t valid[2] = {kLeftValid, kRightValid};
+    for (int k = 0; k < 2; ++k)
+        if ((in.flags & valid[k]) && j.hand[k] >= 0 && j.hand[k] < body->joint_count)
+            reach_hand(body, j.shoulder[k], j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale),
+                       c[k]->orientation);
+}
+
+void FootLock::reset() {
+    for (Foot& f : feet_) f = Foot{};
+}
+
+void FootLock::apply(const FitJoints& j, float scale, float dt, BodyFrame* body) {
+    auto& P = body->positions;
+    auto& Q = body->orientations;
+    const float ease = dt > 0.f && opt_.release_s > 0.f ? dt / opt_.release_s : 1.f;
+    for (int k = 0; k < 2; ++k) {
+        Foot& f = feet_[k];
+        if (j.toe[k] < 0 || j.toe[k] >= body->joint_count) continue;
+        const Vector3f toe = P[size_t(j.toe[k])];
+        const float speed = f.have_prev && dt > 0.f ? Vector3f(toe - f.prev_toe).cwiseProduct(Vector3f(1, 0, 1)).norm() / dt
+                                                    : 0.f;
+        f.prev_toe = toe;
+        f.have_prev = true;
+        const bool contact = toe.y() < opt_.contact_height_m * scale && speed < opt_.contact_speed_m_s;
+        Vector3f want = Vector3f::Zero();
+        if (f.pinned) {
+            want = f.pin - toe;
+            want.y() = 0.f;
+            if (!(toe.y() < opt_.contact_height_m * scale) || want.norm() > opt_.release_m * scale) f.pinned = false;
+        }
+        if (!f.pinned && contact && f.weight <= 0.f) {  // a new contact, once the last one has eased out
+            f.pinned = true;
+            f.pin = toe;
+            want = Vector3f::Zero();
+        }
+        if (f.pinned) {
+            f.weight = 1.f;
+            f.offset = want;
+        } else {
+            f.weight = std::max(0.f, f.weight - ease);
+        }
+        const Vector3f d = f.offset * f.weight;
+        if (!(d.squaredNorm() > 1e-10f) || !d.allFinite()) continue;
+        // Thigh and shin bend so the ankle moves by d; the foot keeps its orientation and moves along.
+        const int hip = j.up_leg[k], knee = j.leg[k], ankle = j.foot[k];
+        TwoBone r;
+        if (!two_bone(P[size_t(hip)], P[size_t(knee)], P[size_t(ankle)], P[size_t(ankle)] + d, &r)) continue;
+        const Vector3f moved = r.c - P[size_t(ankle)];
+        Q[size_t(hip)] = (r.upper * Q[size_t(hip)]).normalized();
+        Q[size_t(knee)] = (r.lower * Q[size_t(knee)]).normalized();
+        P[size_t(knee)] = r.b;
+        P[size_t(ankle)] = r.c;
+        P[size_t(j.toe[k])] += moved;
+        if (j.toe_end[k] >= 0) P[size_t(j.toe_end[k])] += moved;
+    }
+}
+
+void OneEuro::configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {
+    min_cutoff_ = min_cutoff_hz;
+    beta_ = beta;
+    d_cutoff_ = d_cutoff_hz;
+    started_ = false;
+}
+
+float OneEuro::filter(float x, float dt) {
+    auto alpha = [dt](float cutoff) {
+        const float tau = 1.f / (2.f * std::numbers::pi_v<float> * cutoff);
+        return 1.f / (1.f + tau / dt);
+    };
+    if (!started_ || !(dt > 0.f)) {
+        started_ = true;
+        x_ = x;
+        dx_ = 0.f;
+        return x;
+    }
+    const float dx = (x - x_) / dt;
+    dx_ += alpha(d_cutoff_) * (dx - dx_);
+    x_ += alpha(min_cutoff_ + beta_ * std::fabs(dx_)) * (x - x_);
+    return x_;
+}
+
+BodySmoother::BodySmoother(float strength) : enabled_(strength > 0.f) {
+    const float min_cutoff = 8.f * std::pow(0.05f, std::min(strength, 1.f));
+    for (auto& f : p_) f.configure(min_cutoff, 0.5f, 1.f);
+    for (auto& f : q_) f.configure(min_cutoff, 0.5f, 1.f);
+}
+
+void BodySmoother::reset() {
+    for (auto& f : p_) f.reset();
+    for (auto& f : q_) f.reset();
+    have_prev_ = false;
+}
+
+void BodySmoother::apply(BodyFrame* body, float dt) {
+    if (!enabled_) return;
+    for (int j = 0; j < body->joint_count; ++j) {
+        const size_t J = size_t(j);
+        Vector3f& p = body->positions[J];
+        for (int c = 0; c < 3; ++c) p[c] = p_[3 * J + size_t(c)].filter(p[c], dt);
+        Quaternionf q = body->orientations[J];
+        if (have_prev_ && q.dot(prev_q_[J]) < 0.f) q.coeffs() = -q.coeffs();
+        for (int c = 0; c < 4; ++c) q.coeffs()[c] = q_[4 * J + size_t(c)].filter(q.coeffs()[c], dt);
+        const float n = q.norm();
+        q = n > 1e-6f ? Quaternionf(q.coeffs() / n) : Quaternionf::Identity();
+        body->orientations[J] = prev_q_[J] = q;
+    }
+    have_prev_ = true;
+}
+
+}  // namespace intentbody

@@ -1,0 +1,114 @@
+// What the estimator does to a body after forward kinematics, so the layer and the evaluator see
+// the same body: smoothing it (One-Euro), fitting it to the tracked points (standing-direct: the
+// avatar's head under the headset, its wrists on the controllers) and to the floor (planted feet
+// stay put). All in the input samples'
+// world (base space); tracker mounts as in skeleton.h. No allocation anywhere here.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+
+#include "estimator/skeleton.h"
+#include "estimator/tracking.h"
+
+namespace intentbody {
+
+inline constexpr int kMaxBodyJoints = 25;
+
+// One estimated body. World = the base space of the input samples (metres, +Y up, floor y = 0).
+struct BodyFrame {
+    double t = 0.0;  // model-grid time, same clock as the input samples
+    bool valid = false;
+    int joint_count = 0;
+    std::array<Eigen::Vector3f, kMaxBodyJoints> positions;
+    std::array<Eigen::Quaternionf, kMaxBodyJoints> orientations;  // world orientations
+};
+
+// The joints fitting needs, looked up by name in the estimator's skeleton (-1 when absent: that
+// fit is skipped).
+struct FitJoints {
+    int head = -1;
+    int arm[2] = {-1, -1}, forearm[2] = {-1, -1}, hand[2] = {-1, -1};  // [0] left, [1] right
+    int shoulder[2] = {-1, -1};  // the clavicle (Left/RightShoulder), when it is the arm's parent
+    int up_leg[2] = {-1, -1}, leg[2] = {-1, -1}, foot[2] = {-1, -1}, toe[2] = {-1, -1};
+    int toe_end[2] = {-1, -1};  // optional
+    explicit FitJoints(const Skeleton& s);
+};
+
+// Where the avatar's Head joint must be for the tracked headset (hmd_offset() scaled by `scale`).
+Eigen::Vector3f head_joint_target(const Pose& hmd, float scale);
+// Where a wrist must be for its tracked controller (grip_offset() scaled by `scale`).
+Eigen::Vector3f wrist_target(const Pose& controller, bool left, float scale);
+
+// Moves every joint by the offset that puts the Head joint on head_joint_target, by `amount` in
+// [0, 1] of the way (1 = exactly). vertical = false keeps the heights (the body stays on its feet).
+// Returns the offset applied (zero when the head is not valid or the result would not be finite).
+Eigen::Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool vertical, const FitJoints& j,
+                            BodyFrame* body);
+
+// Two-bone IK on each arm with a valid controller: the wrist onto wrist_target, keeping the bone
+// lengths and the elbow in the plane the estimator chose. Out of reach, the clavicle first turns
+// the shoulder towards it (at most about 26 degrees), then the arm straightens towards it. The hand
+// takes the controller's orientation.
+void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body);
+
+// Keeps feet that touch the floor where they touched it (no foot skating). A foot is in contact
+// while its toe joint is below contact_height_m and moves slower than contact_speed_m_s; then the
+// toe's horizontal position is pinned and two-bone IK on the leg (thigh, shin) moves the ankle by
+// the same horizontal offset, the foot keeping its orientation. A pin is let go when contact ends or
+// the leg would have to stretch more than release_m, easing out over release_s.
+class FootLock {
+public:
+    struct Options {
+        float contact_height_m = 0.05f, contact_speed_m_s = 0.25f, release_m = 0.12f, release_s = 0.2f;
+    };
+    FootLock() = default;
+    explicit FootLock(Options o) : opt_(o) {}
+    void reset();
+    void apply(const FitJoints& j, float scale, float dt, BodyFrame* body);
+
+private:
+    Options opt_;
+    struct Foot {
+        bool pinned = false;
+        float weight = 0.f;                                 // 1 pinned, easing to 0 after release
+        Eigen::Vector3f pin = Eigen::Vector3f::Zero();      // pinned toe position (x, z used)
+        Eigen::Vector3f offset = Eigen::Vector3f::Zero();   // last horizontal correction, for easing out
+        Eigen::Vector3f prev_toe = Eigen::Vector3f::Zero(); // estimated toe, previous frame
+        bool have_prev = false;
+    } feet_[2];
+};
+
+// One-Euro filter (Casiez et al. 2012) on one scalar: a low-pass whose cutoff rises with the
+// signal's speed, so slow motion is smoothed and fast motion is not lagged.
+class OneEuro {
+public:
+    void configure(float min_cutoff_hz, float beta, float d_cutoff_hz);
+    void reset() { started_ = false; }
+    float filter(float x, float dt);
+
+private:
+    float min_cutoff_ = 1.f, beta_ = 0.f, d_cutoff_ = 1.f;
+    bool started_ = false;
+    float x_ = 0.f, dx_ = 0.f;
+};
+
+// One-Euro on a whole body: 3 channels per joint position, 4 per orientation (sign-aligned to the
+// previous output, renormalised). strength s in (0, 1] maps to a minimum cutoff of 8 Hz * 0.05^s
+// (s = 0.5: 1.8 Hz, s = 1: 0.4 Hz) with speed coefficient beta = 0.5 (per m/s); s <= 0: off.
+class BodySmoother {
+public:
+    explicit BodySmoother(float strength = 0.f);
+    bool enabled() const { return enabled_; }
+    void reset();
+    void apply(BodyFrame* body, float dt);
+
+private:
+    bool enabled_ = false;
+    std::array<OneEuro, 3 * kMaxBodyJoints> p_;
+    std::array<OneEuro, 4 * kMaxBodyJoints> q_;
+    std::array<Eigen::Quaternionf, kMaxBodyJoints> prev_q_;
+    bool have_prev_ = false;
+};
+
+}  // namespace intentbody

@@ -1,0 +1,94 @@
+// The streaming estimator: app-rate tracking samples in, full-body frames out at the model rate.
+//   resampler -> features -> pose network -> decode rotations -> root network (on the predicted
+//   pose vector) -> accumulate the root -> forward kinematics, scaled to the user -> smoothing ->
+//   fitting to the tracked head (standing direct), the floor (foot lock) and the tracked hands
+//   (standing direct); body_fit.h.
+// The layer's worker and the evaluator both drive exactly this class.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "estimator/body_fit.h"
+#include "estimator/features.h"
+#include "estimator/model.h"
+#include "estimator/network.h"
+#include "estimator/resampler.h"
+#include "estimator/skeleton.h"
+
+namespace intentbody {
+
+struct EstimatorOptions {
+    float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion
+    // true (seated intent): the avatar starts at the seat and moves only by the root network (a
+    // "seat_offset" model places it relative to the seat every frame, so it cannot drift away;
+    // a "step" model sums its steps; pose_codec.h).
+    // false (standing direct): the avatar's head follows the headset (tracker mounts of skeleton.h),
+    // by moving the whole body: fully every frame when head_follow_s = 0, else as a first-order
+    // follow with that time constant; heights too when head_follow_vertical; and the wrists are
+    // put on the controllers by two-bone IK when hands_follow_controllers.
+    bool seated = true;
+    float head_follow_s = 0.f;
+    bool head_follow_vertical = true;
+    bool hands_follow_controllers = true;
+    float smoothing = 0.5f;  // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1
+    bool foot_lock = true;   // feet on the floor stay where they touched it (body_fit.h FootLock)
+    WeightStorage storage = WeightStorage::kFloat32;
+    ResamplerOptions resampler;
+};
+
+class Estimator {
+public:
+    // Throws std::invalid_argument when the model's parts do not fit together (feature set vs
+    // pose input size, pose output vs skeleton, root input/output sizes, > 25 joints) or the
+    // skeleton cannot be scaled to user_height_m (not finite, or a skeleton of no height).
+    explicit Estimator(Model model, EstimatorOptions options = {});
+    double frame_rate_hz() const { return features_.frame_rate_hz(); }
+    // The model's description. Its network weights are released once packed into the networks,
+    // so the estimator holds one copy of the weights, not two.
+    const ModelMetadata& metadata() const { return model_.meta; }
+    const Skeleton& skeleton() const { return skeleton_; }  // scaled to the user
+    size_t weight_bytes() const { return pose_net_.weight_bytes() + root_net_.weight_bytes(); }
+    size_t memory_bytes() const;  // everything the estimator holds, weights included
+    void reset();
+    // Takes one sample at the app's time. Returns true with the newest produced model frame in
+    // *out whenever at least one model frame was produced (check its `valid`: see
+    // step_model_frame). No allocation; never throws.
+    bool push(const TrackingSample& app_rate_sample, BodyFrame* out);
+    // The same, but every model frame the sample produced goes out, oldest first: out[0..n)
+    // (capacity kMaxFramesPerPush); returns n. For evaluation, which scores every frame (push()
+    // gives only the newest of the frames a late sample catches up on).
+    static constexpr int kMaxFramesPerPush = Resampler::kMaxOutputsPerPush;
+    int push_all(const TrackingSample& app_rate_sample, BodyFrame* out);
+    // One model-rate sample straight into the networks (no resampling); used by push() and by
+    // offline evaluation on already resampled data. No allocation. A body that comes out
+    // non-finite or beyond kMaxTrackedDistanceM (resampler.h) is returned with valid = false and
+    // the recurrent, smoothing and foot state restart, so it cannot stay in the next frames.
+    void step_model_frame(const TrackingSample& model_rate_sample, BodyFrame* out);
+    // The last pose vector and root vector produced (network units, see pose_codec.h).
+    const float* last_pose_vector() const { return pose_out_.data(); }
+    const float* last_root_vector() const { return root_out_.data(); }
+
+private:
+    int push_frames(const TrackingSample& s, BodyFrame* out, bool every_frame);
+    void restart_state();
+    Model model_;
+    EstimatorOptions opt_;
+    Skeleton skeleton_;
+    float scale_ = 1.f;
+    Resampler resampler_;
+    FeatureBuilder features_;
+    LstmNetwork pose_net_, root_net_;
+    std::vector<float> feat_, pose_out_, root_out_;
+    FitJoints fit_;
+    BodySmoother smoother_;
+    FootLock foot_lock_;
+    std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
+    bool have_root_ = false;
+    Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();
+    std::array<ResampledSample, Resampler::kMaxOutputsPerPush> resampled_;
+};
+
+}  // namespace intentbody

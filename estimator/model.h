@@ -1,0 +1,99 @@
+// The estimator's model: two networks (pose, root), normalisation stats, skeleton and metadata.
+// Weights use PyTorch's nn.LSTM / nn.Linear layouts (gate order i, f, g, o), so a model trained
+// in PyTorch and saved as safetensors with the names below loads unchanged:
+//   pose.lstm.weight_ih_l{k} [4H, in], pose.lstm.weight_hh_l{k} [4H, H],
+//   pose.lstm.bias_ih_l{k} [4H], pose.lstm.bias_hh_l{k} [4H], pose.fc.weight [out, H], pose.fc.bias [out],
+//   pose.in_mean / pose.in_std [in], pose.out_mean / pose.out_std [out]; the same under "root.".
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "estimator/skeleton.h"
+
+namespace intentbody {
+
+using MatrixRM = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct LstmLayerWeights {
+    MatrixRM w_ih;  // [4H, in]
+    MatrixRM w_hh;  // [4H, H]
+    Eigen::VectorXf b_ih, b_hh;  // [4H]
+    int input_size() const { return int(w_ih.cols()); }
+    int hidden_size() const { return int(w_hh.cols()); }
+};
+
+struct LinearWeights {
+    MatrixRM weight;       // [out, in]
+    Eigen::VectorXf bias;  // [out]
+};
+
+// input -> (x - in_mean) / in_std -> LSTM layers -> Linear -> y * out_std + out_mean
+struct NetworkWeights {
+    std::vector<LstmLayerWeights> lstm;  // stacked layers, at least one
+    LinearWeights fc;
+    Eigen::VectorXf in_mean, in_std, out_mean, out_std;
+    int input_size() const { return lstm.empty() ? 0 : lstm.front().input_size(); }
+    int hidden_size() const { return lstm.empty() ? 0 : lstm.front().hidden_size(); }
+    int output_size() const { return int(fc.bias.size()); }
+};
+
+// A network of this shape with every tensor sized as above (values left unset): the layers' w_ih
+// [4H, in] (in = hidden for layers after the first), w_hh [4H, H], biases [4H]; fc [out, H]; stats.
+inline NetworkWeights sized_network(Eigen::Index input_size, Eigen::Index hidden_size, int layers, Eigen::Index output_size) {
+    NetworkWeights w;
+    w.lstm.resize(size_t(layers));
+    for (int l = 0; l < layers; ++l) {
+        LstmLayerWeights& L = w.lstm[size_t(l)];
+        L.w_ih.resize(4 * hidden_size, l == 0 ? input_size : hidden_size);
+        L.w_hh.resize(4 * hidden_size, hidden_size);
+        L.b_ih.resize(4 * hidden_size);
+        L.b_hh.resize(4 * hidden_size);
+    }
+    w.fc.weight.resize(output_size, hidden_size);
+    w.fc.bias.resize(output_size);
+    w.in_mean.resize(input_size);
+    w.in_std.resize(input_size);
+    w.out_mean.resize(output_size);
+    w.out_std.resize(output_size);
+    return w;
+}
+
+// metadata "feature_frame": "body" (follows the seat slowly) | "room" | "head" (follows the head at once)
+enum class FeatureFrame { kBodyRelative, kRoom, kHead };
+inline constexpr const char* kFeatureFrameChoices = "\"body\", \"room\" or \"head\"";
+inline const char* feature_frame_name(FeatureFrame f) {
+    return f == FeatureFrame::kRoom ? "room" : f == FeatureFrame::kHead ? "head" : "body";
+}
+inline bool parse_feature_frame(const std::string& s, FeatureFrame* out) {
+    for (FeatureFrame f : {FeatureFrame::kBodyRelative, FeatureFrame::kRoom, FeatureFrame::kHead})
+        if (s == feature_frame_name(f)) return *out = f, true;
+    return false;
+}
+enum class RotationRep { kAxisAngle, kSixD };          // metadata "rotation": "axis_angle" | "6d"
+// What the root network's (x, z) mean (pose_codec.h); metadata "root_output", absent = "step".
+enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"
+
+struct ModelMetadata {
+    int format_version = 1;
+    double frame_rate_hz = 30.0;
+    FeatureFrame feature_frame = FeatureFrame::kBodyRelative;
+    RotationRep rotation = RotationRep::kAxisAngle;
+    RootOutput root_output = RootOutput::kStep;
+    std::string feature_set = "paper30";  // which input features (see features.h)
+    std::string mode;                     // "seated-intent" | "standing-direct" | "" (unspecified)
+    std::string provenance_json = "{}";   // training command, data, seed, date (free-form JSON object)
+};
+
+struct Model {
+    ModelMetadata meta;
+    Skeleton skeleton;  // the avatar the rotations drive (default_skeleton() unless trained otherwise)
+    NetworkWeights pose;  // features -> joint rotations (J*3 or J*6)
+    NetworkWeights root;  // joint rotations -> root translation per frame (3)
+};
+
+// Throws ModelError (a std::runtime_error) with "FILE: tensor/field: expected X, found Y".
+Model load_model(const std::string& path);
+void save_model(const std::string& path, const Model& model);
+
+}  // namespace intentbody

@@ -1,0 +1,54 @@
+// Evaluation of a model exactly as the layer runs it: every clip's input samples, at their own
+// (app) times, go through Estimator::push_all (resampler -> features -> pose network -> root network
+// on the predicted pose -> FK); each produced body frame is compared with the target at that time,
+// placed in the room as the training targets are (train_data.h), with the metrics of metrics.h.
+// Aggregates are frame-weighted means over clips: overall, per group (creator / heldout), per
+// class label and per operator.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "motion/dataset.h"
+#include "estimator/estimator.h"
+#include "estimator/model.h"
+
+namespace intentbody {
+
+struct EvalOptions {
+    EstimatorOptions estimator;   // `seated` is set per clip (direct mode -> standing)
+    bool scale_to_target = true;  // user height = the target skeleton's height (a calibrated user)
+};
+
+struct EvalMetrics {
+    long long frames = 0;
+    int clips = 0;
+    double mpjpe_cm = 0, mpjpe_root_relative_cm = 0, mpjre_deg = 0, mpjve_cm_s = 0, hand_error_cm = 0;
+    double upper_body_cm = 0, lower_body_cm = 0;  // MPJPE of Spine..hands / of Hips and legs
+    double jitter = 0, jitter_gt = 0;                   // m/s^3
+    double foot_sliding_cm_s = 0, foot_sliding_gt_cm_s = 0;
+};
+
+struct ClipEval {
+    std::string name, operator_id, label, group;
+    EvalMetrics metrics;
+};
+
+struct EvalReport {
+    std::vector<ClipEval> clips;
+    EvalMetrics overall;
+    std::map<std::string, EvalMetrics> by_group, by_label, by_operator;
+};
+
+// Throws std::invalid_argument naming the clip when it cannot be evaluated (no frame produced,
+// target not on the model's skeleton layout).
+ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOptions& options = {});
+EvalReport evaluate(const Model& model, const std::vector<DatasetClip>& clips, const EvalOptions& options = {});
+
+// {"mpjpe_cm":..., "mpjre_deg":..., "jitter":..., "groups":{"creator":{...},...},
+//  "labels":{...}, "operators":{...}, "per_clip":[{"name":...,...}]}
+std::string report_json(const EvalReport& report);
+// The published Table 1 layout (MPJPE per motion class, creators vs others) and the other metrics.
+std::string report_table(const EvalReport& report);
+
+}  // namespace intentbody

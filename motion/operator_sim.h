@@ -1,0 +1,56 @@
+// Simulated operators: turn a target motion into the head/hand tracking an operator would produce
+// while expressing it (docs/operator-model.md). A simulation for bootstrapping and benchmarks, not
+// a model of real people.
+//  - direct: the operator performs the motion; head and hands are the target's own (the tracker
+//    mounts of skeleton.h: HMD point ~10 cm above and in front of the head joint, controller grip
+//    in the palm) plus tracking noise and latency.
+//  - seated: the operator sits (seat 0.40-0.50 m) and expresses the motion in a personal style:
+//    gains and limits on torso lean and head travel, arm mimicry, lower-body motion suggested by
+//    the hands and by leaning, reaction delay, tempo, tremor, noise, body size.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "motion/motion.h"
+#include "estimator/recording.h"
+
+namespace intentbody {
+
+struct OperatorStyle {
+    std::string id;     // e.g. "C1" (creator) or "H4" (held out)
+    std::string group;  // "creator" or "heldout"
+    float height_m = 1.70f;        // body size: the avatar scaled to this height
+    float seat_height_m = 0.45f;   // 0.40 .. 0.50
+    float torso_gain = 0.6f;       // share of the target's torso lean/twist copied
+    float torso_limit_rad = 0.5f;  // largest seated lean
+    float head_gain = 0.8f;        // share of the target's head rotation (relative to the chest) copied
+    float head_travel_m = 0.25f;   // largest head displacement from the seated neutral
+    float arm_gain = 0.9f;         // size of arm gestures relative to the target's
+    float hands_follow_body = 0.4f;   // hands move with the target's hips displacement (x this gain)
+    float lean_follow_body = 0.6f;    // rad of lean per metre of target hips displacement (lateral, drop)
+    float reaction_delay_s = 0.25f;
+    float tempo = 1.0f;            // the operator's playback rate relative to the target
+    float smoothing_s = 0.08f;     // time constant of the operator's (low-pass) movement
+    float tremor_m = 0.002f;       // hand/head tremor amplitude, 8-12 Hz
+    float noise_m = 0.001f, noise_rad = 0.003f;  // tracking noise (standard deviations)
+    float latency_s = 0.02f;       // tracking latency
+};
+
+// 3 creators (C1..C3) and 6 held-out operators (H1..H6), deterministic.
+const std::vector<OperatorStyle>& default_operators();
+const OperatorStyle* find_operator(const std::string& id);  // nullptr when unknown
+
+enum class OperatorMode { kDirect, kSeated };
+const char* operator_mode_name(OperatorMode m);  // "direct" / "seated"
+
+struct SimOptions {
+    double rate_hz = 72.0;  // tracking sample rate (the headset's frame rate)
+    unsigned seed = 1;      // noise and tremor
+};
+
+// The operator's recording for `target` (t from 0 over the target's duration), base space: floor
+// y = 0, the operator (seated: the seat) at the origin facing -Z. Comments name operator and mode.
+Recording simulate_operator(const MotionClip& target, const OperatorStyle& style, OperatorMode mode,
+                            const SimOptions& options = {});
+
+}  // namespace intentbody

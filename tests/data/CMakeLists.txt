@@ -1,3 +1,0 @@
-intentbody_add_test(data_tests
-  SOURCES bvh_test.cpp motion_test.cpp retarget_test.cpp motion_library_test.cpp operator_sim_test.cpp dataset_test.cpp recording_file_test.cpp
-  LIBS IntentBody::inference)

@@ -1,0 +1,196 @@
+// Fitting the estimated body to the tracked points, and smoothing it (estimator/body_fit.h).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "estimator/body_fit.h"
+#include "estimator/rotation.h"
+
+using namespace intentbody;
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+namespace {
+
+BodyFrame body_from(const std::array<Quaternionf, kNumAvatarJoints>& local, float scale = 1.f) {
+    const Skeleton s = default_skeleton().scaled(scale);
+    BodyFrame f;
+    f.valid = true;
+    f.joint_count = s.size();
+    forward_kinematics(s, local.data(), s.offsets[0], f.positions.data(), f.orientations.data());
+    return f;
+}
+
+std::array<Quaternionf, kNumAvatarJoints> bent_left_arm() {
+    std::array<Quaternionf, kNumAvatarJoints> local;
+    local.fill(Quaternionf::Identity());
+    local[kLeftArm] = quat_from_axis_angle(Vector3f(0.f, 0.f, 1.2f));      // arm down-ish
+    local[kLeftForeArm] = quat_from_axis_angle(Vector3f(0.f, 0.6f, 0.f));  // elbow bent
+    return local;
+}
+
+}  // namespace
+
+TEST(BodyFit, TrackerMountsInvertTheSimulatorsPlacement) {
+    // A headset / controller placed on the joints as the operator simulator places them comes back
+    // to the joints (at any body scale and orientation).
+    Pose hmd, ctrl;
+    const Vector3f head(0.3f, 1.6f, -0.2f), wrist(0.5f, 1.1f, -0.4f);
+    hmd.orientation = quat_from_axis_angle(Vector3f(0.2f, 0.8f, -0.1f));
+    ctrl.orientation = quat_from_axis_angle(Vector3f(-0.5f, 0.3f, 1.1f));
+    hmd.position = head + hmd.orientation * (hmd_offset() * 1.1f);
+    ctrl.position = wrist + ctrl.orientation * (grip_offset(true) * 1.1f);
+    EXPECT_LT((head_joint_target(hmd, 1.1f) - head).norm(), 1e-5f);
+    EXPECT_LT((wrist_target(ctrl, true, 1.1f) - wrist).norm(), 1e-5f);
+}
+
+TEST(BodyFit, AnchorHeadMovesTheWholeBodyUnderTheHeadset) {
+    BodyFrame f = body_from(bent_left_arm());
+    const FitJoints j(default_skeleton());
+    const BodyFrame before = f;
+    TrackingSample in;
+    in.flags = kAllValid;
+    in.head.orientation = yaw_quat(0.4f);
+    const Vector3f head_goal(1.0f, 1.5f, -2.0f);
+    in.head.position = head_goal + in.head.orientation * hmd_offset();
+    const Vector3f d = anchor_head(in, 1.f, 1.f, true, j, &f);
+    EXPECT_LT((f.positions[kHead] - head_goal).norm(), 1e-5f);
+    for (int k = 0; k < kNumAvatarJoints; ++k)  // a rigid shift: the pose is unchanged
+        EXPECT_LT((f.positions[size_t(k)] - before.positions[size_t(k)] - d).norm(), 1e-5f);
+    // Horizontal only: heights stay, the head is above the goal.
+    BodyFrame g = before;
+    anchor_head(in, 1.f, 1.f, false, j, &g);
+    EXPECT_NEAR(g.positions[kLeftToeBase].y(), before.positions[kLeftToeBase].y(), 1e-6f);
+    EXPECT_NEAR(g.positions[kHead].x(), head_goal.x(), 1e-5f);
+    EXPECT_NEAR(g.positions[kHead].z(), head_goal.z(), 1e-5f);
+    // Half way, and nothing without a valid head.
+    BodyFrame h = before;
+    anchor_head(in, 1.f, 0.5f, true, j, &h);
+    EXPECT_LT((h.positions[kHead] - 0.5f * (before.positions[kHead] + head_goal)).norm(), 1e-5f);
+    in.flags = kLeftValid | kRightValid;
+    BodyFrame k = before;
+    EXPECT_EQ(anchor_head(in, 1.f, 1.f, true, j, &k), Vector3f::Zero());
+    EXPECT_EQ(k.positions[kHead], before.positions[kHead]);
+}
+
+TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
+    const Skeleton& s = default_skeleton();
+    BodyFrame f = body_from(bent_left_arm());
+    const BodyFrame before = f;
+    TrackingSample in;
+    in.flags = kAllValid;
+    in.left.orientation = quat_from_axis_angle(Vector3f(0.3f, -0.2f, 0.9f));
+    const Vector3f left_goal = before.positions[kLeftArm] + Vector3f(-0.1f, -0.2f, -0.3f);  // 0.37 m: reachable
+    in.left.position = left_goal + in.left.orientation * grip_offset(true);
+    in.right.position = before.positions[kRightArm] + Vector3f(0.3f, 0.9f, -0.5f);  // 1.07 m up-forward: out of reach
+    reach_hands(in, 1.f, FitJoints(s), &f);
+    const auto& P = f.positions;
+    EXPECT_LT((P[kLeftHand] - left_goal).norm(), 1e-3f);
+    EXPECT_NEAR((P[kLeftForeArm] - P[kLeftArm]).norm(), s.offsets[kLeftForeArm].norm(), 1e-4f);
+    EXPECT_NEAR((P[kLeftHand] - P[kLeftForeArm]).norm(), s.offsets[kLeftHand].norm(), 1e-4f);
+    // Orientations follow the bones: the forearm's rest direction (-X), rotated, points at the wrist.
+    EXPECT_LT(((f.orientations[kLeftForeArm] * Vector3f(-1.f, 0.f, 0.f)) - (P[kLeftHand] - P[kLeftForeArm]).normalized())
+                  .norm(),
+              1e-3f);
+    // The hand takes the controller's orientation.
+    EXPECT_LT(f.orientations[kLeftHand].angularDistance(in.left.orientation), 1e-4f);
+    const float reach = s.offsets[kRightForeArm].norm() + s.offsets[kRightHand].norm();
+    EXPECT_NEAR((P[kRightHand] - P[kRightArm]).norm(), reach, 2e-3f);
+    const Vector3f right_goal = wrist_target(in.right, false, 1.f);
+    EXPECT_GT((P[kRightHand] - P[kRightArm]).normalized().dot((right_goal - P[kRightArm]).normalized()), 0.999f);
+    // Out of reach, the clavicle turned the shoulder joint towards the target, by its limit
+    // (about 26 degrees), keeping the clavicle's length; the reachable side's clavicle stayed.
+    const Vector3f c0 = before.positions[kRightArm] - before.positions[kRightShoulder];
+    const Vector3f c1 = P[kRightArm] - P[kRightShoulder];
+    EXPECT_NEAR(c1.norm(), c0.norm(), 1e-4f);
+    EXPECT_NEAR(std::acos(std::clamp(c0.normalized().dot(c1.normalized()), -1.f, 1.f)), 0.45f, 1e-3f);
+    EXPECT_LT((P[kRightArm] - right_goal).norm(), (before.positions[kRightArm] - right_goal).norm() - 0.03f);
+    // The rest of the body did not move.
+    EXPECT_EQ(P[kHead], before.positions[kHead]);
+    EXPECT_EQ(P[kRightShoulder], before.positions[kRightShoulder]);
+    EXPECT_EQ(P[kLeftArm], before.positions[kLeftArm]);
+    // An untracked controller leaves its arm alone.
+    BodyFrame g = before;
+    in.flags = kHeadValid;
+    reach_hands(in, 1.f, FitJoints(s), &g);
+    EXPECT_EQ(g.positions[kLeftHand], before.positions[kLeftHand]);
+}
+
+TEST(BodyFit, SmootherCutsNoiseAndHoldsStillBodies) {
+    std::array<Quaternionf, kNumAvatarJoints> local;
+    local.fill(Quaternionf::Identity());
+    const BodyFrame still = body_from(local);
+    std::mt19937 rng(3);
+    std::normal_distribution<float> n(0.f, 0.01f);
+    auto second_difference = [&](float strength) {
+        BodySmoother sm(strength);
+        double sum = 0.0;
+        Vector3f prev = Vector3f::Zero(), prev2 = Vector3f::Zero();
+        for (int k = 0; k < 300; ++k) {
+            BodyFrame f = still;
+            f.positions[kHead] += Vector3f(n(rng), n(rng), n(rng));
+            sm.apply(&f, 1.f / 30.f);
+            if (k > 30) sum += (f.positions[kHead] - 2.f * prev + prev2).norm();
+            prev2 = prev;
+            prev = f.positions[kHead];
+        }
+        return sum;
+    };
+    const double raw = second_difference(0.f), smoothed = second_difference(0.5f);
+    EXPECT_LT(smoothed, 0.3 * raw) << "raw " << raw << " smoothed " << smoothed;
+    // A body that does not move comes out exactly as it went in.
+    BodySmoother sm(1.f);
+    BodyFrame f = still;
+    for (int k = 0; k < 10; ++k) {
+        f = still;
+        sm.apply(&f, 1.f / 30.f);
+    }
+    for (int j = 0; j < kNumAvatarJoints; ++j) {
+        EXPECT_LT((f.positions[size_t(j)] - still.positions[size_t(j)]).norm(), 1e-6f);
+        EXPECT_LT(f.orientations[size_t(j)].angularDistance(still.orientations[size_t(j)]), 1e-4f);
+    }
+    EXPECT_FALSE(BodySmoother(0.f).enabled());
+}
+
+TEST(BodyFit, FootLockKeepsAPlantedFootWhereItTouched) {
+    // A standing body whose root slides 0.5 cm per frame (15 cm/s at 30 Hz): the feet, on the
+    // floor, are pinned, the legs bend to keep them there (bone lengths kept); beyond release_m the
+    // pin is let go, the foot eases back to the estimate and is pinned anew there; a raised foot is
+    // never pinned.
+    const Skeleton& s = default_skeleton();
+    const FitJoints j(s);
+    std::array<Quaternionf, kNumAvatarJoints> local;
+    local.fill(Quaternionf::Identity());
+    local[kLeftUpLeg] = quat_from_axis_angle(Vector3f(0.3f, 0.f, 0.f));  // knee a little bent
+    local[kLeftLeg] = quat_from_axis_angle(Vector3f(-0.6f, 0.f, 0.f));
+    local[kLeftFoot] = quat_from_axis_angle(Vector3f(0.3f, 0.f, 0.f));
+    FootLock lock;
+    const float dt = 1.f / 30.f;
+    Vector3f pin = Vector3f::Zero();
+    bool released = false;
+    for (int k = 0; k < 40; ++k) {
+        BodyFrame f;
+        f.valid = true;
+        f.joint_count = s.size();
+        Vector3f root = s.offsets[0];
+        root.y() -= 0.02f;  // the bent leg's toe just above the floor
+        root.x() += 0.005f * float(k);
+        forward_kinematics(s, local.data(), root, f.positions.data(), f.orientations.data());
+        f.positions[kRightToeBase].y() = 0.2f;  // the right foot is in the air
+        const Vector3f estimated_right = f.positions[kRightToeBase];
+        const Vector3f estimated = f.positions[kLeftToeBase];
+        ASSERT_LT(estimated.y(), 0.05f);
+        lock.apply(j, 1.f, dt, &f);
+        EXPECT_EQ(f.positions[kRightToeBase], estimated_right);
+        if (k == 0) pin = f.positions[kLeftToeBase];
+        const float moved = 0.005f * float(k);
+        if (moved < 0.11f) {  // pinned
+            EXPECT_LT(Vector3f(f.positions[kLeftToeBase] - pin).cwiseProduct(Vector3f(1, 0, 1)).norm(), 2e-3f) << k;
+            EXPECT_NEAR((f.positions[kLeftLeg] - f.positions[kLeftUpLeg]).norm(), s.offsets[kLeftLeg].norm(), 1e-4f);
+            EXPECT_NEAR((f.positions[kLeftFoot] - f.positions[kLeftLeg]).norm(), s.offsets[kLeftFoot].norm(), 1e-4f);
+        } else if (moved > 0.125f && (f.positions[kLeftToeBase] - estimated).norm() < 1e-3f) {
+            released = true;  // let go, eased out, and pinned again where the estimate is now
+        }
+    }
+    EXPECT_TRUE(released);
+}

@@ -1,0 +1,110 @@
+// Per-frame paths must not allocate: the global operator new counts, and the checked calls run
+// with counting enabled.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "estimator/estimator.h"
+#include "estimator/rotation.h"
+#include "training/random_model.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocs{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+    if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace intentbody;
+
+namespace {
+struct Count {
+    Count() { g_allocs = 0, g_counting = true; }
+    ~Count() { g_counting = false; }
+    long n() const { return g_allocs.load(); }
+};
+
+TrackingSample sample(double t, uint32_t flags = kAllValid) {
+    TrackingSample s;
+    s.t = t;
+    s.head.position = Eigen::Vector3f(0, 1.2f, 0);
+    s.head.orientation = yaw_quat(float(0.3 * std::sin(t)));
+    s.left.position = Eigen::Vector3f(-0.3f, 1.f + 0.1f * float(std::sin(3 * t)), -0.3f);
+    s.right.position = Eigen::Vector3f(0.3f, 1.f, -0.3f);
+    s.flags = flags;
+    return s;
+}
+}  // namespace
+
+TEST(NoAllocation, CounterWorks) {
+    Count c;
+    auto* v = new std::vector<int>(100);
+    delete v;
+    EXPECT_GE(c.n(), 2);
+}
+
+TEST(NoAllocation, NetworkStep) {
+    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8}) {
+        const Model m = random_model(64, 1, 2);
+        LstmNetwork net(m.pose, st);
+        std::vector<float> in(30, 0.2f), out(75);
+        Count c;
+        for (int k = 0; k < 10; ++k) net.step(in.data(), out.data());
+        net.reset();
+        net.step(in.data(), out.data());
+        EXPECT_EQ(c.n(), 0);
+    }
+}
+
+TEST(NoAllocation, EstimatorPushIncludingGapsAndRestarts) {
+    for (RotationRep rep : {RotationRep::kAxisAngle, RotationRep::kSixD}) {
+        EstimatorOptions opt;
+        opt.seated = rep == RotationRep::kAxisAngle;
+        Estimator est(random_model(32, 2, 1, rep, rep == RotationRep::kSixD ? "paper30+ori" : "paper30"), opt);
+        BodyFrame f;
+        int frames = 0;
+        Count c;
+        for (int k = 0; k < 600; ++k) {
+            const double t = k / 90.0 + (k > 300 ? 2.0 : 0.0);  // a 2 s gap: restart
+            const uint32_t flags = (k % 50 < 10) ? uint32_t(kHeadValid) : uint32_t(kAllValid);  // hands drop out
+            frames += est.push(sample(t, flags), &f);
+        }
+        est.reset();
+        frames += est.push(sample(100.0), &f);
+        EXPECT_EQ(c.n(), 0);
+        EXPECT_GT(frames, 150);
+    }
+}
+
+TEST(NoAllocation, EstimatorPushAllOtherFramesAndRootOutputs) {
+    // The variants the test above does not reach: the 46-D features in the head-following and room
+    // frames, a seat_offset root, a standing body following the head with a time constant, and
+    // push_all's several frames per sample (a 0.5 s hitch).
+    for (FeatureFrame frame : {FeatureFrame::kHead, FeatureFrame::kRoom}) {
+        Model m = random_model(32, 3, 1, RotationRep::kSixD, "paper30+ori+seat");
+        m.meta.feature_frame = frame;
+        m.meta.root_output = frame == FeatureFrame::kHead ? RootOutput::kSeatOffset : RootOutput::kStep;
+        EstimatorOptions opt;
+        opt.seated = frame == FeatureFrame::kRoom;
+        opt.head_follow_s = 0.3f;
+        opt.head_follow_vertical = false;
+        Estimator est(m, opt);
+        BodyFrame frames[Estimator::kMaxFramesPerPush];
+        int produced = 0;
+        Count c;
+        for (int k = 0; k < 400; ++k) produced += est.push_all(sample(k / 72.0 + (k > 200 ? 0.5 : 0.0)), frames);
+        EXPECT_EQ(c.n(), 0);
+        EXPECT_GT(produced, 150);
+    }
+}

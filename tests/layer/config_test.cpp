@@ -1,0 +1,174 @@
+// Layer config parsing: good files, bad keys and types (named in the message, defaults kept),
+// relative paths, environment overrides.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <tuple>
+
+#include "layer/config.h"
+#include "support/process.h"
+
+using intentbody::Config;
+using intentbody::LogLevel;
+using intentbody::parse_config;
+
+namespace {
+
+bool any_contains(const std::vector<std::string>& v, const std::string& s) {
+    for (const auto& m : v)
+        if (m.find(s) != std::string::npos) return true;
+    return false;
+}
+
+TEST(LayerConfig, GoodFileIsReadCompletely) {
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({
+        "record": "rec.csv", "log_level": "debug", "log_file": "logs/x.log", "model": "../models/m.safetensors",
+        "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8", "foot_lock": false,
+        "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
+                                  "cfg.json", "/etc/ib", &msgs);
+    EXPECT_TRUE(msgs.empty()) << msgs.front();
+    EXPECT_EQ(c.record, "/etc/ib/rec.csv");
+    EXPECT_EQ(c.log_level, LogLevel::Debug);
+    EXPECT_EQ(c.log_file, "/etc/ib/logs/x.log");  // relative, like record: against the config's folder
+    EXPECT_EQ(c.model, "/etc/models/m.safetensors");
+    EXPECT_EQ(c.mode, "standing-direct");
+    EXPECT_DOUBLE_EQ(c.user_height_m, 1.82);
+    EXPECT_DOUBLE_EQ(c.smoothing, 0.25);
+    EXPECT_EQ(c.weights, "int8");
+    EXPECT_FALSE(c.foot_lock);
+    ASSERT_EQ(c.extensions.size(), 1u);
+    EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
+    EXPECT_TRUE(c.override_runtime_body_tracking);
+}
+
+TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
+    std::vector<std::string> msgs;
+    const Config d;
+    const Config c = parse_config(R"({"record": 3, "log_level": "loud", "mode": "flying", "user_height_m": "tall",
+        "smoothing": 2, "extensions": ["XR_FOO"], "override_runtime_body_tracking": "yes", "model": [],
+        "weights": "fp16", "foot_lock": 1})",
+                                  "bad.json", "/x", &msgs);
+    EXPECT_EQ(msgs.size(), 10u);
+    EXPECT_TRUE(any_contains(msgs, "bad.json: key \"record\" must be a string (found 3)"));
+    EXPECT_TRUE(any_contains(msgs, "key \"log_level\" must be one of the strings"));
+    EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be the string \"seated-intent\" or \"standing-direct\""));
+    EXPECT_TRUE(any_contains(msgs, "key \"user_height_m\" must be a number in [0.5, 3]"));
+    EXPECT_TRUE(any_contains(msgs, "key \"smoothing\" must be a number in [0, 1]"));
+    EXPECT_TRUE(any_contains(msgs, "key \"extensions\" must be an array of extension names"));
+    EXPECT_TRUE(any_contains(msgs, "key \"override_runtime_body_tracking\" must be true or false"));
+    EXPECT_TRUE(any_contains(msgs, "key \"model\" must be a string"));
+    EXPECT_TRUE(any_contains(msgs, "key \"weights\" must be one of the strings \"fp32\", \"bf16\", \"int8\""));
+    EXPECT_TRUE(any_contains(msgs, "key \"foot_lock\" must be true or false"));
+    EXPECT_EQ(c.record, "");
+    EXPECT_EQ(c.log_level, d.log_level);
+    EXPECT_EQ(c.mode, d.mode);
+    EXPECT_EQ(c.user_height_m, d.user_height_m);
+    EXPECT_EQ(c.extensions, d.extensions);
+    // Every rejected key keeps its default, including those out of range (smoothing 2) and of the
+    // wrong type (foot_lock 1, a number, is not a boolean).
+    EXPECT_EQ(c.smoothing, d.smoothing);
+    EXPECT_EQ(c.weights, d.weights);
+    EXPECT_EQ(c.foot_lock, d.foot_lock);
+    EXPECT_EQ(c.override_runtime_body_tracking, d.override_runtime_body_tracking);
+    EXPECT_EQ(c.model, d.model);
+}
+
+TEST(LayerConfig, RangeEndsAreAcceptedAndJustOutsideIsNot) {
+    for (const auto& [text, height, smoothing] :
+         {std::tuple{R"({"user_height_m": 0.5, "smoothing": 0})", 0.5, 0.0},
+          std::tuple{R"({"user_height_m": 3, "smoothing": 1})", 3.0, 1.0}}) {
+        std::vector<std::string> msgs;
+        const Config c = parse_config(text, "ends.json", "/", &msgs);
+        EXPECT_TRUE(msgs.empty()) << text << ": " << msgs.front();
+        EXPECT_DOUBLE_EQ(c.user_height_m, height) << text;
+        EXPECT_DOUBLE_EQ(c.smoothing, smoothing) << text;
+    }
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({"user_height_m": 0.49, "smoothing": -0.01})", "out.json", "/", &msgs);
+    EXPECT_EQ(msgs.size(), 2u);
+    EXPECT_EQ(c.user_height_m, Config{}.user_height_m);
+    EXPECT_EQ(c.smoothing, Config{}.smoothing);
+}
+
+TEST(LayerConfig, OnlyExtensionsTheLayerImplementsAreAccepted) {
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({"extensions": ["XR_HTC_body_tracking", "XR_BD_body_tracking"]})", "ext.json", "/x",
+                                  &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("XR_FB_body_tracking, XR_META_body_tracking_full_body, XR_HTC_body_tracking (found"),
+              std::string::npos)
+        << msgs[0];
+    EXPECT_EQ(c.extensions, Config{}.extensions);
+}
+
+TEST(LayerConfig, UnknownKeysAndBrokenJsonAreReported) {
+    std::vector<std::string> msgs;
+    parse_config(R"({"recrod": "x.csv"})", "typo.json", "/", &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("unknown key \"recrod\""), std::string::npos);
+    msgs.clear();
+    const Config c = parse_config("{\"record\": ", "broken.json", "/", &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("broken.json: not valid JSON"), std::string::npos);
+    EXPECT_EQ(c.record, "");
+    msgs.clear();
+    parse_config("[1, 2]", "array.json", "/", &msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("expected a JSON object"), std::string::npos);
+}
+
+// A number beyond double's range makes nlohmann::json throw out_of_range (not parse_error): it
+// must be reported like any broken file, not escape (it failed the app's xrCreateInstance).
+TEST(LayerConfig, NumberOutOfRangeIsReportedNotThrown) {
+    std::vector<std::string> msgs;
+    Config c;
+    EXPECT_NO_THROW(c = parse_config(R"({"user_height_m": 1e400, "record": "x.csv"})", "huge.json", "/", &msgs));
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("huge.json: not valid JSON"), std::string::npos) << msgs[0];
+    EXPECT_EQ(c.user_height_m, Config{}.user_height_m);
+    EXPECT_EQ(c.record, "");
+}
+
+TEST(LayerConfig, ShippedDefaultConfigIsClean) {
+    std::vector<std::string> msgs;
+    const Config c = intentbody::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
+    EXPECT_TRUE(msgs.empty()) << msgs.front();
+    EXPECT_EQ(c.mode, "seated-intent");
+    // The default config drives the shipped seated model (the path resolves against manifest/).
+    EXPECT_EQ(std::filesystem::path(c.model).filename(), "seated-intent.safetensors");
+    EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
+}
+
+TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
+    const std::string dir = testing_support::make_temp_dir("config");
+    testing_support::write_text(dir + "/c.json", R"({"record": "a.csv", "log_level": "warn"})");
+    setenv("INTENTBODY_CONFIG", (dir + "/c.json").c_str(), 1);
+    setenv("INTENTBODY_RECORD", "/tmp/override.csv", 1);
+    setenv("INTENTBODY_LOG", "debug", 1);
+    std::vector<std::string> msgs;
+    Config c = intentbody::load_layer_config(&msgs);
+    EXPECT_TRUE(msgs.empty());
+    EXPECT_EQ(c.source, dir + "/c.json");
+    EXPECT_EQ(c.record, "/tmp/override.csv");
+    EXPECT_EQ(c.log_level, LogLevel::Debug);
+    // A log level the layer does not know is reported and the file's level kept.
+    setenv("INTENTBODY_LOG", "verbose", 1);
+    msgs.clear();
+    c = intentbody::load_layer_config(&msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("INTENTBODY_LOG is \"verbose\""), std::string::npos) << msgs[0];
+    EXPECT_EQ(c.log_level, LogLevel::Warn);
+    unsetenv("INTENTBODY_RECORD");
+    unsetenv("INTENTBODY_LOG");
+    setenv("INTENTBODY_CONFIG", (dir + "/missing.json").c_str(), 1);
+    msgs.clear();
+    c = intentbody::load_layer_config(&msgs);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("missing.json: cannot open"), std::string::npos);
+    EXPECT_EQ(c.record, "");
+    unsetenv("INTENTBODY_CONFIG");
+}
+
+}  // namespace

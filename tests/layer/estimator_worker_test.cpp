@@ -1,0 +1,306 @@
+// The estimator worker: loads a model off the app thread, consumes the tracking buffer, publishes
+// frames, and locate() interpolates / extrapolates (clamped) without allocating; missing or corrupt
+// models leave it inactive; lost head tracking makes the body inactive; smoothing smooths.
+#include "layer/estimator_worker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <thread>
+#include <numbers>
+
+#include "support/heap_counter.h"
+#include "estimator/estimator.h"
+#include "estimator/rotation.h"
+#include "training/random_model.h"
+
+using namespace intentbody;
+using namespace intentbody::layer;
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+namespace {
+
+TrackingSample seated_sample(double t, float noise = 0.f, uint32_t seed = 0) {
+    std::mt19937 rng(seed + uint32_t(t * 1000));
+    std::normal_distribution<float> n(0.f, noise > 0.f ? noise : 1e-9f);
+    TrackingSample s;
+    s.t = t;
+    const float w = float(2.0 * std::numbers::pi * 0.5 * t);
+    s.head.position = Vector3f(0.05f * std::sin(w) + n(rng), 1.2f + n(rng), 0.f + n(rng));
+    s.head.orientation = yaw_quat(0.2f * std::sin(w));
+    s.left.position = Vector3f(-0.25f + n(rng), 0.9f + 0.2f * std::sin(w), -0.3f);
+    s.right.position = Vector3f(0.25f + n(rng), 0.9f - 0.2f * std::sin(w), -0.3f);
+    s.flags = kAllValid;
+    return s;
+}
+
+WorkerOptions random_model_options(float smoothing = 0.f) {
+    WorkerOptions o;
+    o.model_path = "(random test model)";
+    o.smoothing = smoothing;
+    o.model_source = [] { return random_model(32, 5); };
+    return o;
+}
+
+// Pushes samples at once (the worker sees a backlog) ...
+void feed(TrackingBuffer& buf, double from, double to, double rate = 90.0) {
+    for (double t = from; t < to; t += 1.0 / rate) buf.push(seated_sample(t));
+}
+// ... or as an app would, the worker keeping up (waits for it every 3 samples).
+void feed_paced(TrackingBuffer& buf, const EstimatorWorker& w, double from, double to, float noise = 0.f) {
+    int i = 0;
+    for (double t = from; t < to; t += 1.0 / 90.0) {
+        buf.push(seated_sample(t, noise, 3));
+        if (++i % 3 == 0) w.wait_until_idle(10.0);
+    }
+    w.wait_until_idle(10.0);
+}
+
+bool finite_pose(const AvatarPose& p) {
+    for (int j = 0; j < kNumAvatarJoints; ++j)
+        if (!p.p[j].allFinite() || std::fabs(p.q[j].norm() - 1.f) > 1e-3f) return false;
+    return true;
+}
+
+}  // namespace
+
+TEST(EstimatorWorker, PublishesFramesAndInterpolatesBetweenThem) {
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    feed_paced(buf, w, 0.0, 1.0);
+    ASSERT_EQ(w.status(), EstimatorWorker::Status::kActive);
+    EXPECT_EQ(w.samples_skipped(), 0u);
+    EXPECT_GE(w.frames_published(), 25u);  // ~30 Hz for 1 s
+
+    AvatarPose at_a, at_b, mid;
+    ASSERT_TRUE(w.locate(0.0, &at_a));  // before both frames: the older one, held
+    const double ta = at_a.time, tb = at_a.frame_time;
+    EXPECT_NEAR(tb - ta, 1.0 / 30.0, 1e-6);  // the two latest frames, one model period apart
+    EXPECT_GT(tb, 1.0 - 2.0 / 30.0);
+    ASSERT_TRUE(w.locate(tb, &at_b));
+    EXPECT_TRUE(at_b.active);
+    EXPECT_TRUE(finite_pose(at_b));
+    ASSERT_TRUE(w.locate(0.5 * (ta + tb), &mid));
+    EXPECT_NEAR(mid.time, 0.5 * (ta + tb), 1e-9);
+    for (int j = 0; j < kNumAvatarJoints; ++j)
+        EXPECT_LT((mid.p[j] - 0.5f * (at_a.p[j] + at_b.p[j])).norm(), 1e-4f) << j;
+    EXPECT_FLOAT_EQ(mid.confidence, 1.f);
+}
+
+TEST(EstimatorWorker, ExtrapolatesAtMost50ms) {
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    feed_paced(buf, w, 0.0, 1.0);
+    AvatarPose newest, near, far1, far2;
+    ASSERT_TRUE(w.locate(0.0, &newest));
+    const double t_newest = newest.frame_time;
+    ASSERT_TRUE(w.locate(t_newest + 0.02, &near));
+    ASSERT_TRUE(w.locate(t_newest + 0.3, &far1));
+    ASSERT_TRUE(w.locate(t_newest + 0.4, &far2));
+    EXPECT_NEAR(near.time, t_newest + 0.02, 1e-9);  // within the window: the requested time
+    EXPECT_NEAR(far1.time, t_newest + 0.05, 1e-9);   // clamped to newest frame + 50 ms
+    EXPECT_DOUBLE_EQ(far1.time, far2.time);
+    for (int j = 0; j < kNumAvatarJoints; ++j) EXPECT_LT((far1.p[j] - far2.p[j]).norm(), 1e-6f);
+    EXPECT_LT(far1.confidence, 1.f);
+    EXPECT_GE(far1.confidence, 0.5f);
+}
+
+TEST(EstimatorWorker, LocateDoesNotAllocate) {
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    feed(buf, 0.0, 0.5);
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    AvatarPose p;
+    ASSERT_TRUE(heap_counter::installed());
+    heap_counter::Region region;
+    for (int i = 0; i < 1000; ++i) w.locate(0.4 + i * 1e-4, &p);
+    region.stop();
+    EXPECT_EQ(region.allocations(), 0) << region.sites();
+}
+
+TEST(EstimatorWorker, MissingModelIsInactiveAndSaysSo) {
+    TrackingBuffer buf;
+    WorkerOptions o;
+    o.model_path = "/nonexistent/intentbody-model.safetensors";
+    EstimatorWorker w(buf, o);
+    feed(buf, 0.0, 0.3);
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    EXPECT_EQ(w.status(), EstimatorWorker::Status::kInactive);
+    AvatarPose p;
+    EXPECT_FALSE(w.locate(0.2, &p));
+    EXPECT_FALSE(p.active);
+    EXPECT_EQ(p.confidence, 0.f);
+}
+
+TEST(EstimatorWorker, CorruptModelIsInactive) {
+    const std::string path = std::string(INTENTBODY_BINARY_DIR) + "/corrupt_model_worker_test.safetensors";
+    {
+        std::ofstream f(path, std::ios::binary);
+        f << "this is not a safetensors file";
+    }
+    TrackingBuffer buf;
+    WorkerOptions o;
+    o.model_path = path;
+    EstimatorWorker w(buf, o);
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    EXPECT_EQ(w.status(), EstimatorWorker::Status::kInactive);
+}
+
+TEST(EstimatorWorker, LostHeadTrackingMakesTheBodyInactive) {
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    feed_paced(buf, w, 0.0, 0.5);
+    AvatarPose p;
+    ASSERT_TRUE(w.locate(0.5, &p));
+    EXPECT_TRUE(p.active);
+    TrackingSample lost = seated_sample(0.52);
+    lost.flags = kLeftValid | kRightValid;
+    buf.push(lost);
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    ASSERT_TRUE(w.locate(0.52, &p));
+    EXPECT_FALSE(p.active);
+    EXPECT_EQ(p.confidence, 0.f);
+    // Input stopped long ago: stale, inactive.
+    buf.push(seated_sample(0.54));
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    ASSERT_TRUE(w.locate(0.55, &p));
+    EXPECT_TRUE(p.active);
+    ASSERT_TRUE(w.locate(5.0, &p));
+    EXPECT_FALSE(p.active);
+}
+
+TEST(EstimatorWorker, SkipsToTheNewestInputWhenBehind) {
+    TrackingBuffer buf;
+    feed(buf, 0.0, 3.0);  // 3 s already waiting when the worker starts
+    EstimatorWorker w(buf, random_model_options());
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    EXPECT_GT(w.samples_skipped(), 200u);
+    EXPECT_LT(w.frames_published(), 10u);  // it did not replay 3 s (90 frames) of backlog
+    AvatarPose p;
+    ASSERT_TRUE(w.locate(2.99, &p));
+    EXPECT_TRUE(p.active);
+}
+
+TEST(EstimatorWorker, SmoothingReducesJitter) {
+    auto jitter = [](float smoothing) {
+        TrackingBuffer buf;
+        EstimatorWorker w(buf, random_model_options(smoothing));
+        double sum = 0.0;
+        int n = 0;
+        Vector3f prev_v = Vector3f::Zero(), prev = Vector3f::Zero();
+        w.wait_until_idle(10.0);
+        for (int k = 0; k < 90; ++k) {  // 3 s, one model frame at a time so every frame is seen
+            for (int i = 0; i < 3; ++i) buf.push(seated_sample((3 * k + i) / 90.0, 0.01f, 3));
+            if (!w.wait_until_idle(10.0)) return -1.0;
+            AvatarPose p;
+            if (!w.locate((3 * k + 2) / 90.0, &p)) continue;
+            const Vector3f x = p.p[kLeftHand];
+            const Vector3f v = x - prev;
+            if (k > 5) {
+                sum += (v - prev_v).norm();
+                ++n;
+            }
+            prev_v = v;
+            prev = x;
+        }
+        return n ? sum / n : -1.0;
+    };
+    const double raw = jitter(0.f), smooth = jitter(0.8f);
+    ASSERT_GT(raw, 0.0);
+    ASSERT_GT(smooth, 0.0);
+    EXPECT_LT(smooth, 0.7 * raw) << "raw " << raw << " smoothed " << smooth;
+}
+
+TEST(EstimatorWorker, LocatingFromTwoThreadsWhileFramesArrive) {
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    std::atomic<bool> stop{false};
+    std::atomic<int> bad{0}, located{0};
+    auto reader = [&] {
+        AvatarPose p;
+        while (!stop.load()) {
+            if (w.locate(1e9, &p)) {
+                ++located;
+                if (!finite_pose(p)) ++bad;
+            }
+        }
+    };
+    std::thread r1(reader), r2(reader);
+    for (double t = 0.0; t < 1.0; t += 1.0 / 90.0) {
+        buf.push(seated_sample(t));
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    stop = true;
+    r1.join();
+    r2.join();
+    EXPECT_GT(located.load(), 0);
+    EXPECT_EQ(bad.load(), 0);
+}
+
+TEST(EstimatorWorker, SkeletonGenerationChangesWhenTheModelsSkeletonDiffers) {
+    TrackingBuffer buf;
+    WorkerOptions same = random_model_options();
+    EstimatorWorker a(buf, same);
+    ASSERT_TRUE(a.wait_until_idle(10.0));
+    EXPECT_EQ(a.rig().generation, 1u);  // the model drives the default avatar: unchanged
+
+    WorkerOptions other = random_model_options();
+    other.model_source = [] {
+        Model m = random_model(32, 5);
+        m.skeleton = m.skeleton.scaled(1.1f);  // a taller avatar than the default
+        return m;
+    };
+    EstimatorWorker b(buf, other);
+    ASSERT_TRUE(b.wait_until_idle(10.0));
+    EXPECT_EQ(b.rig().generation, 2u);
+    // The first generation stays available (xrGetBodySkeletonHTC may ask for it): the default avatar.
+    ASSERT_NE(b.rig(1), nullptr);
+    EXPECT_EQ(b.rig(1)->generation, 1u);
+    EXPECT_FLOAT_EQ(b.rig(1)->avatar.height(), a.rig().avatar.height());
+    EXPECT_EQ(b.rig(2), &b.rig());
+    EXPECT_EQ(b.rig(0), nullptr);
+    EXPECT_EQ(b.rig(3), nullptr);
+    EXPECT_EQ(a.rig(2), nullptr);
+    EXPECT_GT(b.rig().avatar.height(), default_skeleton().height() * 1.05f);
+    // The joint maps follow the new avatar: its T-pose head is higher.
+    EXPECT_GT(b.rig().fb.rest_positions()[7].y(), a.rig().fb.rest_positions()[7].y() + 0.05f);
+}
+
+TEST(EstimatorWorker, StandingDirectPutsTheHandsOnTheControllers) {
+    TrackingBuffer buf;
+    WorkerOptions o = random_model_options();
+    o.seated = false;
+    EstimatorWorker w(buf, o);
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    feed_paced(buf, w, 0.0, 1.0);
+    AvatarPose p;
+    ASSERT_TRUE(w.locate(0.0, &p));
+    const double t = p.frame_time;
+    ASSERT_TRUE(w.locate(t, &p));
+    // The input that produced the newest frame is the last pushed sample at or before it.
+    TrackingSample last;
+    ASSERT_TRUE(buf.latest(&last));
+    const Skeleton& s = w.rig().avatar;
+    int reached = 0;
+    const float scale = s.height() / default_skeleton().height();
+    for (auto [hand, fore, arm, target] :
+         {std::tuple{kLeftHand, kLeftForeArm, kLeftArm, wrist_target(last.left, true, scale)},
+          std::tuple{kRightHand, kRightForeArm, kRightArm, wrist_target(last.right, false, scale)}}) {
+        const float reach = s.offsets[fore].norm() + s.offsets[hand].norm();
+        if ((target - p.p[arm]).norm() < reach - 0.01f) {
+            EXPECT_LT((p.p[hand] - target).norm(), 0.03f) << "hand " << hand;
+            ++reached;
+        } else {  // out of reach: the arm is straight and points at the controller
+            EXPECT_NEAR((p.p[hand] - p.p[arm]).norm(), reach, 0.01f);
+        }
+        // Bone lengths are kept.
+        EXPECT_NEAR((p.p[fore] - p.p[arm]).norm(), s.offsets[fore].norm(), 1e-3f);
+        EXPECT_NEAR((p.p[hand] - p.p[fore]).norm(), s.offsets[hand].norm(), 1e-3f);
+    }
+    (void)reached;  // with a random model the scripted controllers may be out of reach
+}

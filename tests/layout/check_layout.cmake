@@ -1,0 +1,42 @@
+# Which project folders each folder may include, and which project libraries the layer links.
+# Run by ctest (layout_check): cmake -DSOURCE_DIR=... -DLAYER_LINKS=... -P check_layout.cmake
+# Fails naming the file and the include (or library) that breaks the rule.
+set(allowed_estimator estimator)
+set(allowed_xr xr)
+set(allowed_layer layer estimator xr)
+set(allowed_motion motion estimator)
+set(allowed_training training motion estimator)
+set(allowed_evaluation evaluation motion estimator)
+set(project_folders estimator xr layer motion training evaluation tools tests benchmarks)
+
+set(failures "")
+foreach(folder estimator xr layer motion training evaluation)
+  file(GLOB files ${SOURCE_DIR}/${folder}/*.h ${SOURCE_DIR}/${folder}/*.cpp)
+  foreach(f ${files})
+    file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+    foreach(line ${lines})
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]*)\".*" "\\1" inc "${line}")
+      string(REGEX MATCH "^[^/]+" top "${inc}")
+      if(NOT inc MATCHES "/")
+        continue()  # a file of the same folder
+      endif()
+      list(FIND project_folders ${top} is_project)
+      list(FIND allowed_${folder} ${top} ok)
+      if(is_project GREATER -1 AND ok EQUAL -1)
+        file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+        string(APPEND failures "  ${rel} includes \"${inc}\": ${folder}/ may include only ${allowed_${folder}}\n")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+
+foreach(lib ${LAYER_LINKS})
+  if(lib MATCHES "^(IntentBody::|intentbody_)" AND NOT lib MATCHES "^(IntentBody::estimator|IntentBody::xr|intentbody_estimator|intentbody_xr)$")
+    string(APPEND failures "  the layer links ${lib}: it may link only IntentBody::estimator (and the header-only IntentBody::xr)\n")
+  endif()
+endforeach()
+
+if(failures)
+  message(FATAL_ERROR "layout rules broken:\n${failures}")
+endif()
+message(STATUS "layout: includes and the layer's link line follow the rules")

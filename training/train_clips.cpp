@@ -1,0 +1,44 @@
+#include "training/train_clips.h"
+
+#include <charconv>
+#include <stdexcept>
+
+namespace intentbody {
+
+constexpr unsigned long long kMaxBuiltinClipsPerClass = 1000;
+
+std::vector<DatasetClip> load_clips(const std::string& spec) {
+    const std::string prefix = "builtin:";
+    if (spec.rfind(prefix, 0) != 0) {
+        auto clips = load_dataset(spec);
+        if (clips.empty()) throw std::invalid_argument(spec + "/dataset.json: clips: expected at least one clip, found none");
+        return clips;
+    }
+    std::vector<std::string> parts;
+    size_t at = prefix.size();
+    while (true) {
+        const size_t c = spec.find(':', at);
+        parts.push_back(spec.substr(at, c == std::string::npos ? std::string::npos : c - at));
+        if (c == std::string::npos) break;
+        at = c + 1;
+    }
+    BuiltinDatasetOptions o;
+    o.mode = parts[0];
+    if (o.mode != "seated" && o.mode != "direct")
+        throw std::invalid_argument("--data " + spec + ": mode: expected seated or direct, found '" + o.mode + "'");
+    // The whole part must be the number ("1x" and "-1" are refused, not read as 1 and 4294967295).
+    auto whole = [](const std::string& s, unsigned long long hi, unsigned long long* out) {
+        const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
+        return !s.empty() && ec == std::errc() && p == s.data() + s.size() && *out <= hi;
+    };
+    unsigned long long n = o.clips_per_class, seed = o.seed;
+    if (parts.size() > 3 || (parts.size() > 1 && (!whole(parts[1], kMaxBuiltinClipsPerClass, &n) || n < 1)) ||
+        (parts.size() > 2 && !whole(parts[2], 4294967295ull, &seed)))
+        throw std::invalid_argument("--data " + spec + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED]], CLIPS_PER_CLASS 1 to " +
+                                    std::to_string(kMaxBuiltinClipsPerClass) + ", SEED 0 to 4294967295");
+    o.clips_per_class = int(n);
+    o.seed = unsigned(seed);
+    return make_builtin_dataset(o);
+}
+
+}  // namespace intentbody
