@@ -48,7 +48,7 @@ Vector3f head_joint_target(const Pose& hmd, float scale) {
 }
 
 Vector3f wrist_target(const Pose& c, bool left, float scale) {
-    return c.position - c.orientation * (grip_offset(left) * scale);
+    return c.position - wrist_from_grip(c.orientation, left) * (grip_offset(left) * scale);
 }
 
 Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool vertical, const FitJoints& j,
@@ -124,7 +124,8 @@ void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, cons
     if (!two_bone(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, &r)) return;
     Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
     Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
-    // A controller's orientation is its wrist's (skeleton.h): the hand turns as the controller does.
+    // `controller` is the wrist orientation its grip pose stands for (skeleton.h wrist_from_grip):
+    // the hand turns as the controller does.
     const bool unit = std::fabs(controller.squaredNorm() - 1.f) < 1e-2f && controller.coeffs().allFinite();
     Q[size_t(hand)] = unit ? controller.normalized() : (r.lower * Q[size_t(hand)]).normalized();
     P[size_t(forearm)] = r.b;
@@ -139,7 +140,7 @@ void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, Body
     for (int k = 0; k < 2; ++k)
         if ((in.flags & valid[k]) && j.hand[k] >= 0 && j.hand[k] < body->joint_count)
             reach_hand(body, j.shoulder[k], j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale),
-                       c[k]->orientation);
+                       wrist_from_grip(c[k]->orientation, k == 0));
 }
 
 void FootLock::reset() {

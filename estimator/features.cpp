@@ -103,9 +103,11 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
         put3(out + 21 + 3 * k, to_body * Eigen::Vector3f((p0 - 2.f * p1 + p2) * (fps * fps)));
     }
     if (dims_ >= kPaperOriFeatureDims) {
-        const Eigen::Quaternionf* hands[2] = {&s.left.orientation, &s.right.orientation};
+        // The wrists' orientations the grip poses stand for (skeleton.h wrist_from_grip).
+        const Eigen::Quaternionf* grips[2] = {&s.left.orientation, &s.right.orientation};
         for (int k = 0; k < 2; ++k) {
-            const Eigen::Matrix<float, 6, 1> d = sixd_from_quat(Eigen::Quaternionf(to_body * *hands[k]));
+            const Eigen::Quaternionf wrist = wrist_from_grip(*grips[k], k == 0);
+            const Eigen::Matrix<float, 6, 1> d = sixd_from_quat(Eigen::Quaternionf(to_body * wrist));
             put3(out + 30 + 6 * k, d.head<3>());
             put3(out + 33 + 6 * k, d.tail<3>());
         }

@@ -69,40 +69,139 @@ const OperatorStyle* find_operator(const std::string& id) {
 
 const char* operator_mode_name(OperatorMode m) { return m == OperatorMode::kDirect ? "direct" : "seated"; }
 
+namespace {
+
+// The target's joints at one time (scratch reused over a clip).
+struct TargetPose {
+    std::vector<Quat> local, world;
+    std::vector<Vec> pos;
+    explicit TargetPose(int joints) : local(size_t(joints)), world(size_t(joints)), pos(size_t(joints)) {}
+    void at(const MotionClip& target, double t) {
+        Vec root;
+        sample_clip(target, t, local.data(), &root);
+        forward_kinematics(target.skeleton, local.data(), root, pos.data(), world.data());
+    }
+};
+
+// Direct mode: the trackers where the target's body wears them.
+void direct_poses(const TargetPose& tp, float scale, Pose p[3]) {
+    p[0].orientation = tp.world[kHead];
+    p[0].position = tp.pos[kHead] + tp.world[kHead] * (hmd_offset() * scale);
+    const int wrist[2] = {kLeftHand, kRightHand};
+    for (int s = 0; s < 2; ++s) {
+        p[1 + s].orientation = grip_from_wrist(tp.world[wrist[s]], s == 0);
+        p[1 + s].position = tp.pos[wrist[s]] + tp.world[wrist[s]] * (grip_offset(s == 0) * scale);
+    }
+}
+
+// Seated mode: the operator's body on the seat and the target's starting frame, fixed for a clip.
+struct SeatedOperator {
+    Quat to_body;      // the target's frame-0 heading taken out
+    Vec hips0;         // the target's frame-0 Hips
+    float t_arm = 0;   // the target's arm length
+    float os = 0;      // the operator's body scale
+    Vec seat_hips, head_rel, neutral_head, shoulder_rel[2];
+    float o_arm = 0;   // the operator's arm length
+
+    SeatedOperator(const MotionClip& target, const OperatorStyle& st, TargetPose* tp) {
+        // Target reference: frame 0 heading and Hips position (displacements are relative to it).
+        clip_pose(target, 0, tp->pos.data(), tp->world.data());
+        to_body = yaw_quat(-heading_of(tp->world[kHips]));
+        hips0 = tp->pos[kHips];
+        t_arm = target.skeleton.offsets[kLeftForeArm].norm() + target.skeleton.offsets[kLeftHand].norm();
+        os = st.height_m / default_skeleton().height();
+        const Skeleton& av = default_skeleton();
+        seat_hips = Vec(0.f, st.seat_height_m + 0.09f * os, 0.f);
+        o_arm = (av.offsets[kLeftForeArm].norm() + av.offsets[kLeftHand].norm()) * os;
+        const auto rest = rest_positions(av);
+        shoulder_rel[0] = (rest[kLeftArm] - rest[kHips]) * os;
+        shoulder_rel[1] = (rest[kRightArm] - rest[kHips]) * os;
+        head_rel = (rest[kHead] - rest[kHips]) * os;
+        neutral_head = seat_hips + head_rel;
+    }
+
+    // What the operator does, seeing the target in pose `tp` (not yet low-passed).
+    void poses(const TargetPose& tp, const OperatorStyle& st, Pose p[3]) const {
+        const auto& pos = tp.pos;
+        const auto& world = tp.world;
+        // What the operator sees, in the target's own starting frame.
+        const Vec d = to_body * (pos[kHips] - hips0);  // hips displacement (x right, y up, z back)
+        const Quat chest_b = to_body * world[kSpine2];
+        float twist;
+        Vec tilt;
+        yaw_and_tilt(chest_b, &twist, &tilt);
+        // Torso: copied lean plus lean that stands for lower-body motion (towards a lateral
+        // displacement, forward for a drop), within the operator's limit.
+        Vec lean = tilt * st.torso_gain;
+        lean.z() += -d.x() * st.lean_follow_body;               // +Z rotation leans to -X
+        lean.x() += std::min(0.f, d.y()) * st.lean_follow_body;  // drop: pitch forward (-X rotation)
+        lean.y() = 0;
+        lean = clamp_norm(lean, st.torso_limit_rad);
+        const float op_twist = std::clamp(twist * st.torso_gain, -1.f, 1.f);
+        const Quat torso = (yaw_quat(op_twist) * quat_from_axis_angle(lean)).normalized();
+        Vec head = seat_hips + torso * head_rel;
+        head = neutral_head + clamp_norm(head - neutral_head, st.head_travel_m);
+        const Quat head_rel_q = world[kSpine2].conjugate() * world[kHead];
+        const Quat head_q = (torso * Quat::Identity().slerp(st.head_gain, head_rel_q)).normalized();
+        p[0].orientation = head_q;
+        p[0].position = head + head_q * (hmd_offset() * os);
+        const int wrist[2] = {kLeftHand, kRightHand}, shoulder[2] = {kLeftArm, kRightArm};
+        for (int s = 0; s < 2; ++s) {
+            const Vec v = world[kSpine2].conjugate() * (pos[wrist[s]] - pos[shoulder[s]]);
+            const Vec sh = seat_hips + torso * shoulder_rel[s];
+            Vec hand = torso * (v * (st.arm_gain * o_arm / t_arm)) + Vec(d.x(), d.y(), d.z()) * st.hands_follow_body;
+            hand = sh + clamp_norm(hand, o_arm);
+            const Quat hq = (torso * (world[kSpine2].conjugate() * world[wrist[s]])).normalized();
+            p[1 + s].orientation = grip_from_wrist(hq, s == 0);
+            p[1 + s].position = hand + hq * (grip_offset(s == 0) * os);
+        }
+    }
+};
+
+// Tremor (seated only: 8-12 Hz, the hands more than the head) and Gaussian tracking noise.
+class TrackingErrors {
+public:
+    TrackingErrors(const OperatorStyle& st, OperatorMode mode, unsigned seed)
+        : st_(st), seated_(mode == OperatorMode::kSeated), rng_(seed) {
+        std::uniform_real_distribution<float> phase(0.f, float(2 * std::numbers::pi)), freq(8.f, 12.f);
+        for (auto& f : freq_) f[0] = freq(rng_), f[1] = freq(rng_);
+        for (auto& p : phase_) p[0] = phase(rng_), p[1] = phase(rng_), p[2] = phase(rng_);
+    }
+    // Tracker k (0 head, 1 left, 2 right) at time t, as the runtime reports it.
+    Pose apply(int k, const Pose& p, double t) {
+        const float tr = st_.tremor_m * (k == 0 ? 0.3f : 1.f);
+        const float two_pi = float(2 * std::numbers::pi);
+        const Vec tremor(std::sin(two_pi * freq_[k][0] * float(t) + phase_[k][0]),
+                         std::sin(two_pi * freq_[k][1] * float(t) + phase_[k][1]),
+                         std::sin(two_pi * freq_[k][0] * float(t) + phase_[k][2]));
+        Pose out;
+        out.position = p.position + tremor * (seated_ ? tr : 0.f) + Vec(gauss_(rng_), gauss_(rng_), gauss_(rng_)) * st_.noise_m;
+        const Vec dn(gauss_(rng_) * st_.noise_rad, gauss_(rng_) * st_.noise_rad, gauss_(rng_) * st_.noise_rad);
+        out.orientation = (quat_from_axis_angle(dn) * p.orientation).normalized();
+        return out;
+    }
+
+private:
+    const OperatorStyle& st_;
+    bool seated_;
+    std::mt19937 rng_;
+    std::normal_distribution<float> gauss_{0.f, 1.f};
+    float freq_[3][2], phase_[3][3];
+};
+
+}  // namespace
+
 Recording simulate_operator(const MotionClip& target, const OperatorStyle& st, OperatorMode mode, const SimOptions& opt) {
     target.validate();
     if (!(opt.rate_hz > 0.0 && opt.rate_hz <= 10000.0))
         throw std::invalid_argument("simulate_operator: rate_hz " + std::to_string(opt.rate_hz) + ", expected (0, 10000] Hz");
-    const int J = target.num_joints();
     const float ts = target.skeleton.height() / default_skeleton().height();  // target body scale
-    std::mt19937 rng(opt.seed);
-    std::normal_distribution<float> gauss(0.f, 1.f);
-    std::uniform_real_distribution<float> phase(0.f, float(2 * std::numbers::pi)), freq(8.f, 12.f);
-    float tremor_f[3][2], tremor_p[3][3];
-    for (auto& f : tremor_f) f[0] = freq(rng), f[1] = freq(rng);
-    for (auto& p : tremor_p) p[0] = phase(rng), p[1] = phase(rng), p[2] = phase(rng);
-
+    TrackingErrors errors(st, mode, opt.seed);
     Recording rec;
     rec.comments = {" operator " + st.id + " (" + st.group + ")", std::string(" mode ") + operator_mode_name(mode),
                     " simulated by intentbody operator_sim"};
-    std::vector<Quat> local(J), world(J);
-    std::vector<Vec> pos(J);
-    // Target reference: frame 0 heading and Hips position (displacements are relative to it).
-    clip_pose(target, 0, pos.data(), world.data());
-    const float yaw0 = heading_of(world[kHips]);
-    const Quat to_body = yaw_quat(-yaw0);
-    const Vec hips0 = pos[kHips];
-    const float t_arm = (target.skeleton.offsets[kLeftForeArm].norm() + target.skeleton.offsets[kLeftHand].norm());
-
-    // The seated operator's body.
-    const float os = st.height_m / default_skeleton().height();
-    const Skeleton& av = default_skeleton();
-    const Vec seat_hips(0.f, st.seat_height_m + 0.09f * os, 0.f);
-    const float o_arm = (av.offsets[kLeftForeArm].norm() + av.offsets[kLeftHand].norm()) * os;
-    const auto rest = rest_positions(av);
-    const Vec shoulder_rel[2] = {(rest[kLeftArm] - rest[kHips]) * os, (rest[kRightArm] - rest[kHips]) * os};
-    const Vec head_rel = (rest[kHead] - rest[kHips]) * os;
-    const Vec neutral_head = seat_hips + head_rel;
+    TargetPose tp(target.num_joints());
+    const SeatedOperator seated(target, st, &tp);
 
     const int n = std::max(1, int(std::floor(target.duration() * opt.rate_hz)) + 1);
     Pose smooth[3];
@@ -110,51 +209,11 @@ Recording simulate_operator(const MotionClip& target, const OperatorStyle& st, O
         const double t = i / opt.rate_hz;
         Pose p[3];  // head, left, right
         if (mode == OperatorMode::kDirect) {
-            Vec root;
-            sample_clip(target, t - st.latency_s, local.data(), &root);
-            forward_kinematics(target.skeleton, local.data(), root, pos.data(), world.data());
-            p[0].orientation = world[kHead];
-            p[0].position = pos[kHead] + world[kHead] * (hmd_offset() * ts);
-            p[1].orientation = world[kLeftHand];
-            p[1].position = pos[kLeftHand] + world[kLeftHand] * (grip_offset(true) * ts);
-            p[2].orientation = world[kRightHand];
-            p[2].position = pos[kRightHand] + world[kRightHand] * (grip_offset(false) * ts);
+            tp.at(target, t - st.latency_s);
+            direct_poses(tp, ts, p);
         } else {
-            const double tau = std::max(0.0, t - st.latency_s - st.reaction_delay_s) * st.tempo;
-            Vec root;
-            sample_clip(target, tau, local.data(), &root);
-            forward_kinematics(target.skeleton, local.data(), root, pos.data(), world.data());
-            // What the operator sees, in the target's own starting frame.
-            const Vec d = to_body * (pos[kHips] - hips0);  // hips displacement (x right, y up, z back)
-            const Quat chest_b = to_body * world[kSpine2];
-            float twist;
-            Vec tilt;
-            yaw_and_tilt(chest_b, &twist, &tilt);
-            // Torso: copied lean plus lean that stands for lower-body motion (towards a lateral
-            // displacement, forward for a drop), within the operator's limit.
-            Vec lean = tilt * st.torso_gain;
-            lean.z() += -d.x() * st.lean_follow_body;                 // +Z rotation leans to -X
-            lean.x() += std::min(0.f, d.y()) * st.lean_follow_body;    // drop: pitch forward (-X rotation)
-            lean.y() = 0;
-            lean = clamp_norm(lean, st.torso_limit_rad);
-            const float op_twist = std::clamp(twist * st.torso_gain, -1.f, 1.f);
-            const Quat torso = (yaw_quat(op_twist) * quat_from_axis_angle(lean)).normalized();
-            Vec head = seat_hips + torso * head_rel;
-            head = neutral_head + clamp_norm(head - neutral_head, st.head_travel_m);
-            const Quat head_rel_q = world[kSpine2].conjugate() * world[kHead];
-            const Quat head_q = (torso * Quat::Identity().slerp(st.head_gain, head_rel_q)).normalized();
-            p[0].orientation = head_q;
-            p[0].position = head + head_q * (hmd_offset() * os);
-            const int wrist[2] = {kLeftHand, kRightHand}, shoulder[2] = {kLeftArm, kRightArm};
-            for (int s = 0; s < 2; ++s) {
-                const Vec v = world[kSpine2].conjugate() * (pos[wrist[s]] - pos[shoulder[s]]);
-                const Vec sh = seat_hips + torso * shoulder_rel[s];
-                Vec hand = torso * (v * (st.arm_gain * o_arm / t_arm)) + Vec(d.x(), d.y(), d.z()) * st.hands_follow_body;
-                hand = sh + clamp_norm(hand, o_arm);
-                const Quat hq = (torso * (world[kSpine2].conjugate() * world[wrist[s]])).normalized();
-                p[1 + s].orientation = hq;
-                p[1 + s].position = hand + hq * (grip_offset(s == 0) * os);
-            }
+            tp.at(target, std::max(0.0, t - st.latency_s - st.reaction_delay_s) * st.tempo);
+            seated.poses(tp, st, p);
             // Human movement is smooth: first-order low-pass at the operator's time constant.
             const float a = i == 0 ? 1.f : float(1.0 - std::exp(-1.0 / (opt.rate_hz * st.smoothing_s)));
             for (int k = 0; k < 3; ++k) {
@@ -165,17 +224,9 @@ Recording simulate_operator(const MotionClip& target, const OperatorStyle& st, O
         }
         TrackingSample s;
         s.t = t;
-        Pose* out[3] = {&s.head, &s.left, &s.right};
-        for (int k = 0; k < 3; ++k) {
-            const float tr = st.tremor_m * (k == 0 ? 0.3f : 1.f);
-            const Vec tremor(std::sin(float(2 * std::numbers::pi) * tremor_f[k][0] * float(t) + tremor_p[k][0]),
-                             std::sin(float(2 * std::numbers::pi) * tremor_f[k][1] * float(t) + tremor_p[k][1]),
-                             std::sin(float(2 * std::numbers::pi) * tremor_f[k][0] * float(t) + tremor_p[k][2]));
-            out[k]->position = p[k].position + tremor * (mode == OperatorMode::kSeated ? tr : 0.f) +
-                               Vec(gauss(rng), gauss(rng), gauss(rng)) * st.noise_m;
-            const Vec dn(gauss(rng) * st.noise_rad, gauss(rng) * st.noise_rad, gauss(rng) * st.noise_rad);
-            out[k]->orientation = (quat_from_axis_angle(dn) * p[k].orientation).normalized();
-        }
+        s.head = errors.apply(0, p[0], t);
+        s.left = errors.apply(1, p[1], t);
+        s.right = errors.apply(2, p[2], t);
         s.flags = kAllValid;
         rec.samples.push_back(s);
     }

@@ -29,7 +29,55 @@ std::array<Quaternionf, kNumAvatarJoints> bent_left_arm() {
     return local;
 }
 
+// A controller's grip pose built from a hand as the OpenXR specification defines it ("Standard
+// pose identifiers", grip), written out from the hand's own directions and not from
+// skeleton.h's constant: the palm 7 cm beyond the wrist along the fingers and 1 cm out of the
+// palm; +X normal to the palm, away from it in the left hand and into it in the right; -Z through
+// the closed fingers from the little finger to the thumb; +Y = Z x X. The avatar's wrist frame:
+// fingers along -X (left) / +X (right), palm facing -Y, thumb towards -Z (T-pose, palms down).
+Pose spec_grip(const Vector3f& wrist, const Quaternionf& q, bool left) {
+    const Vector3f fingers = q * Vector3f(left ? -1.f : 1.f, 0.f, 0.f);
+    const Vector3f out_of_palm = q * Vector3f(0.f, -1.f, 0.f);
+    const Vector3f thumb = q * Vector3f(0.f, 0.f, -1.f);
+    const Vector3f x = left ? out_of_palm : Vector3f(-out_of_palm);
+    const Vector3f z = -thumb;
+    const Vector3f y = z.cross(x);
+    Eigen::Matrix3f r;
+    r << x, y, z;
+    Pose g;
+    g.orientation = Quaternionf(r).normalized();
+    g.position = wrist + 0.07f * fingers + 0.01f * out_of_palm;
+    return g;
+}
+
 }  // namespace
+
+TEST(GripConvention, TPoseGripAxesAreTheSpecifications) {
+    // Arms spread palms down: -Z forward, +Y along the arm towards the shoulder (left arm at -X).
+    const Quaternionf left = grip_from_wrist(Quaternionf::Identity(), true);
+    const Quaternionf right = grip_from_wrist(Quaternionf::Identity(), false);
+    EXPECT_LT((left * Vector3f(0, 0, -1) - Vector3f(0, 0, -1)).norm(), 1e-6f);
+    EXPECT_LT((right * Vector3f(0, 0, -1) - Vector3f(0, 0, -1)).norm(), 1e-6f);
+    EXPECT_LT((left * Vector3f(0, 1, 0) - Vector3f(1, 0, 0)).norm(), 1e-6f);    // towards the left shoulder
+    EXPECT_LT((right * Vector3f(0, 1, 0) - Vector3f(-1, 0, 0)).norm(), 1e-6f);  // towards the right shoulder
+    // +X out of the left palm (down), into the right palm (up).
+    EXPECT_LT((left * Vector3f(1, 0, 0) - Vector3f(0, -1, 0)).norm(), 1e-6f);
+    EXPECT_LT((right * Vector3f(1, 0, 0) - Vector3f(0, 1, 0)).norm(), 1e-6f);
+}
+
+TEST(GripConvention, SpecificationGripPutsTheWristOnTheWrist) {
+    std::mt19937 rng(11);
+    std::normal_distribution<float> n(0.f, 1.f);
+    for (int i = 0; i < 200; ++i) {
+        const bool left = i % 2 == 0;
+        const Quaternionf q = Quaternionf(n(rng), n(rng), n(rng), n(rng)).normalized();
+        const Vector3f wrist(n(rng), 1.f + 0.3f * n(rng), n(rng));
+        const Pose g = spec_grip(wrist, q, left);
+        EXPECT_LT((wrist_target(g, left, 1.f) - wrist).norm(), 1e-5f) << "sample " << i;
+        EXPECT_LT(wrist_from_grip(g.orientation, left).angularDistance(q), 1e-4f) << "sample " << i;
+        EXPECT_LT(grip_from_wrist(q, left).angularDistance(g.orientation), 1e-4f) << "sample " << i;
+    }
+}
 
 TEST(BodyFit, TrackerMountsInvertTheSimulatorsPlacement) {
     // A headset / controller placed on the joints as the operator simulator places them comes back
@@ -39,7 +87,7 @@ TEST(BodyFit, TrackerMountsInvertTheSimulatorsPlacement) {
     hmd.orientation = quat_from_axis_angle(Vector3f(0.2f, 0.8f, -0.1f));
     ctrl.orientation = quat_from_axis_angle(Vector3f(-0.5f, 0.3f, 1.1f));
     hmd.position = head + hmd.orientation * (hmd_offset() * 1.1f);
-    ctrl.position = wrist + ctrl.orientation * (grip_offset(true) * 1.1f);
+    ctrl.position = wrist + wrist_from_grip(ctrl.orientation, true) * (grip_offset(true) * 1.1f);
     EXPECT_LT((head_joint_target(hmd, 1.1f) - head).norm(), 1e-5f);
     EXPECT_LT((wrist_target(ctrl, true, 1.1f) - wrist).norm(), 1e-5f);
 }
@@ -81,7 +129,7 @@ TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     in.flags = kAllValid;
     in.left.orientation = quat_from_axis_angle(Vector3f(0.3f, -0.2f, 0.9f));
     const Vector3f left_goal = before.positions[kLeftArm] + Vector3f(-0.1f, -0.2f, -0.3f);  // 0.37 m: reachable
-    in.left.position = left_goal + in.left.orientation * grip_offset(true);
+    in.left.position = left_goal + wrist_from_grip(in.left.orientation, true) * grip_offset(true);
     in.right.position = before.positions[kRightArm] + Vector3f(0.3f, 0.9f, -0.5f);  // 1.07 m up-forward: out of reach
     reach_hands(in, 1.f, FitJoints(s), &f);
     const auto& P = f.positions;
@@ -92,8 +140,8 @@ TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     EXPECT_LT(((f.orientations[kLeftForeArm] * Vector3f(-1.f, 0.f, 0.f)) - (P[kLeftHand] - P[kLeftForeArm]).normalized())
                   .norm(),
               1e-3f);
-    // The hand takes the controller's orientation.
-    EXPECT_LT(f.orientations[kLeftHand].angularDistance(in.left.orientation), 1e-4f);
+    // The hand takes the orientation of the wrist that holds the controller so.
+    EXPECT_LT(f.orientations[kLeftHand].angularDistance(wrist_from_grip(in.left.orientation, true)), 1e-4f);
     const float reach = s.offsets[kRightForeArm].norm() + s.offsets[kRightHand].norm();
     EXPECT_NEAR((P[kRightHand] - P[kRightArm]).norm(), reach, 2e-3f);
     const Vector3f right_goal = wrist_target(in.right, false, 1.f);

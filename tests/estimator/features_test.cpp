@@ -210,10 +210,11 @@ TEST(Features, OrientationSetAndNonFinite) {
     EXPECT_THROW(FeatureBuilder{meta}, std::invalid_argument);
 }
 
-// "+ori": each controller's orientation as a 6-D rotation in the feature frame (the seat's
-// heading taken out), left at 30..35 and right at 36..41. Two different hand orientations, and a
-// seat turned away from the room's axes, so that neither a missing frame change nor one hand
-// written twice goes unseen.
+// "+ori": the orientation of the wrist each controller's grip pose stands for
+// (skeleton.h wrist_from_grip), as a 6-D rotation in the feature frame (the seat's heading taken
+// out), left at 30..35 and right at 36..41. Two different hand orientations, and a seat turned
+// away from the room's axes, so that neither a missing frame change, nor one hand written twice,
+// nor a grip taken for a wrist goes unseen.
 TEST(Features, HandOrientationsAreEachInTheFeatureFrame) {
     ModelMetadata meta;
     meta.feature_set = "paper30+ori";
@@ -225,8 +226,8 @@ TEST(Features, HandOrientationsAreEachInTheFeatureFrame) {
     float f[42];
     for (int k = 0; k < 5; ++k) {
         TrackingSample s = sample_at(k / 30.0, yaw_quat(yaw));
-        s.left.orientation = left;
-        s.right.orientation = right;
+        s.left.orientation = grip_from_wrist(left, true);
+        s.right.orientation = grip_from_wrist(right, false);
         fb.push(s, f);
         ASSERT_NEAR(fb.seat_frame().yaw, yaw, 1e-5f);
         const Eigen::Matrix<float, 6, 1> l = sixd_from_quat(Eigen::Quaternionf(yaw_quat(-yaw) * left));

@@ -205,7 +205,8 @@ TEST_F(BodyTrackingLoader, StandingDirectHeadAndWristsAgreeWithTheTracking) {
             XrSpaceLocation g{XR_TYPE_SPACE_LOCATION};
             ASSERT_EQ(xrLocateSpace(grips[h], app.stage, l.out.time, &g), XR_SUCCESS);
             const intentbody::Pose grip = pose_of(g.pose);
-            const Eigen::Vector3f goal = grip.position - grip.orientation * intentbody::grip_offset(h == 0);
+            const Eigen::Vector3f goal =
+                grip.position - intentbody::wrist_from_grip(grip.orientation, h == 0) * intentbody::grip_offset(h == 0);
             // Reachable from the shoulder (arm ~0.55 m): the wrist must be on it.
             if ((goal - at(l.joints[shoulder_joint[h]])).norm() > 0.45f) continue;
             ++wrists_checked;

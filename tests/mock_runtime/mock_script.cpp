@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimator/skeleton.h"
+
 namespace mock {
 
 using intentbody::Pose;
@@ -24,8 +26,11 @@ TrackingSample procedural_sample(double t) {
     const float a = float(t) * 1.3f;
     s.left.position = Eigen::Vector3f(-0.25f + 0.1f * std::cos(a), 0.95f + 0.1f * std::sin(a), -0.3f);
     s.right.position = Eigen::Vector3f(0.25f + 0.1f * std::cos(-a), 0.95f + 0.1f * std::sin(-a), -0.3f);
-    s.left.orientation = Eigen::AngleAxisf(0.3f * std::sin(a), Eigen::Vector3f::UnitZ()) * Eigen::Quaternionf::Identity();
-    s.right.orientation = Eigen::AngleAxisf(-0.3f * std::sin(a), Eigen::Vector3f::UnitZ()) * Eigen::Quaternionf::Identity();
+    // Grip poses (OpenXR's grip frame, estimator/skeleton.h) of wrists rocking about the forward axis.
+    s.left.orientation = intentbody::grip_from_wrist(
+        Eigen::Quaternionf(Eigen::AngleAxisf(0.3f * std::sin(a), Eigen::Vector3f::UnitZ())), true);
+    s.right.orientation = intentbody::grip_from_wrist(
+        Eigen::Quaternionf(Eigen::AngleAxisf(-0.3f * std::sin(a), Eigen::Vector3f::UnitZ())), false);
     return s;
 }
 

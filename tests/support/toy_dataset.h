@@ -60,8 +60,8 @@ inline Recording perform(const MotionClip& clip, TrainRng& rng) {
         s.head.position = wp[kHead] + wq[kHead] * hmd_offset();
         s.left.position = wp[kLeftHand] + wq[kLeftHand] * grip_offset(true);
         s.right.position = wp[kRightHand] + wq[kRightHand] * grip_offset(false);
-        s.left.orientation = wq[kLeftHand];
-        s.right.orientation = wq[kRightHand];
+        s.left.orientation = grip_from_wrist(wq[kLeftHand], true);
+        s.right.orientation = grip_from_wrist(wq[kRightHand], false);
         for (Pose* p : {&s.head, &s.left, &s.right})
             p->position += 0.002f * Eigen::Vector3f(rng.normal(), rng.normal(), rng.normal());
         s.flags = kAllValid;
