@@ -23,7 +23,9 @@ set(INTENTBODY_DEPS_INCLUDE_DIR "" CACHE PATH "Folder holding Eigen/, nlohmann/ 
 if(MSVC)
   add_compile_options(/W4)
 else()
-  add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+  # -Wno-missing-field-initializers: the OpenXR idiom `XrFoo x{XR_TYPE_FOO};` value-initialises
+  # the remaining members on purpose (aggregate initialisation zero-fills them).
+  add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
   if(INTENTBODY_WERROR)
     add_compile_options(-Werror)
   endif()

@@ -35,26 +35,11 @@ struct Window {
     double motion_rms = INFINITY;
 };
 
-}  // namespace
-
-CalibrationResult calibrate_height(const Recording& rec, const std::string& name, const CalibrationOptions& opt) {
-    const auto& s = rec.samples;
-    CalibrationResult r;
-    r.total_samples = int(s.size());
-    if (s.empty())
-        throw CalibrationError(CalibrationFailure::kNoSamples,
-                               name + ": no samples; expected a recording of the user standing still, upright and "
-                                      "looking ahead, for a few seconds");
-    for (const auto& x : s) r.head_tracked_samples += (x.flags & kHeadValid) ? 1 : 0;
-    if (r.head_tracked_samples == 0)
-        throw CalibrationError(CalibrationFailure::kHeadNotTracked,
-                               name + ": the head is not tracked in any of the " + std::to_string(s.size()) +
-                                   " samples (flags bit 1 never set); expected the headset tracked while the user "
-                                   "stands still");
-
-    // Stretches of usable head samples (tracked, finite, within kMaxRoomM of the origin) without a
-    // gap over max_gap_s; in each, every window that starts at a sample and spans window_s, its
-    // motion computed from its own samples (no running sums that one wild value could cancel).
+// The stillest window of the head: among the stretches of usable head samples (tracked, finite,
+// within kMaxRoomM of the origin) without a gap over max_gap_s, every window that starts at a
+// sample and spans window_s, its motion computed from its own samples (no running sums that one
+// wild value could cancel). *longest_stretch: the longest such stretch, in seconds.
+Window stillest_window(const std::vector<TrackingSample>& s, const CalibrationOptions& opt, double* longest_stretch) {
     constexpr double kMaxRoomM = 100.0;
     auto usable = [&](size_t k) {
         const Pose& h = s[k].head;
@@ -62,7 +47,7 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
                h.position.cast<double>().norm() < kMaxRoomM && std::isfinite(s[k].t);
     };
     Window best;
-    double longest_stretch = 0;
+    *longest_stretch = 0;
     size_t a = 0;
     while (a < s.size()) {
         if (!usable(a)) {
@@ -71,7 +56,7 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
         }
         size_t b = a + 1;  // the stretch is [a, b)
         while (b < s.size() && usable(b) && s[b].t - s[b - 1].t <= opt.max_gap_s) ++b;
-        longest_stretch = std::max(longest_stretch, s[b - 1].t - s[a].t);
+        *longest_stretch = std::max(*longest_stretch, s[b - 1].t - s[a].t);
         size_t j = a;
         for (size_t i = a; i < b; ++i) {
             j = std::max(j, i);
@@ -89,6 +74,51 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
         }
         a = b;
     }
+    return best;
+}
+
+// Height, spread and tilt of the headset over the window, and the user height they give.
+void measure_window(const std::vector<TrackingSample>& s, const Window& best, CalibrationResult* r) {
+    const Skeleton& sk = default_skeleton();
+    const double head_rest_y = rest_positions(sk)[kHead].y();
+    std::vector<double> heights, scales, tilts;
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = best.first; k <= best.last; ++k) {
+        const Pose& h = s[k].head;
+        const double y = h.position.y();
+        const double point_y = head_rest_y + double((h.orientation * hmd_offset()).y());
+        const double up = std::clamp(double((h.orientation * Eigen::Vector3f::UnitY()).y()), -1.0, 1.0);
+        heights.push_back(y);
+        scales.push_back(y / point_y);
+        tilts.push_back(std::acos(up) * (180.0 / std::numbers::pi));
+        lo = std::min(lo, y);
+        hi = std::max(hi, y);
+    }
+    r->hmd_height_m = median(heights);
+    r->head_height_spread_m = hi - lo;
+    r->tilt_deg = median(tilts);
+    r->user_height_m = median(scales) * sk.height();
+}
+
+}  // namespace
+
+CalibrationResult calibrate_height(const Recording& rec, const std::string& name, const CalibrationOptions& opt) {
+    const auto& s = rec.samples;
+    CalibrationResult r;
+    r.total_samples = int(s.size());
+    if (s.empty())
+        throw CalibrationError(CalibrationFailure::kNoSamples,
+                               name + ": no samples; expected a recording of the user standing still, upright and "
+                                      "looking ahead, for a few seconds");
+    for (const auto& x : s) r.head_tracked_samples += (x.flags & kHeadValid) ? 1 : 0;
+    if (r.head_tracked_samples == 0)
+        throw CalibrationError(CalibrationFailure::kHeadNotTracked,
+                               name + ": the head is not tracked in any of the " + std::to_string(s.size()) +
+                                   " samples (flags bit 1 never set); expected the headset tracked while the user "
+                                   "stands still");
+
+    double longest_stretch = 0;
+    const Window best = stillest_window(s, opt, &longest_stretch);
     if (!std::isfinite(best.motion_rms))
         throw CalibrationError(CalibrationFailure::kTooShort,
                                name + strprintf(": the head is tracked for at most %.2f s without a break (a gap over %.2f s "
@@ -109,25 +139,7 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
                                        "upright, looking ahead",
                                        best.motion_rms * 100, opt.max_motion_m * 100));
 
-    const Skeleton& sk = default_skeleton();
-    const double head_rest_y = rest_positions(sk)[kHead].y();
-    std::vector<double> heights, scales, tilts;
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t k = best.first; k <= best.last; ++k) {
-        const Pose& h = s[k].head;
-        const double y = h.position.y();
-        const double point_y = head_rest_y + double((h.orientation * hmd_offset()).y());
-        const double up = std::clamp(double((h.orientation * Eigen::Vector3f::UnitY()).y()), -1.0, 1.0);
-        heights.push_back(y);
-        scales.push_back(y / point_y);
-        tilts.push_back(std::acos(up) * (180.0 / std::numbers::pi));
-        lo = std::min(lo, y);
-        hi = std::max(hi, y);
-    }
-    r.hmd_height_m = median(heights);
-    r.head_height_spread_m = hi - lo;
-    r.tilt_deg = median(tilts);
-    r.user_height_m = median(scales) * sk.height();
+    measure_window(s, best, &r);
     if (r.tilt_deg > opt.max_tilt_deg)
         throw CalibrationError(CalibrationFailure::kNotUpright,
                                name + strprintf(": the headset is tilted %.0f deg from upright", r.tilt_deg) + " (" + where +

@@ -151,27 +151,36 @@ void check_joint_map(const JointMap& map, const Bvh& bvh, const std::string& bvh
                                      "', which is not a joint of " + bvh_name);
 }
 
-MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& opt, RetargetStats* out_stats) {
-    check_joint_map(map, bvh, "the BVH");
-    std::array<int, kNumAvatarJoints> src{};
-    for (int j = 0; j < kNumAvatarJoints; ++j) src[j] = map.source[j].empty() ? -1 : bvh.index_of(map.source[j]);
+namespace {
 
+// The source rig measured once: which of its joints stands for each avatar joint, its
+// calibration pose, its facing, and the chain length ratios avatar / source.
+struct SourceRig {
+    std::array<int, kNumAvatarJoints> src{};
+    std::array<Eigen::Quaterniond, kNumAvatarJoints> cal_inv;  // calibration world orientations, inverted
+    Eigen::Quaterniond facing;   // turns the source's right (left hip -> right hip) to the avatar's +X
+    double source_height = 0;    // head above the lower foot in the calibration pose, source units
+    // Leg (hip..ankle, mean of both), spine (hips..head); per side for the limbs: captured
+    // subjects' left and right bones differ in length.
+    double r_leg = 0, r_spine = 0, r_arm_l = 0, r_arm_r = 0, r_leg_l = 0, r_leg_r = 0;
+};
+
+SourceRig measure_source(const Bvh& bvh, const JointMap& map) {
+    SourceRig rig;
+    auto& src = rig.src;
+    for (int j = 0; j < kNumAvatarJoints; ++j) src[j] = map.source[j].empty() ? -1 : bvh.index_of(map.source[j]);
     // Calibration pose: the rig's T-pose (rest, or frame 0 when the file put one there).
     std::vector<Eigen::Vector3d> P;
     std::vector<Eigen::Quaterniond> Q;
     if (map.calibrate_on_first_frame && bvh.num_frames() == 0)
         throw std::runtime_error(map.name + ": the BVH has no frames to calibrate on");
     bvh_forward_kinematics(bvh, map.calibrate_on_first_frame ? 0 : -1, P, Q);
-    std::array<Eigen::Quaterniond, kNumAvatarJoints> cal_inv;
     for (int j = 0; j < kNumAvatarJoints; ++j)
-        if (src[j] >= 0) cal_inv[j] = Q[src[j]].conjugate();
-    // Facing: the source's right (left hip -> right hip) becomes the avatar's +X.
+        if (src[j] >= 0) rig.cal_inv[j] = Q[src[j]].conjugate();
     const Eigen::Vector3d right = P[src[kRightUpLeg]] - P[src[kLeftUpLeg]];
-    const Eigen::Quaterniond F(Eigen::AngleAxisd(std::atan2(right.z(), right.x()), Eigen::Vector3d::UnitY()));
-    const double source_height = (P[src[kHead]].y() - std::min(P[src[kLeftFoot]].y(), P[src[kRightFoot]].y()));
+    rig.facing = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(right.z(), right.x()), Eigen::Vector3d::UnitY()));
+    rig.source_height = P[src[kHead]].y() - std::min(P[src[kLeftFoot]].y(), P[src[kRightFoot]].y());
 
-    // Chain length ratios avatar / source: leg (hip..ankle, mean of both), spine (hips..head),
-    // arm (shoulder..wrist, mean of both).
     const Skeleton& av = default_skeleton();
     auto ratio = [&](int from_l, int to_l, int from_r, int to_r) {
         const double s_len = chain_length(bvh, src[from_l], src[to_l]) + chain_length(bvh, src[from_r], src[to_r]);
@@ -179,54 +188,73 @@ MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& 
         if (!(s_len > 0)) throw std::runtime_error(map.name + ": the source skeleton has a zero-length limb chain");
         return a_len / s_len;
     };
-    const double r_leg = ratio(kLeftFoot, kLeftUpLeg, kRightFoot, kRightUpLeg);
-    const double r_spine = ratio(kHead, kHips, kHead, kHips);
-    // Per side for the limbs: captured subjects' left and right bones differ in length.
-    const double r_arm_l = ratio(kLeftHand, kLeftArm, kLeftHand, kLeftArm);
-    const double r_arm_r = ratio(kRightHand, kRightArm, kRightHand, kRightArm);
-    const double r_leg_l = ratio(kLeftFoot, kLeftUpLeg, kLeftFoot, kLeftUpLeg);
-    const double r_leg_r = ratio(kRightFoot, kRightUpLeg, kRightFoot, kRightUpLeg);
+    rig.r_leg = ratio(kLeftFoot, kLeftUpLeg, kRightFoot, kRightUpLeg);
+    rig.r_spine = ratio(kHead, kHips, kHead, kHips);
+    rig.r_arm_l = ratio(kLeftHand, kLeftArm, kLeftHand, kLeftArm);
+    rig.r_arm_r = ratio(kRightHand, kRightArm, kRightHand, kRightArm);
+    rig.r_leg_l = ratio(kLeftFoot, kLeftUpLeg, kLeftFoot, kLeftUpLeg);
+    rig.r_leg_r = ratio(kRightFoot, kRightUpLeg, kRightFoot, kRightUpLeg);
+    return rig;
+}
+
+// One source frame (world positions P, orientations Q) as targets for solve_pose: world
+// orientations relative to the calibration pose, the chain-scaled end effectors, at size k.
+PoseTargets frame_targets(const SourceRig& rig, const std::vector<Eigen::Vector3d>& P,
+                          const std::vector<Eigen::Quaterniond>& Q, double k) {
+    const auto& src = rig.src;
+    const Eigen::Quaterniond& F = rig.facing;
+    PoseTargets t;
+    for (int j = 0; j < kNumAvatarJoints; ++j) {
+        if (src[j] < 0) continue;
+        t.set_world(j, (F * Q[src[j]] * rig.cal_inv[j] * F.conjugate()).cast<float>());
+    }
+    // Source vector from joint a to joint b, facing -Z, scaled by r (and the output size).
+    auto rel = [&](int b, int a, double r) { return Vec((F * (P[src[b]] - P[src[a]]) * (r * k)).cast<float>()); };
+    t.hips_position = (F * P[src[kHips]] * (rig.r_leg * k)).cast<float>();
+    t.set_position(kHead, rel(kHead, kHips, rig.r_spine), kHips);
+    struct Limb {
+        int end, mid, root;
+        double r;
+    };
+    for (const Limb& l : {Limb{kLeftHand, kLeftForeArm, kLeftArm, rig.r_arm_l}, Limb{kRightHand, kRightForeArm, kRightArm, rig.r_arm_r},
+                          Limb{kLeftFoot, kLeftLeg, kLeftUpLeg, rig.r_leg_l}, Limb{kRightFoot, kRightLeg, kRightUpLeg, rig.r_leg_r}}) {
+        t.set_position(l.end, rel(l.end, l.root, l.r), l.root);
+        t.set_position(l.mid, rel(l.mid, l.root, l.r), l.root);
+    }
+    return t;
+}
+
+}  // namespace
+
+MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& opt, RetargetStats* out_stats) {
+    check_joint_map(map, bvh, "the BVH");
+    const SourceRig rig = measure_source(bvh, map);
     // Output size: the avatar's, or the avatar scaled to the source's legs.
-    const double k = opt.keep_source_size ? map.unit_to_m / r_leg : 1.0;
+    const double k = opt.keep_source_size ? map.unit_to_m / rig.r_leg : 1.0;
 
     MotionClip clip;
     clip.fps = bvh.fps();
-    clip.skeleton = av.scaled(float(k));
+    clip.skeleton = default_skeleton().scaled(float(k));
     const int first = std::min(map.drop_first_frames, bvh.num_frames());
     const int frames = bvh.num_frames() - first;
     clip.resize(frames);
     RetargetStats st;
-    st.leg_ratio = k * r_leg;
-    st.source_height_m = source_height * map.unit_to_m;
+    st.leg_ratio = k * rig.r_leg;
+    st.source_height_m = rig.source_height * map.unit_to_m;
+    std::vector<Eigen::Vector3d> P;
+    std::vector<Eigen::Quaterniond> Q;
     std::array<Vec, kNumAvatarJoints> pos, resolved;
     std::array<Quat, kNumAvatarJoints> ori;
     for (int f = 0; f < frames; ++f) {
         bvh_forward_kinematics(bvh, first + f, P, Q);
-        PoseTargets t;
-        for (int j = 0; j < kNumAvatarJoints; ++j) {
-            if (src[j] < 0) continue;
-            t.set_world(j, (F * Q[src[j]] * cal_inv[j] * F.conjugate()).cast<float>());
-        }
-        // Source vector from joint a to joint b, facing -Z, scaled by r (and the output size).
-        auto rel = [&](int b, int a, double r) { return Vec((F * (P[src[b]] - P[src[a]]) * (r * k)).cast<float>()); };
-        t.hips_position = (F * P[src[kHips]] * (r_leg * k)).cast<float>();
-        t.set_position(kHead, rel(kHead, kHips, r_spine), kHips);
-        struct Limb {
-            int end, mid, root;
-            double r;
-        };
-        for (const Limb& l : {Limb{kLeftHand, kLeftForeArm, kLeftArm, r_arm_l}, Limb{kRightHand, kRightForeArm, kRightArm, r_arm_r},
-                              Limb{kLeftFoot, kLeftLeg, kLeftUpLeg, r_leg_l}, Limb{kRightFoot, kRightLeg, kRightUpLeg, r_leg_r}}) {
-            t.set_position(l.end, rel(l.end, l.root, l.r), l.root);
-            t.set_position(l.mid, rel(l.mid, l.root, l.r), l.root);
-        }
+        const PoseTargets t = frame_targets(rig, P, Q, k);
         solve_pose(clip.skeleton, t, clip.frame_rotations(f), resolved.data());
         clip.root[f] = t.hips_position;
         forward_kinematics(clip.skeleton, clip.frame_rotations(f), clip.root[f], pos.data(), ori.data());
         for (int e = 0; e < 5; ++e) {
             const int j = kEndEffectors[e];
             const double err = (pos[j] - resolved[j]).norm();
-            const double glob = (pos[j] - (F * P[src[j]] * (r_leg * k)).cast<float>()).norm();
+            const double glob = (pos[j] - (rig.facing * P[rig.src[j]] * (rig.r_leg * k)).cast<float>()).norm();
             st.max_error[e] = std::max(st.max_error[e], err);
             st.mean_error[e] += err;
             st.max_global[e] = std::max(st.max_global[e], glob);

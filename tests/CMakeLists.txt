@@ -4,16 +4,21 @@ include(GoogleTest)
 # the harness code they share (child processes, the test app, loader fixtures, allocation
 # counting). Test files are named *_test.cpp.
 #
+# Where the sources, the build and ../shared are, for a test or a support library.
+function(intentbody_test_paths target)
+  target_include_directories(${target} PRIVATE ${INTENTBODY_SOURCE_DIR} ${INTENTBODY_SOURCE_DIR}/tests)
+  target_compile_definitions(${target} PRIVATE
+    INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}"
+    INTENTBODY_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    INTENTBODY_SHARED_DIR="${INTENTBODY_SOURCE_DIR}/../shared")
+endfunction()
+
 # One helper adds a GoogleTest target: intentbody_add_test(NAME SOURCES... [LIBS ...])
 function(intentbody_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
-  target_include_directories(${name} PRIVATE ${INTENTBODY_SOURCE_DIR} ${INTENTBODY_SOURCE_DIR}/tests)
-  target_compile_definitions(${name} PRIVATE
-    INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}"
-    INTENTBODY_BINARY_DIR="${CMAKE_BINARY_DIR}"
-    INTENTBODY_SHARED_DIR="${INTENTBODY_SOURCE_DIR}/../shared")
+  intentbody_test_paths(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 

@@ -38,9 +38,10 @@ TrainingSequence make_training_sequence(const ModelMetadata& meta, const Dataset
         hips = place.apply(hips);
         local[0] = hips_in_body_frame(place.apply(local[0]), seats[size_t(k)].yaw);
         encode_pose(meta.rotation, local.data(), J, seq.pose.col(k).data());
-        seq.root.col(k) = meta.root_output == RootOutput::kSeatOffset
-                              ? encode_root_offset(hips, seats[size_t(k)].origin, seats[size_t(k)].yaw)
-                              : encode_root_step(k == 0 ? hips : prev_hips, hips, seats[size_t(k)].yaw);
+        const Eigen::Vector3f root = meta.root_output == RootOutput::kSeatOffset
+                                         ? encode_root_offset(hips, seats[size_t(k)].origin, seats[size_t(k)].yaw)
+                                         : encode_root_step(k == 0 ? hips : prev_hips, hips, seats[size_t(k)].yaw);
+        for (int i = 0; i < 3; ++i) seq.root(i, k) = root[i];
         prev_hips = hips;
     }
     return seq;

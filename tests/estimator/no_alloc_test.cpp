@@ -1,38 +1,18 @@
-// Per-frame paths must not allocate: the global operator new counts, and the checked calls run
-// with counting enabled.
+// Per-frame paths must not allocate: the calling thread's allocations are counted
+// (tests/support/heap_counter.h) around the checked calls.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "estimator/estimator.h"
 #include "estimator/rotation.h"
+#include "support/heap_counter.h"
 #include "training/random_model.h"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocs{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-    if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace intentbody;
 
 namespace {
 struct Count {
-    Count() { g_allocs = 0, g_counting = true; }
-    ~Count() { g_counting = false; }
-    long n() const { return g_allocs.load(); }
+    heap_counter::Region region;
+    long n() const { return region.allocations(); }
 };
 
 TrackingSample sample(double t, uint32_t flags = kAllValid) {

@@ -17,3 +17,7 @@ target_link_libraries(intentbody_test_xr_app PUBLIC IntentBody::training IntentB
 # A minimal OpenXR app (a child process of the layer app tests).
 add_executable(intentbody_test_app test_app.cpp)
 target_link_libraries(intentbody_test_app PRIVATE OpenXR::openxr_loader OpenXR::headers)
+
+foreach(t intentbody_test_process intentbody_test_app_harness intentbody_test_xr_app intentbody_test_app)
+  intentbody_test_paths(${t})
+endforeach()

@@ -33,7 +33,9 @@ TEST(TrainData, TargetsDecodeToTheTargetMotion) {
             for (int j = 0; j < J; ++j) ASSERT_LT(rotation_angle_between(dec[j], ref[j]), 1e-3f) << "frame " << k << " joint " << j;
             const Eigen::Vector3f step = seq.root.col(k);
             hips = k == 0 ? root : apply_root_step(hips, step, seats[size_t(k)].yaw);
-            if (k == 0) EXPECT_FLOAT_EQ(step.x(), 0.f);
+            if (k == 0) {
+                EXPECT_FLOAT_EQ(step.x(), 0.f);
+            }
             ASSERT_LT((hips - root).norm(), 1e-4f) << "frame " << k;
         }
     }
@@ -79,7 +81,9 @@ TEST(TrainData, SamplerWalksSequencesAndResetsAtTheirStarts) {
                 EXPECT_EQ(v, c.targets(0, col));
                 const bool continues = last[b] >= 0 && v == last[b] + 1.f && int(v) / 100 == int(last[b]) / 100;
                 EXPECT_EQ(bool(c.reset[col]), !continues) << "chunk " << chunk << " col " << col;
-                if (c.reset[col]) EXPECT_EQ(int(v) % 100, last[b] < 0 ? int(v) % 100 : 0);
+                if (c.reset[col]) {
+                    EXPECT_EQ(int(v) % 100, last[b] < 0 ? int(v) % 100 : 0);
+                }
                 last[b] = v;
             }
     }

@@ -69,7 +69,7 @@ bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, con
     opt->extensions.push_back(XR_FB_BODY_TRACKING_EXTENSION_NAME);
     full_body_ = body_client::instance_extension_offered(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
     if (full_body_) opt->extensions.push_back(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME);
-    joint_count_ = full_body_ ? XR_FULL_BODY_JOINT_COUNT_META : XR_BODY_JOINT_COUNT_FB;
+    joint_count_ = full_body_ ? uint32_t(XR_FULL_BODY_JOINT_COUNT_META) : uint32_t(XR_BODY_JOINT_COUNT_FB);
     opt->on_session_begin = [this](XrInstance i, XrSession s) { begin(i, s); };
     opt->on_frame = [this](XrTime t) { frame(t); };
     opt->on_session_end = [this] { end(); };
