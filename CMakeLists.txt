@@ -27,7 +27,10 @@ else()
   # the remaining members on purpose (aggregate initialisation zero-fills them).
   add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
   if(INTENTBODY_WERROR)
-    add_compile_options(-Werror)
+    # GCC's middle-end warnings (array bounds, maybe-uninitialised, restrict) depend on the
+    # optimiser and the target CPU and misfire inside Eigen's vector kernels: printed, not fatal.
+    add_compile_options(-Werror -Wno-error=array-bounds -Wno-error=maybe-uninitialized -Wno-error=restrict
+                        -Wno-error=stringop-overflow)
   endif()
   if(INTENTBODY_NATIVE)
     add_compile_options(-march=native)
