@@ -5,11 +5,11 @@
 #include <cstring>
 #include <vector>
 
+#include "layer/api.h"
 #include "layer/guard.h"
 #include "layer/input.h"
 #include "layer/instance.h"
 #include "layer/session.h"
-#include "layer/registry.h"
 
 namespace intentbody {
 namespace {
@@ -67,7 +67,9 @@ void create_hand_spaces(SessionState& s) {
     }
 }
 
-XrResult XRAPI_CALL layer_xrSuggestInteractionProfileBindings(XrInstance instance,
+}  // namespace
+
+XrResult XRAPI_CALL layer::layer_xrSuggestInteractionProfileBindings(XrInstance instance,
                                                              const XrInteractionProfileSuggestedBinding* sb) {
     return guarded("xrSuggestInteractionProfileBindings", [&]() -> XrResult {
         InstanceState* inst = find_instance(instance);
@@ -99,7 +101,7 @@ XrResult XRAPI_CALL layer_xrSuggestInteractionProfileBindings(XrInstance instanc
     });
 }
 
-XrResult XRAPI_CALL layer_xrAttachSessionActionSets(XrSession session, const XrSessionActionSetsAttachInfo* info) {
+XrResult XRAPI_CALL layer::layer_xrAttachSessionActionSets(XrSession session, const XrSessionActionSetsAttachInfo* info) {
     return guarded("xrAttachSessionActionSets", [&]() -> XrResult {
         SessionState* s = find_session(session);
         InstanceState* inst = s ? s->instance : first_instance();
@@ -132,7 +134,7 @@ XrResult XRAPI_CALL layer_xrAttachSessionActionSets(XrSession session, const XrS
     });
 }
 
-XrResult XRAPI_CALL layer_xrSyncActions(XrSession session, const XrActionsSyncInfo* info) {
+XrResult XRAPI_CALL layer::layer_xrSyncActions(XrSession session, const XrActionsSyncInfo* info) {
     return guarded("xrSyncActions", [&]() -> XrResult {
         SessionState* s = find_session(session);
         InstanceState* inst = s ? s->instance : first_instance();
@@ -163,12 +165,6 @@ XrResult XRAPI_CALL layer_xrSyncActions(XrSession session, const XrActionsSyncIn
         return res;
     });
 }
-
-INTENTBODY_INTERCEPT("xrSuggestInteractionProfileBindings", layer_xrSuggestInteractionProfileBindings, nullptr);
-INTENTBODY_INTERCEPT("xrAttachSessionActionSets", layer_xrAttachSessionActionSets, nullptr);
-INTENTBODY_INTERCEPT("xrSyncActions", layer_xrSyncActions, nullptr);
-
-}  // namespace
 
 bool ensure_layer_actions(InstanceState& inst) {
     std::lock_guard<std::mutex> lock(inst.actions_mutex);

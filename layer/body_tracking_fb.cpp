@@ -4,18 +4,17 @@
 // nothing is written outside the app's arrays.
 #include <cstring>
 
+#include "layer/api.h"
 #include "xr/body_tracking_ext.h"
 #include "layer/body_tracking_session.h"
 #include "layer/guard.h"
 #include "layer/instance.h"
-#include "layer/registry.h"
 #include "layer/session.h"
 
 namespace intentbody::layer {
 namespace {
-
-constexpr const char* kFB = XR_FB_BODY_TRACKING_EXTENSION_NAME;
 constexpr const char* kMeta = XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME;
+}  // namespace
 
 XrResult XRAPI_CALL layer_xrCreateBodyTrackerFB(XrSession session, const XrBodyTrackerCreateInfoFB* info,
                                                 XrBodyTrackerFB* out_tracker) {
@@ -112,21 +111,4 @@ XrResult XRAPI_CALL layer_xrGetBodySkeletonFB(XrBodyTrackerFB handle, XrBodySkel
     });
 }
 
-void fill_fb_properties(InstanceState& inst, XrSystemId, XrBaseOutStructure* out) {
-    reinterpret_cast<XrSystemBodyTrackingPropertiesFB*>(out)->supportsBodyTracking = XR_TRUE;
-}
-void fill_meta_properties(InstanceState& inst, XrSystemId, XrBaseOutStructure* out) {
-    reinterpret_cast<XrSystemPropertiesBodyTrackingFullBodyMETA*>(out)->supportsFullBodyTracking = XR_TRUE;
-}
-
-INTENTBODY_LAYER_EXTENSION(XR_FB_BODY_TRACKING_EXTENSION_NAME, XR_FB_body_tracking_SPEC_VERSION);
-INTENTBODY_LAYER_EXTENSION(XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME, XR_META_body_tracking_full_body_SPEC_VERSION);
-INTENTBODY_SYSTEM_PROPERTIES_FOR(XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB, fill_fb_properties, kFB);
-INTENTBODY_SYSTEM_PROPERTIES_FOR(XR_TYPE_SYSTEM_PROPERTIES_BODY_TRACKING_FULL_BODY_META, fill_meta_properties, kMeta);
-INTENTBODY_INTERCEPT("xrCreateBodyTrackerFB", layer_xrCreateBodyTrackerFB, kFB);
-INTENTBODY_INTERCEPT("xrDestroyBodyTrackerFB", layer_xrDestroyBodyTrackerFB, kFB);
-INTENTBODY_INTERCEPT("xrLocateBodyJointsFB", layer_xrLocateBodyJointsFB, kFB);
-INTENTBODY_INTERCEPT("xrGetBodySkeletonFB", layer_xrGetBodySkeletonFB, kFB);
-
-}  // namespace
 }  // namespace intentbody::layer

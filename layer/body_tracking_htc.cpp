@@ -1,18 +1,14 @@
 // XR_HTC_body_tracking served by the layer: 26 joints, the same body as the FB endpoints. The
 // skeleton is reported in the app's base space (standing where the body is) and only for a
 // skeletonGenerationId this session has handed out, as the spec requires.
+#include "layer/api.h"
 #include "xr/body_tracking_ext.h"
 #include "layer/body_tracking_session.h"
 #include "layer/guard.h"
 #include "layer/instance.h"
-#include "layer/registry.h"
 #include "layer/session.h"
 
 namespace intentbody::layer {
-namespace {
-
-constexpr const char* kHTC = XR_HTC_BODY_TRACKING_EXTENSION_NAME;
-
 XrResult XRAPI_CALL layer_xrCreateBodyTrackerHTC(XrSession session, const XrBodyTrackerCreateInfoHTC* info,
                                                  XrBodyTrackerHTC* out_tracker) {
     return guarded("xrCreateBodyTrackerHTC", [&]() -> XrResult {
@@ -100,16 +96,4 @@ XrResult XRAPI_CALL layer_xrGetBodySkeletonHTC(XrBodyTrackerHTC handle, XrSpace 
     });
 }
 
-void fill_htc_properties(InstanceState& inst, XrSystemId, XrBaseOutStructure* out) {
-    reinterpret_cast<XrSystemBodyTrackingPropertiesHTC*>(out)->supportsBodyTracking = XR_TRUE;
-}
-
-INTENTBODY_LAYER_EXTENSION(XR_HTC_BODY_TRACKING_EXTENSION_NAME, XR_HTC_body_tracking_SPEC_VERSION);
-INTENTBODY_SYSTEM_PROPERTIES_FOR(XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_HTC, fill_htc_properties, kHTC);
-INTENTBODY_INTERCEPT("xrCreateBodyTrackerHTC", layer_xrCreateBodyTrackerHTC, kHTC);
-INTENTBODY_INTERCEPT("xrDestroyBodyTrackerHTC", layer_xrDestroyBodyTrackerHTC, kHTC);
-INTENTBODY_INTERCEPT("xrLocateBodyJointsHTC", layer_xrLocateBodyJointsHTC, kHTC);
-INTENTBODY_INTERCEPT("xrGetBodySkeletonHTC", layer_xrGetBodySkeletonHTC, kHTC);
-
-}  // namespace
 }  // namespace intentbody::layer

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <vector>
 
+#include "layer/api.h"
 #include "layer/handle_map.h"
 #include "layer/instance.h"
 #include "layer/log.h"
-#include "layer/registry.h"
 #include "layer/session.h"
 
 namespace intentbody::layer {
@@ -44,21 +44,6 @@ EstimatorWorker* ensure_worker(SessionState& s) {
     return body->worker.get();
 }
 
-void on_session_created(SessionState& s) { s.body_tracking = new SessionBody(); }
-
-void on_session_destroying(SessionState& s) {
-    // Trackers are children of the session: they die with it.
-    std::vector<uint64_t> ids;
-    g_trackers.for_each([&](BodyTracker* t) {
-        if (t->session == &s) ids.push_back(t->id);
-    });
-    for (uint64_t id : ids) delete g_trackers.erase(id);
-    delete body_of(s);
-    s.body_tracking = nullptr;
-}
-
-INTENTBODY_SESSION_HOOK(on_session_created, on_session_destroying);
-
 Vector3f to_eigen(const XrVector3f& v) { return Vector3f(v.x, v.y, v.z); }
 Quaternionf to_eigen(const XrQuaternionf& q) { return Quaternionf(q.w, q.x, q.y, q.z); }
 XrPosef to_xr(const Vector3f& p, const Quaternionf& q) {
@@ -75,6 +60,28 @@ struct Rigid {
 };
 
 }  // namespace
+
+void create_session_body(SessionState& s) { s.body_tracking = new SessionBody(); }
+
+void destroy_session_body(SessionState& s) {
+    // Trackers are children of the session: they die with it.
+    std::vector<uint64_t> ids;
+    g_trackers.for_each([&](BodyTracker* t) {
+        if (t->session == &s) ids.push_back(t->id);
+    });
+    for (uint64_t id : ids) delete g_trackers.erase(id);
+    delete body_of(s);
+    s.body_tracking = nullptr;
+}
+
+void fill_system_properties(XrBaseOutStructure* out) {
+    if (out->type == XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_FB)
+        reinterpret_cast<XrSystemBodyTrackingPropertiesFB*>(out)->supportsBodyTracking = XR_TRUE;
+    else if (out->type == XR_TYPE_SYSTEM_PROPERTIES_BODY_TRACKING_FULL_BODY_META)
+        reinterpret_cast<XrSystemPropertiesBodyTrackingFullBodyMETA*>(out)->supportsFullBodyTracking = XR_TRUE;
+    else if (out->type == XR_TYPE_SYSTEM_BODY_TRACKING_PROPERTIES_HTC)
+        reinterpret_cast<XrSystemBodyTrackingPropertiesHTC*>(out)->supportsBodyTracking = XR_TRUE;
+}
 
 uint64_t create_tracker(SessionState& s, TrackerApi api, JointSet set) {
     EstimatorWorker* w = ensure_worker(s);

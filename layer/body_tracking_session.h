@@ -41,6 +41,11 @@ struct BodyTracker {
     EstimatorWorker* worker = nullptr;
 };
 
+// The session's body-tracking state: set up when the layer's session state is, torn down (with
+// every tracker of the session) before it is.
+void create_session_body(SessionState& s);
+void destroy_session_body(SessionState& s);
+
 // Creates the tracker (and the session's worker if needed); returns its handle id, 0 on failure.
 uint64_t create_tracker(SessionState& s, TrackerApi api, JointSet set);
 // The live tracker for a handle id of the given API, or nullptr (never created, destroyed, or the

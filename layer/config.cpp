@@ -15,8 +15,12 @@ namespace {
 
 using nlohmann::json;
 
-// The extensions the layer implements (layer/registry.cpp); a name outside these is a config error.
-const char* kKnownExtensions[] = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body", "XR_HTC_body_tracking"};
+// "A, B, C": the extensions the layer implements (layer/api.h); a name outside these is a config error.
+std::string known_extension_list() {
+    std::string list;
+    for (const layer::LayerExtension& e : layer::kLayerExtensions) list += (list.empty() ? "" : ", ") + std::string(e.name);
+    return list;
+}
 
 struct Reader {
     const json& doc;
@@ -113,19 +117,14 @@ Config parse_config(const std::string& text, const std::string& name, const std:
         std::vector<std::string> names;
         if (ok) {
             for (const auto& e : *v) {
-                bool known = false;
-                if (e.is_string())
-                    for (const char* k : kKnownExtensions) known = known || e == k;
+                const bool known = e.is_string() && layer::find_layer_extension(e.get<std::string>().c_str());
                 if (!known) ok = false;
                 else names.push_back(e.get<std::string>());
             }
         }
         if (ok) cfg.extensions = names;
         else
-            r.bad("extensions",
-                  "an array of extension names from XR_FB_body_tracking, XR_META_body_tracking_full_body, "
-                  "XR_HTC_body_tracking",
-                  *v);
+            r.bad("extensions", "an array of extension names from " + known_extension_list(), *v);
     }
     cfg.record = platform::resolve_path(base_dir, cfg.record);
     cfg.log_file = platform::resolve_path(base_dir, cfg.log_file);

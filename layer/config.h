@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "layer/api.h"
 #include "layer/log.h"
 
 namespace intentbody {
@@ -20,9 +21,8 @@ struct Config {
     std::string weights = "fp32";     // weight storage: "fp32" | "bf16" | "int8" (estimator/network.h)
     double smoothing = 0.5;           // 0 .. 1 (0 = none): One-Euro strength (estimator/body_fit.h)
     bool foot_lock = true;            // planted feet stay put (estimator/body_fit.h FootLock)
-    // Body-tracking extensions the layer serves (names as in the registry).
-    std::vector<std::string> extensions = {"XR_FB_body_tracking", "XR_META_body_tracking_full_body",
-                                           "XR_HTC_body_tracking"};
+    // Body-tracking extensions the layer serves: names from layer/api.h kLayerExtensions, all by default.
+    std::vector<std::string> extensions = layer::layer_extension_names();
     // When the runtime has a body-tracking extension natively: false = pass it through untouched,
     // true = serve ours instead.
     bool override_runtime_body_tracking = false;

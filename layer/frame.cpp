@@ -1,9 +1,9 @@
 // xrWaitFrame: remembers the predicted display time, and tracks head and hands for apps that
 // never sync actions (for the others, sampling happens in their xrSyncActions).
+#include "layer/api.h"
 #include "layer/guard.h"
 #include "layer/input.h"
 #include "layer/instance.h"
-#include "layer/registry.h"
 #include "layer/session.h"
 
 namespace intentbody {
@@ -15,7 +15,9 @@ constexpr uint64_t kSelfAttachAfterFrames = 60;
 // An app that has not synced for this many frames is taken not to sync; the layer syncs its set.
 constexpr uint64_t kSelfSyncAfterFrames = 3;
 
-XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* info, XrFrameState* state) {
+}  // namespace
+
+XrResult XRAPI_CALL layer::layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* info, XrFrameState* state) {
     return guarded("xrWaitFrame", [&]() -> XrResult {
         SessionState* s = find_session(session);
         InstanceState* inst = s ? s->instance : first_instance();
@@ -36,7 +38,4 @@ XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* 
     });
 }
 
-INTENTBODY_INTERCEPT("xrWaitFrame", layer_xrWaitFrame, nullptr);
-
-}  // namespace
 }  // namespace intentbody

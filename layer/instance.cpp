@@ -5,10 +5,10 @@
 #include <cstring>
 #include <string>
 
+#include "layer/api.h"
 #include "layer/guard.h"
 #include "xr/loader_interfaces.h"
 #include "layer/platform.h"
-#include "layer/registry.h"
 #include "layer/session.h"
 
 namespace intentbody {
@@ -37,8 +37,8 @@ std::vector<std::string> runtime_extensions(PFN_xrGetInstanceProcAddr next_gipa)
 // The app's extension list minus those the layer implements itself (the runtime does not know
 // them; the loader accepted them from our manifest). Names stay owned by the app's create info.
 // An extension the runtime has natively is passed through unless override_runtime_body_tracking;
-// XR_META_body_tracking_full_body is served through the FB functions, so serving it means
-// serving XR_FB_body_tracking too.
+// serving an extension that is served with another's functions (LayerExtension::served_with)
+// means serving that one too.
 std::vector<const char*> filter_enabled_extensions(const XrInstanceCreateInfo& info, const Config& cfg,
                                                    const std::vector<std::string>& native,
                                                    std::vector<std::string>* out_layer_served) {
@@ -48,9 +48,7 @@ std::vector<const char*> filter_enabled_extensions(const XrInstanceCreateInfo& i
         return false;
     };
     auto ours = [&](const char* name) {
-        bool implemented = false;
-        for (const LayerExtension& e : layer_extension_registry()) implemented = implemented || std::strcmp(e.name, name) == 0;
-        if (!implemented || !listed(cfg.extensions, name)) return false;
+        if (!layer::find_layer_extension(name) || !listed(cfg.extensions, name)) return false;
         if (listed(native, name) && !cfg.override_runtime_body_tracking) {
             IB_INFO("%s: the runtime provides it, passed through (config override_runtime_body_tracking=false)", name);
             return false;
@@ -58,15 +56,16 @@ std::vector<const char*> filter_enabled_extensions(const XrInstanceCreateInfo& i
         return true;
     };
     std::vector<bool> served(info.enabledExtensionCount, false);
-    bool meta_served = false;
+    for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) served[i] = ours(info.enabledExtensionNames[i]);
+    std::vector<const char*> also_served;
     for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) {
-        served[i] = ours(info.enabledExtensionNames[i]);
-        meta_served = meta_served || (served[i] && std::strcmp(info.enabledExtensionNames[i], "XR_META_body_tracking_full_body") == 0);
+        const layer::LayerExtension* e = layer::find_layer_extension(info.enabledExtensionNames[i]);
+        if (served[i] && e->served_with) also_served.push_back(e->served_with);
     }
     std::vector<const char*> down;
     for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) {
         const char* name = info.enabledExtensionNames[i];
-        if (meta_served && std::strcmp(name, "XR_FB_body_tracking") == 0) served[i] = true;
+        for (const char* with : also_served) served[i] = served[i] || std::strcmp(name, with) == 0;
         if (served[i]) out_layer_served->push_back(name);
         else down.push_back(name);
     }
@@ -150,7 +149,9 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
     });
 }
 
-XrResult XRAPI_CALL layer_xrDestroyInstance(XrInstance instance) {
+}  // namespace
+
+XrResult XRAPI_CALL layer::layer_xrDestroyInstance(XrInstance instance) {
     return guarded("xrDestroyInstance", [&]() -> XrResult {
         InstanceState* inst = g_instances.erase(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
@@ -162,17 +163,17 @@ XrResult XRAPI_CALL layer_xrDestroyInstance(XrInstance instance) {
     });
 }
 
-XrResult XRAPI_CALL layer_xrEnumerateInstanceExtensionProperties(const char* layerName, uint32_t capacity,
+XrResult XRAPI_CALL layer::layer_xrEnumerateInstanceExtensionProperties(const char* layerName, uint32_t capacity,
                                                                  uint32_t* out_count, XrExtensionProperties* props) {
     return guarded("xrEnumerateInstanceExtensionProperties", [&]() -> XrResult {
         if (layerName && std::strcmp(layerName, kLayerName) == 0) {
             if (!out_count) return XR_ERROR_VALIDATION_FAILURE;
-            const auto& exts = layer_extension_registry();
-            *out_count = static_cast<uint32_t>(exts.size());
+            const auto& exts = layer::kLayerExtensions;
+            *out_count = static_cast<uint32_t>(std::size(exts));
             if (capacity == 0) return XR_SUCCESS;
             if (!props) return XR_ERROR_VALIDATION_FAILURE;  // capacity > 0 needs an array
-            if (capacity < exts.size()) return XR_ERROR_SIZE_INSUFFICIENT;
-            for (size_t i = 0; i < exts.size(); ++i) {
+            if (capacity < std::size(exts)) return XR_ERROR_SIZE_INSUFFICIENT;
+            for (size_t i = 0; i < std::size(exts); ++i) {
                 if (props[i].type != XR_TYPE_EXTENSION_PROPERTIES) return XR_ERROR_VALIDATION_FAILURE;
                 std::snprintf(props[i].extensionName, XR_MAX_EXTENSION_NAME_SIZE, "%s", exts[i].name);
                 props[i].extensionVersion = exts[i].spec_version;
@@ -190,7 +191,7 @@ XrResult XRAPI_CALL layer_xrEnumerateInstanceExtensionProperties(const char* lay
 
 // Unlinks the structs the layer fills (strict runtimes reject unknown types), calls down, relinks
 // and fills them.
-XrResult XRAPI_CALL layer_xrGetSystemProperties(XrInstance instance, XrSystemId system, XrSystemProperties* props) {
+XrResult XRAPI_CALL layer::layer_xrGetSystemProperties(XrInstance instance, XrSystemId system, XrSystemProperties* props) {
     return guarded("xrGetSystemProperties", [&]() -> XrResult {
         InstanceState* inst = find_instance(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
@@ -198,17 +199,16 @@ XrResult XRAPI_CALL layer_xrGetSystemProperties(XrInstance instance, XrSystemId 
         struct Taken {
             XrBaseOutStructure* node;
             XrBaseOutStructure* prev;
-            SystemPropertiesFill fill;
         };
         Taken taken[8];
         int n = 0;
         auto* prev = reinterpret_cast<XrBaseOutStructure*>(props);
         for (auto* node = prev->next; node && n < 8;) {
-            SystemPropertiesFill fill = nullptr;
-            for (const auto& h : system_properties_registry())
-                if (h.type == node->type && (!h.extension || inst->layer_serves(h.extension))) fill = h.fill;
+            bool fill = false;
+            for (const layer::LayerExtension& e : layer::kLayerExtensions)
+                fill = fill || (e.system_properties == node->type && inst->layer_serves(e.name));
             if (fill) {
-                taken[n++] = {node, prev, fill};
+                taken[n++] = {node, prev};
                 prev->next = node->next;
             } else {
                 prev = node;
@@ -221,17 +221,17 @@ XrResult XRAPI_CALL layer_xrGetSystemProperties(XrInstance instance, XrSystemId 
             taken[i].prev->next = taken[i].node;
         }
         if (XR_SUCCEEDED(res))
-            for (int i = 0; i < n; ++i) taken[i].fill(*inst, system, taken[i].node);
+            for (int i = 0; i < n; ++i) layer::fill_system_properties(taken[i].node);
         return res;
     });
 }
 
-XrResult XRAPI_CALL layer_xrGetInstanceProcAddr(XrInstance instance, const char* name, PFN_xrVoidFunction* function) {
+XrResult XRAPI_CALL layer::layer_xrGetInstanceProcAddr(XrInstance instance, const char* name, PFN_xrVoidFunction* function) {
     return guarded("xrGetInstanceProcAddr", [&]() -> XrResult {
         if (!name || !function) return XR_ERROR_VALIDATION_FAILURE;
         InstanceState* inst = find_instance(instance);
         const char* extension = nullptr;
-        if (PFN_xrVoidFunction ours = find_intercept(name, &extension)) {
+        if (PFN_xrVoidFunction ours = layer::find_intercept(name, &extension)) {
             if (!extension || (inst && inst->layer_serves(extension))) {
                 *function = ours;
                 return XR_SUCCESS;
@@ -247,13 +247,6 @@ XrResult XRAPI_CALL layer_xrGetInstanceProcAddr(XrInstance instance, const char*
         return instance == XR_NULL_HANDLE ? XR_ERROR_FUNCTION_UNSUPPORTED : XR_ERROR_HANDLE_INVALID;
     });
 }
-
-INTENTBODY_INTERCEPT("xrGetInstanceProcAddr", layer_xrGetInstanceProcAddr, nullptr);
-INTENTBODY_INTERCEPT("xrDestroyInstance", layer_xrDestroyInstance, nullptr);
-INTENTBODY_INTERCEPT("xrEnumerateInstanceExtensionProperties", layer_xrEnumerateInstanceExtensionProperties, nullptr);
-INTENTBODY_INTERCEPT("xrGetSystemProperties", layer_xrGetSystemProperties, nullptr);
-
-}  // namespace
 
 bool InstanceState::extension_enabled(const char* name) const {
     for (const auto& e : enabled_extensions)
@@ -310,7 +303,7 @@ INTENTBODY_EXPORT XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const X
                         "no interface/API version in common with the loader");
         request->layerInterfaceVersion = XR_CURRENT_LOADER_API_LAYER_VERSION;
         request->layerApiVersion = XR_CURRENT_API_VERSION;
-        request->getInstanceProcAddr = layer_xrGetInstanceProcAddr;
+        request->getInstanceProcAddr = layer::layer_xrGetInstanceProcAddr;
         request->createApiLayerInstance = layer_xrCreateApiLayerInstance;
         return XR_SUCCESS;
     });

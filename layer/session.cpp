@@ -5,10 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "layer/api.h"
+#include "layer/body_tracking_session.h"
 #include "layer/guard.h"
 #include "layer/instance.h"
 #include "layer/recorder.h"
-#include "layer/registry.h"
 
 namespace intentbody {
 
@@ -69,7 +70,9 @@ bool locate(InstanceState& inst, XrSpace space, XrSpace base, XrTime time, Pose*
     return true;
 }
 
-XrResult XRAPI_CALL layer_xrCreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out_session) {
+}  // namespace
+
+XrResult XRAPI_CALL layer::layer_xrCreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out_session) {
     return guarded("xrCreateSession", [&]() -> XrResult {
         InstanceState* inst = find_instance(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
@@ -85,7 +88,7 @@ XrResult XRAPI_CALL layer_xrCreateSession(XrInstance instance, const XrSessionCr
     });
 }
 
-XrResult XRAPI_CALL layer_xrDestroySession(XrSession session) {
+XrResult XRAPI_CALL layer::layer_xrDestroySession(XrSession session) {
     return guarded("xrDestroySession", [&]() -> XrResult {
         SessionState* s = find_session(session);
         if (!s) {  // no layer state (set-up failed): pass straight through
@@ -98,10 +101,6 @@ XrResult XRAPI_CALL layer_xrDestroySession(XrSession session) {
     });
 }
 
-INTENTBODY_INTERCEPT("xrCreateSession", layer_xrCreateSession, nullptr);
-INTENTBODY_INTERCEPT("xrDestroySession", layer_xrDestroySession, nullptr);
-
-}  // namespace
 
 SessionState::SessionState() = default;
 SessionState::~SessionState() = default;
@@ -139,16 +138,14 @@ void create_session_state(InstanceState& inst, XrSession session) {
         return;
     }
     s.release();
-    for (const SessionHook& h : session_hook_registry())
-        if (h.created) h.created(*raw);
+    layer::create_session_body(*raw);
     IB_INFO("session started: base space %s", raw->base_type == XR_REFERENCE_SPACE_TYPE_STAGE ? "STAGE" : "LOCAL");
 }
 
 void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_spaces) {
     SessionState* s = inst.sessions.erase(session);
     if (!s) return;
-    for (const SessionHook& h : session_hook_registry())
-        if (h.destroying) h.destroying(*s);
+    layer::destroy_session_body(*s);
     if (s->recorder) s->recorder->stop();
     if (destroy_spaces) {
         for (XrSpace sp : {s->left_space.load(), s->right_space.load(), s->view_space, s->base_space})

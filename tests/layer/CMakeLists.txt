@@ -6,7 +6,7 @@ intentbody_add_test(layer_unit_tests
   SOURCES config_test.cpp recording_test.cpp tracking_buffer_test.cpp
           ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
           ${INTENTBODY_LAYER_SRC}/recorder.cpp
-  LIBS IntentBody::estimator intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
+  LIBS IntentBody::estimator IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(layer_unit_tests PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
 
