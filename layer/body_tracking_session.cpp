@@ -22,10 +22,8 @@ HandleMap<uint64_t, BodyTracker, 64> g_trackers;
 
 constexpr uint64_t tag_of(TrackerApi api) { return api == TrackerApi::kFB ? 0x5u : 0xAu; }
 
-SessionBody* body_of(SessionState& s) { return static_cast<SessionBody*>(s.body_tracking); }
-
 EstimatorWorker* ensure_worker(SessionState& s) {
-    SessionBody* body = body_of(s);
+    SessionBody* body = s.body_tracking.get();
     if (!body) return nullptr;
     if (EstimatorWorker* w = body->ready.load(std::memory_order_acquire)) return w;
     std::lock_guard<std::mutex> lock(body->mutex);
@@ -61,7 +59,7 @@ struct Rigid {
 
 }  // namespace
 
-void create_session_body(SessionState& s) { s.body_tracking = new SessionBody(); }
+void create_session_body(SessionState& s) { s.body_tracking = std::make_unique<SessionBody>(); }
 
 void destroy_session_body(SessionState& s) {
     // Trackers are children of the session: they die with it.
@@ -70,8 +68,7 @@ void destroy_session_body(SessionState& s) {
         if (t->session == &s) ids.push_back(t->id);
     });
     for (uint64_t id : ids) delete g_trackers.erase(id);
-    delete body_of(s);
-    s.body_tracking = nullptr;
+    s.body_tracking.reset();
 }
 
 void fill_system_properties(XrBaseOutStructure* out) {
@@ -120,12 +117,12 @@ uint64_t generation_bit(uint32_t generation) { return generation >= 1 && generat
 }  // namespace
 
 void note_generation_returned(const BodyTracker& tracker, uint32_t generation) {
-    if (SessionBody* body = body_of(*tracker.session))
+    if (SessionBody* body = tracker.session->body_tracking.get())
         body->htc_generations_returned.fetch_or(generation_bit(generation), std::memory_order_relaxed);
 }
 
 bool generation_returned(const BodyTracker& tracker, uint32_t generation) {
-    const SessionBody* body = body_of(*tracker.session);
+    const SessionBody* body = tracker.session->body_tracking.get();
     const uint64_t bit = generation_bit(generation);
     return body && bit && (body->htc_generations_returned.load(std::memory_order_relaxed) & bit);
 }

@@ -81,7 +81,8 @@ bool generation_returned(const BodyTracker& tracker, uint32_t generation);
 // Whether the app enabled an extension the layer serves itself (vs the runtime's, passed through).
 bool layer_serves(const SessionState& s, const char* extension);
 
-inline uint64_t handle_id(const void* h) { return reinterpret_cast<uint64_t>(h); }
+template <typename H>
+uint64_t handle_id(H h) { return reinterpret_cast<uint64_t>(h); }
 template <typename H>
 H as_handle(uint64_t id) { return reinterpret_cast<H>(id); }
 

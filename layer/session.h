@@ -9,6 +9,10 @@
 #include "estimator/tracking.h"
 #include "layer/tracking_buffer.h"
 
+namespace intentbody::layer {
+struct SessionBody;
+}  // namespace intentbody::layer
+
 namespace intentbody {
 
 struct InstanceState;
@@ -41,8 +45,8 @@ struct SessionState {
     TrackingBuffer buffer;             // single producer: the app thread
     std::unique_ptr<Recorder> recorder;
 
-    // Extension endpoints hang their per-session state here (owned by them, see SessionHook).
-    void* body_tracking = nullptr;
+    // Body-tracking state (body_tracking_session.h): created and destroyed with this state.
+    std::unique_ptr<layer::SessionBody> body_tracking;
 
     SessionState();
     ~SessionState();

@@ -412,7 +412,7 @@ TEST(LayerInProcess, NaNBaseSpaceLocationNeverReachesTheApp) {
     ASSERT_EQ(create(l.session, &ci, &t), XR_SUCCESS);
     intentbody::SessionState* s = intentbody::find_session(l.session);
     ASSERT_NE(s, nullptr);
-    auto* body = static_cast<intentbody::layer::SessionBody*>(s->body_tracking);
+    intentbody::layer::SessionBody* body = s->body_tracking.get();
     ASSERT_NE(body, nullptr);
     ASSERT_NE(body->worker, nullptr);
     const XrSpace app_space = new_handle<XrSpace>();
