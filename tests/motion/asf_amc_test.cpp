@@ -438,3 +438,21 @@ TEST(AsfAmcSharedData, AgreesWithTheSecondDropConversions) {
                 sample.size(), frames, worst, worst_at.c_str(), worst_angle);
     EXPECT_LT(worst, 0.01) << worst_at;
 }
+
+// The third drop (HDM05 as raw ASF/AMC only) through the reader and the unchanged "asf" joint map
+// and retarget(): every end effector meets its chain-scaled target within 1 cm.
+TEST(AsfAmcSharedData, Hdm05RetargetsWithTheAsfJointMap) {
+    const fs::path dir = fs::path(INTENTBODY_SHARED_DIR) / "data" / "mocap" / "hdm05_asfamc";
+    const fs::path amc = dir / "mm" / "HDM_mm_kickLFront1Reps_019_120.amc";
+    if (!fs::exists(amc)) GTEST_SKIP() << amc << " is absent: the shared mocap third drop is not available";
+    const Bvh bvh = read_mocap(amc.string());
+    const JointMap* map = detect_joint_map(bvh);
+    ASSERT_NE(map, nullptr);
+    EXPECT_EQ(map->name, "asf");
+    RetargetStats st;
+    const MotionClip clip = retarget(bvh, *map, {}, &st);
+    EXPECT_EQ(clip.num_frames(), bvh.num_frames());
+    EXPECT_GT(st.source_height_m, 1.2);
+    EXPECT_LT(st.source_height_m, 2.0);
+    for (int e = 0; e < 5; ++e) EXPECT_LT(st.max_error[e], 0.01) << "end effector " << e;
+}
