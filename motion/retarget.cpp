@@ -1,12 +1,13 @@
 #include "motion/retarget.h"
 
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "motion/asf_amc.h"
 #include "motion/pose_solver.h"
 #include "estimator/text_util.h"
 #include "estimator/rotation.h"
@@ -346,7 +347,7 @@ MotionClip clip_from_avatar_bvh(const Bvh& bvh, const std::string& name) {
 }
 
 MotionClip load_target_bvh(const std::string& path, const JointMap* map, const JointMap** used_map) {
-    const Bvh bvh = read_bvh(path);
+    const Bvh bvh = read_mocap(path);  // a BVH, or an Acclaim .amc with its .asf
     if (used_map) *used_map = nullptr;
     if (!map && is_avatar_bvh(bvh)) return clip_from_avatar_bvh(bvh, path);
     if (!map) map = detect_joint_map(bvh);
