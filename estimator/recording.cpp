@@ -60,7 +60,7 @@ std::string parse_sample(const std::string& line, double last_t, TrackingSample*
     }
     if (v[0] < last_t) return "t goes backwards (" + std::to_string(v[0]) + " after " + std::to_string(last_t) + ")";
     const double flags = v[kColumns - 1];
-    if (flags < 0 || flags > kAllValid || flags != std::floor(flags))
+    if (flags < 0 || flags > double(kAllValid) || flags != std::floor(flags))
         return "flags is " + std::to_string(flags) + ", expected an integer bitmask 0..7";
     TrackingSample s;
     s.t = v[0];

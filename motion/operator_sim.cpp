@@ -53,9 +53,10 @@ Vec clamp_norm(const Vec& v, float limit) {
 
 const std::vector<OperatorStyle>& default_operators() {
     static const std::vector<OperatorStyle> ops = [] {
+        auto id = [](char prefix, int i) { return std::string(1, prefix) += std::to_string(i); };
         std::vector<OperatorStyle> v;
-        for (int i = 1; i <= 3; ++i) v.push_back(make_style("C" + std::to_string(i), "creator", 1000u + i));
-        for (int i = 1; i <= 6; ++i) v.push_back(make_style("H" + std::to_string(i), "heldout", 2000u + i));
+        for (int i = 1; i <= 3; ++i) v.push_back(make_style(id('C', i), "creator", 1000u + i));
+        for (int i = 1; i <= 6; ++i) v.push_back(make_style(id('H', i), "heldout", 2000u + i));
         return v;
     }();
     return ops;
