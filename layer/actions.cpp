@@ -11,7 +11,7 @@
 #include "layer/instance.h"
 #include "layer/session.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 namespace {
 
 // Profiles the layer suggests itself when the app suggests none (all have grip/pose).
@@ -69,7 +69,7 @@ void create_hand_spaces(SessionState& s) {
 
 }  // namespace
 
-XrResult XRAPI_CALL layer::layer_xrSuggestInteractionProfileBindings(XrInstance instance,
+XrResult XRAPI_CALL layer_xrSuggestInteractionProfileBindings(XrInstance instance,
                                                              const XrInteractionProfileSuggestedBinding* sb) {
     return guarded("xrSuggestInteractionProfileBindings", [&]() -> XrResult {
         InstanceState* inst = find_instance(instance);
@@ -101,7 +101,7 @@ XrResult XRAPI_CALL layer::layer_xrSuggestInteractionProfileBindings(XrInstance 
     });
 }
 
-XrResult XRAPI_CALL layer::layer_xrAttachSessionActionSets(XrSession session, const XrSessionActionSetsAttachInfo* info) {
+XrResult XRAPI_CALL layer_xrAttachSessionActionSets(XrSession session, const XrSessionActionSetsAttachInfo* info) {
     return guarded("xrAttachSessionActionSets", [&]() -> XrResult {
         SessionState* s = find_session(session);
         InstanceState* inst = s ? s->instance : first_instance();
@@ -134,7 +134,7 @@ XrResult XRAPI_CALL layer::layer_xrAttachSessionActionSets(XrSession session, co
     });
 }
 
-XrResult XRAPI_CALL layer::layer_xrSyncActions(XrSession session, const XrActionsSyncInfo* info) {
+XrResult XRAPI_CALL layer_xrSyncActions(XrSession session, const XrActionsSyncInfo* info) {
     return guarded("xrSyncActions", [&]() -> XrResult {
         SessionState* s = find_session(session);
         InstanceState* inst = s ? s->instance : first_instance();
@@ -223,4 +223,4 @@ void sync_layer_set_alone(SessionState& s) {
     s.instance->next.xrSyncActions(s.handle, &si);
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -14,12 +14,10 @@
 #include "layer/estimator_worker.h"
 #include "layer/joint_map.h"
 
-namespace intentbody {
+namespace intentbody::layer {
+
 struct SessionState;
 struct InstanceState;
-}  // namespace intentbody
-
-namespace intentbody::layer {
 
 // Per-session state, hung on SessionState::body_tracking.
 struct SessionBody {

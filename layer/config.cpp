@@ -10,7 +10,7 @@
 #define INTENTBODY_DEFAULT_CONFIG ""
 #endif
 
-namespace intentbody {
+namespace intentbody::layer {
 namespace {
 
 using nlohmann::json;
@@ -18,7 +18,7 @@ using nlohmann::json;
 // "A, B, C": the extensions the layer implements (layer/api.h); a name outside these is a config error.
 std::string known_extension_list() {
     std::string list;
-    for (const layer::LayerExtension& e : layer::kLayerExtensions) list += (list.empty() ? "" : ", ") + std::string(e.name);
+    for (const LayerExtension& e : kLayerExtensions) list += (list.empty() ? "" : ", ") + std::string(e.name);
     return list;
 }
 
@@ -117,7 +117,7 @@ Config parse_config(const std::string& text, const std::string& name, const std:
         std::vector<std::string> names;
         if (ok) {
             for (const auto& e : *v) {
-                const bool known = e.is_string() && layer::find_layer_extension(e.get<std::string>().c_str());
+                const bool known = e.is_string() && find_layer_extension(e.get<std::string>().c_str());
                 if (!known) ok = false;
                 else names.push_back(e.get<std::string>());
             }
@@ -169,4 +169,4 @@ Config load_layer_config(std::vector<std::string>* out_messages) {
     return cfg;
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

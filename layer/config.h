@@ -9,7 +9,7 @@
 #include "layer/api.h"
 #include "layer/log.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 struct Config {
     std::string record;               // CSV path for the input recording; "" = off
@@ -22,7 +22,7 @@ struct Config {
     double smoothing = 0.5;           // 0 .. 1 (0 = none): One-Euro strength (estimator/body_fit.h)
     bool foot_lock = true;            // planted feet stay put (estimator/body_fit.h FootLock)
     // Body-tracking extensions the layer serves: names from layer/api.h kLayerExtensions, all by default.
-    std::vector<std::string> extensions = layer::layer_extension_names();
+    std::vector<std::string> extensions = layer_extension_names();
     // When the runtime has a body-tracking extension natively: false = pass it through untouched,
     // true = serve ours instead.
     bool override_runtime_body_tracking = false;
@@ -43,4 +43,4 @@ std::string find_config_path();
 // find_config_path + load + environment overrides (INTENTBODY_RECORD, INTENTBODY_LOG).
 Config load_layer_config(std::vector<std::string>* out_messages);
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -4,7 +4,7 @@
 
 #include "xr/core_functions.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 struct DispatchTable {
 #define INTENTBODY_DISPATCH_MEMBER(name) PFN_##name name = nullptr;
@@ -25,4 +25,4 @@ inline int fill_dispatch_table(XrInstance instance, PFN_xrGetInstanceProcAddr gi
     return missing;
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -6,7 +6,7 @@
 #include "layer/instance.h"
 #include "layer/session.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 namespace {
 
 // An app that has not attached its action sets after this many frames is taken to have none;
@@ -17,7 +17,7 @@ constexpr uint64_t kSelfSyncAfterFrames = 3;
 
 }  // namespace
 
-XrResult XRAPI_CALL layer::layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* info, XrFrameState* state) {
+XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* info, XrFrameState* state) {
     return guarded("xrWaitFrame", [&]() -> XrResult {
         SessionState* s = find_session(session);
         InstanceState* inst = s ? s->instance : first_instance();
@@ -38,4 +38,4 @@ XrResult XRAPI_CALL layer::layer_xrWaitFrame(XrSession session, const XrFrameWai
     });
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -8,7 +8,7 @@
 
 #include "layer/log.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 inline constexpr const char* kLayerName = "XR_APILAYER_INTENTBODY_full_body";
 
@@ -43,7 +43,7 @@ inline XrResult fail(std::atomic<unsigned>& site_count, XrResult result, const c
 #define IB_FAIL(result, function, why)                                                                   \
     ([&]() -> XrResult {                                                                                 \
         static std::atomic<unsigned> ib_fail_site_count{0};                                              \
-        return ::intentbody::fail(ib_fail_site_count, result, function, why);                            \
+        return ::intentbody::layer::fail(ib_fail_site_count, result, function, why);                            \
     }())
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

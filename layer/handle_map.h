@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <mutex>
 
-namespace intentbody {
+namespace intentbody::layer {
 
 template <typename Handle, typename T, size_t N = 64>
 class HandleMap {
@@ -64,4 +64,4 @@ private:
     std::mutex mutex_;
 };
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -1,7 +1,7 @@
 // The layer's own input handling for apps that do not do it themselves (actions.cpp).
 #pragma once
 
-namespace intentbody {
+namespace intentbody::layer {
 
 struct SessionState;
 
@@ -10,4 +10,4 @@ void attach_layer_set_alone(SessionState& s);
 // Syncs only the layer's action set (the app is not calling xrSyncActions).
 void sync_layer_set_alone(SessionState& s);
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -11,7 +11,7 @@
 #include "layer/platform.h"
 #include "layer/session.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 namespace {
 
 HandleMap<XrInstance, InstanceState, 8> g_instances;
@@ -48,7 +48,7 @@ std::vector<const char*> filter_enabled_extensions(const XrInstanceCreateInfo& i
         return false;
     };
     auto ours = [&](const char* name) {
-        if (!layer::find_layer_extension(name) || !listed(cfg.extensions, name)) return false;
+        if (!find_layer_extension(name) || !listed(cfg.extensions, name)) return false;
         if (listed(native, name) && !cfg.override_runtime_body_tracking) {
             IB_INFO("%s: the runtime provides it, passed through (config override_runtime_body_tracking=false)", name);
             return false;
@@ -59,7 +59,7 @@ std::vector<const char*> filter_enabled_extensions(const XrInstanceCreateInfo& i
     for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) served[i] = ours(info.enabledExtensionNames[i]);
     std::vector<const char*> also_served;
     for (uint32_t i = 0; i < info.enabledExtensionCount; ++i) {
-        const layer::LayerExtension* e = layer::find_layer_extension(info.enabledExtensionNames[i]);
+        const LayerExtension* e = find_layer_extension(info.enabledExtensionNames[i]);
         if (served[i] && e->served_with) also_served.push_back(e->served_with);
     }
     std::vector<const char*> down;
@@ -151,7 +151,7 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
 
 }  // namespace
 
-XrResult XRAPI_CALL layer::layer_xrDestroyInstance(XrInstance instance) {
+XrResult XRAPI_CALL layer_xrDestroyInstance(XrInstance instance) {
     return guarded("xrDestroyInstance", [&]() -> XrResult {
         InstanceState* inst = g_instances.erase(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
@@ -163,12 +163,12 @@ XrResult XRAPI_CALL layer::layer_xrDestroyInstance(XrInstance instance) {
     });
 }
 
-XrResult XRAPI_CALL layer::layer_xrEnumerateInstanceExtensionProperties(const char* layerName, uint32_t capacity,
+XrResult XRAPI_CALL layer_xrEnumerateInstanceExtensionProperties(const char* layerName, uint32_t capacity,
                                                                  uint32_t* out_count, XrExtensionProperties* props) {
     return guarded("xrEnumerateInstanceExtensionProperties", [&]() -> XrResult {
         if (layerName && std::strcmp(layerName, kLayerName) == 0) {
             if (!out_count) return XR_ERROR_VALIDATION_FAILURE;
-            const auto& exts = layer::kLayerExtensions;
+            const auto& exts = kLayerExtensions;
             *out_count = static_cast<uint32_t>(std::size(exts));
             if (capacity == 0) return XR_SUCCESS;
             if (!props) return XR_ERROR_VALIDATION_FAILURE;  // capacity > 0 needs an array
@@ -191,7 +191,7 @@ XrResult XRAPI_CALL layer::layer_xrEnumerateInstanceExtensionProperties(const ch
 
 // Unlinks the structs the layer fills (strict runtimes reject unknown types), calls down, relinks
 // and fills them.
-XrResult XRAPI_CALL layer::layer_xrGetSystemProperties(XrInstance instance, XrSystemId system, XrSystemProperties* props) {
+XrResult XRAPI_CALL layer_xrGetSystemProperties(XrInstance instance, XrSystemId system, XrSystemProperties* props) {
     return guarded("xrGetSystemProperties", [&]() -> XrResult {
         InstanceState* inst = find_instance(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
@@ -205,7 +205,7 @@ XrResult XRAPI_CALL layer::layer_xrGetSystemProperties(XrInstance instance, XrSy
         auto* prev = reinterpret_cast<XrBaseOutStructure*>(props);
         for (auto* node = prev->next; node && n < 8;) {
             bool fill = false;
-            for (const layer::LayerExtension& e : layer::kLayerExtensions)
+            for (const LayerExtension& e : kLayerExtensions)
                 fill = fill || (e.system_properties == node->type && inst->layer_serves(e.name));
             if (fill) {
                 taken[n++] = {node, prev};
@@ -221,17 +221,17 @@ XrResult XRAPI_CALL layer::layer_xrGetSystemProperties(XrInstance instance, XrSy
             taken[i].prev->next = taken[i].node;
         }
         if (XR_SUCCEEDED(res))
-            for (int i = 0; i < n; ++i) layer::fill_system_properties(taken[i].node);
+            for (int i = 0; i < n; ++i) fill_system_properties(taken[i].node);
         return res;
     });
 }
 
-XrResult XRAPI_CALL layer::layer_xrGetInstanceProcAddr(XrInstance instance, const char* name, PFN_xrVoidFunction* function) {
+XrResult XRAPI_CALL layer_xrGetInstanceProcAddr(XrInstance instance, const char* name, PFN_xrVoidFunction* function) {
     return guarded("xrGetInstanceProcAddr", [&]() -> XrResult {
         if (!name || !function) return XR_ERROR_VALIDATION_FAILURE;
         InstanceState* inst = find_instance(instance);
         const char* extension = nullptr;
-        if (PFN_xrVoidFunction ours = layer::find_intercept(name, &extension)) {
+        if (PFN_xrVoidFunction ours = find_intercept(name, &extension)) {
             if (!extension || (inst && inst->layer_serves(extension))) {
                 *function = ours;
                 return XR_SUCCESS;
@@ -278,12 +278,12 @@ SessionState* find_session(XrSession session) {
     return found;
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer
 
 extern "C" {
 INTENTBODY_EXPORT XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderInfo* loaderInfo, const char* layerName,
                                                        XrNegotiateApiLayerRequest* request) {
-    using namespace intentbody;
+    using namespace intentbody::layer;
     return guarded("xrNegotiateLoaderApiLayerInterface", [&]() -> XrResult {
         if (!loaderInfo || loaderInfo->structType != XR_LOADER_INTERFACE_STRUCT_LOADER_INFO ||
             loaderInfo->structVersion != XR_LOADER_INFO_STRUCT_VERSION ||
@@ -303,7 +303,7 @@ INTENTBODY_EXPORT XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const X
                         "no interface/API version in common with the loader");
         request->layerInterfaceVersion = XR_CURRENT_LOADER_API_LAYER_VERSION;
         request->layerApiVersion = XR_CURRENT_API_VERSION;
-        request->getInstanceProcAddr = layer::layer_xrGetInstanceProcAddr;
+        request->getInstanceProcAddr = layer_xrGetInstanceProcAddr;
         request->createApiLayerInstance = layer_xrCreateApiLayerInstance;
         return XR_SUCCESS;
     });

@@ -13,7 +13,7 @@
 #include "layer/dispatch.h"
 #include "layer/handle_map.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 struct SessionState;
 
@@ -56,4 +56,4 @@ SessionState* find_session(XrSession session);
 // Creates the layer's action set and grip action once per instance. False on failure (logged).
 bool ensure_layer_actions(InstanceState& inst);
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <mutex>
 
-namespace intentbody {
+namespace intentbody::layer {
 namespace {
 
 std::atomic<int> g_level{static_cast<int>(LogLevel::Info)};
@@ -73,4 +73,4 @@ bool LogLimiter::allow() {
     return false;
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

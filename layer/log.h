@@ -9,7 +9,7 @@
 
 #include "estimator/text_util.h"  // INTENTBODY_PRINTF
 
-namespace intentbody {
+namespace intentbody::layer {
 
 enum class LogLevel { Error = 0, Warn = 1, Info = 2, Debug = 3 };
 
@@ -33,13 +33,13 @@ private:
     std::atomic<int> left_;
 };
 
-}  // namespace intentbody
+}  // namespace intentbody::layer
 
 #define IB_LOG(level, ...)                                                                         \
     do {                                                                                           \
-        if (static_cast<int>(level) <= static_cast<int>(::intentbody::log_level())) ::intentbody::log_line(level, __VA_ARGS__); \
+        if (static_cast<int>(level) <= static_cast<int>(::intentbody::layer::log_level())) ::intentbody::layer::log_line(level, __VA_ARGS__); \
     } while (0)
-#define IB_ERROR(...) IB_LOG(::intentbody::LogLevel::Error, __VA_ARGS__)
-#define IB_WARN(...) IB_LOG(::intentbody::LogLevel::Warn, __VA_ARGS__)
-#define IB_INFO(...) IB_LOG(::intentbody::LogLevel::Info, __VA_ARGS__)
-#define IB_DEBUG(...) IB_LOG(::intentbody::LogLevel::Debug, __VA_ARGS__)
+#define IB_ERROR(...) IB_LOG(::intentbody::layer::LogLevel::Error, __VA_ARGS__)
+#define IB_WARN(...) IB_LOG(::intentbody::layer::LogLevel::Warn, __VA_ARGS__)
+#define IB_INFO(...) IB_LOG(::intentbody::layer::LogLevel::Info, __VA_ARGS__)
+#define IB_DEBUG(...) IB_LOG(::intentbody::layer::LogLevel::Debug, __VA_ARGS__)

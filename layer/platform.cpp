@@ -15,7 +15,7 @@
 #include <unistd.h>
 #endif
 
-namespace intentbody::platform {
+namespace intentbody::layer::platform {
 
 std::optional<std::string> get_env(const char* name) {
     const char* v = std::getenv(name);
@@ -110,4 +110,4 @@ bool locked_file_deleted(int handle) {
 #endif
 }
 
-}  // namespace intentbody::platform
+}  // namespace intentbody::layer::platform

@@ -11,7 +11,7 @@
 #define INTENTBODY_EXPORT __attribute__((visibility("default")))
 #endif
 
-namespace intentbody::platform {
+namespace intentbody::layer::platform {
 
 // The variable's value, or nullopt when unset. Empty values count as set.
 std::optional<std::string> get_env(const char* name);
@@ -35,4 +35,4 @@ void unlock_file(int handle);
 // True when the locked file's last name has been removed while it is held (deleted under us).
 bool locked_file_deleted(int handle);
 
-}  // namespace intentbody::platform
+}  // namespace intentbody::layer::platform

@@ -7,7 +7,7 @@
 #include "layer/log.h"
 #include "layer/platform.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 namespace {
 
 // `path` with `suffix` before its extension: rec.csv -> rec-p123.csv.
@@ -136,4 +136,4 @@ void Recorder::run() {
     }
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

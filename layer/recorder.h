@@ -14,7 +14,7 @@
 #include "estimator/recording.h"
 #include "layer/tracking_buffer.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 class Recorder {
 public:
@@ -52,4 +52,4 @@ private:
     std::atomic<uint64_t> written_{0}, lost_{0};
 };
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -11,7 +11,7 @@
 #include "layer/instance.h"
 #include "layer/recorder.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 bool usable_pose(const XrPosef& p) {
     const float v[7] = {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z,
@@ -72,7 +72,7 @@ bool locate(InstanceState& inst, XrSpace space, XrSpace base, XrTime time, Pose*
 
 }  // namespace
 
-XrResult XRAPI_CALL layer::layer_xrCreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out_session) {
+XrResult XRAPI_CALL layer_xrCreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out_session) {
     return guarded("xrCreateSession", [&]() -> XrResult {
         InstanceState* inst = find_instance(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
@@ -88,7 +88,7 @@ XrResult XRAPI_CALL layer::layer_xrCreateSession(XrInstance instance, const XrSe
     });
 }
 
-XrResult XRAPI_CALL layer::layer_xrDestroySession(XrSession session) {
+XrResult XRAPI_CALL layer_xrDestroySession(XrSession session) {
     return guarded("xrDestroySession", [&]() -> XrResult {
         SessionState* s = find_session(session);
         if (!s) {  // no layer state (set-up failed): pass straight through
@@ -138,14 +138,14 @@ void create_session_state(InstanceState& inst, XrSession session) {
         return;
     }
     s.release();
-    layer::create_session_body(*raw);
+    create_session_body(*raw);
     IB_INFO("session started: base space %s", raw->base_type == XR_REFERENCE_SPACE_TYPE_STAGE ? "STAGE" : "LOCAL");
 }
 
 void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_spaces) {
     SessionState* s = inst.sessions.erase(session);
     if (!s) return;
-    layer::destroy_session_body(*s);
+    destroy_session_body(*s);
     if (s->recorder) s->recorder->stop();
     if (destroy_spaces) {
         for (XrSpace sp : {s->left_space.load(), s->right_space.load(), s->view_space, s->base_space})
@@ -176,4 +176,4 @@ void sample_tracking(SessionState& s, XrTime time) {
     s.sampling.store(false, std::memory_order_release);
 }
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

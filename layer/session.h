@@ -10,13 +10,10 @@
 #include "layer/tracking_buffer.h"
 
 namespace intentbody::layer {
-struct SessionBody;
-}  // namespace intentbody::layer
-
-namespace intentbody {
 
 struct InstanceState;
 class Recorder;
+struct SessionBody;
 
 struct SessionState {
     XrSession handle = XR_NULL_HANDLE;
@@ -46,7 +43,7 @@ struct SessionState {
     std::unique_ptr<Recorder> recorder;
 
     // Body-tracking state (body_tracking_session.h): created and destroyed with this state.
-    std::unique_ptr<layer::SessionBody> body_tracking;
+    std::unique_ptr<SessionBody> body_tracking;
 
     SessionState();
     ~SessionState();
@@ -65,4 +62,4 @@ bool usable_pose(const XrPosef& p);
 // App thread only; no allocation.
 void sample_tracking(SessionState& s, XrTime time);
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

@@ -12,7 +12,7 @@
 
 #include "estimator/tracking.h"
 
-namespace intentbody {
+namespace intentbody::layer {
 
 class TrackingBuffer {
 public:
@@ -100,4 +100,4 @@ private:
     std::atomic<uint64_t> count_{0};
 };
 
-}  // namespace intentbody
+}  // namespace intentbody::layer

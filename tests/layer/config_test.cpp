@@ -9,9 +9,9 @@
 #include "layer/config.h"
 #include "support/process.h"
 
-using intentbody::Config;
-using intentbody::LogLevel;
-using intentbody::parse_config;
+using intentbody::layer::Config;
+using intentbody::layer::LogLevel;
+using intentbody::layer::parse_config;
 
 namespace {
 
@@ -133,7 +133,7 @@ TEST(LayerConfig, NumberOutOfRangeIsReportedNotThrown) {
 
 TEST(LayerConfig, ShippedDefaultConfigIsClean) {
     std::vector<std::string> msgs;
-    const Config c = intentbody::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
+    const Config c = intentbody::layer::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
     EXPECT_EQ(c.mode, "seated-intent");
     // The default config drives the shipped seated model (the path resolves against manifest/).
@@ -148,7 +148,7 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     setenv("INTENTBODY_RECORD", "/tmp/override.csv", 1);
     setenv("INTENTBODY_LOG", "debug", 1);
     std::vector<std::string> msgs;
-    Config c = intentbody::load_layer_config(&msgs);
+    Config c = intentbody::layer::load_layer_config(&msgs);
     EXPECT_TRUE(msgs.empty());
     EXPECT_EQ(c.source, dir + "/c.json");
     EXPECT_EQ(c.record, "/tmp/override.csv");
@@ -156,7 +156,7 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     // A log level the layer does not know is reported and the file's level kept.
     setenv("INTENTBODY_LOG", "verbose", 1);
     msgs.clear();
-    c = intentbody::load_layer_config(&msgs);
+    c = intentbody::layer::load_layer_config(&msgs);
     ASSERT_EQ(msgs.size(), 1u);
     EXPECT_NE(msgs[0].find("INTENTBODY_LOG is \"verbose\""), std::string::npos) << msgs[0];
     EXPECT_EQ(c.log_level, LogLevel::Warn);
@@ -164,7 +164,7 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     unsetenv("INTENTBODY_LOG");
     setenv("INTENTBODY_CONFIG", (dir + "/missing.json").c_str(), 1);
     msgs.clear();
-    c = intentbody::load_layer_config(&msgs);
+    c = intentbody::layer::load_layer_config(&msgs);
     ASSERT_EQ(msgs.size(), 1u);
     EXPECT_NE(msgs[0].find("missing.json: cannot open"), std::string::npos);
     EXPECT_EQ(c.record, "");

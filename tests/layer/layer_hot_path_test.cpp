@@ -220,7 +220,7 @@ TEST(LayerHotPath, FrameLoopDoesNotAllocateAndNeverRecordsNaN) {
     ai.countActionSets = 1;
     ai.actionSets = &app_set;
     ASSERT_EQ(attach(session, &ai), XR_SUCCESS);
-    intentbody::SessionState* s = intentbody::find_session(session);
+    intentbody::layer::SessionState* s = intentbody::layer::find_session(session);
     ASSERT_NE(s, nullptr);
     g_first_action_space = s->left_space;
     ASSERT_NE(g_first_action_space, XR_NULL_HANDLE);
@@ -301,7 +301,7 @@ struct InProcess {
         if (fn<PFN_xrCreateSession>("xrCreateSession")(inst, &sci, &session) != XR_SUCCESS) return false;
         wait = fn<PFN_xrWaitFrame>("xrWaitFrame");
         sync = fn<PFN_xrSyncActions>("xrSyncActions");
-        return intentbody::find_session(session) != nullptr;
+        return intentbody::layer::find_session(session) != nullptr;
     }
     void frame() {
         XrFrameState fs{XR_TYPE_FRAME_STATE};
@@ -324,8 +324,8 @@ std::string random_model_path() {
 TEST(LayerInProcess, ConfigWithAnOutOfRangeNumberDoesNotFailTheInstance) {
     InProcess l;
     EXPECT_EQ(l.create_instance(R"({"log_level": "warn", "user_height_m": 1e400})"), XR_SUCCESS);
-    ASSERT_NE(intentbody::find_instance(l.inst), nullptr);
-    EXPECT_DOUBLE_EQ(intentbody::find_instance(l.inst)->config.user_height_m, intentbody::Config{}.user_height_m);
+    ASSERT_NE(intentbody::layer::find_instance(l.inst), nullptr);
+    EXPECT_DOUBLE_EQ(intentbody::layer::find_instance(l.inst)->config.user_height_m, intentbody::layer::Config{}.user_height_m);
 }
 
 // Two-call idiom with the layer's own name: capacity > 0 with a null array is a validation error
@@ -410,7 +410,7 @@ TEST(LayerInProcess, NaNBaseSpaceLocationNeverReachesTheApp) {
     XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
     XrBodyTrackerFB t = XR_NULL_HANDLE;
     ASSERT_EQ(create(l.session, &ci, &t), XR_SUCCESS);
-    intentbody::SessionState* s = intentbody::find_session(l.session);
+    intentbody::layer::SessionState* s = intentbody::layer::find_session(l.session);
     ASSERT_NE(s, nullptr);
     intentbody::layer::SessionBody* body = s->body_tracking.get();
     ASSERT_NE(body, nullptr);
@@ -454,7 +454,7 @@ TEST(LayerInProcess, SyncActionsAppendsTheLayerSetAndFallsBackToTheAppsOwnCall) 
     InProcess l;
     ASSERT_EQ(l.create_instance(R"({"log_level": "error"})"), XR_SUCCESS);
     ASSERT_TRUE(l.create_session());
-    intentbody::SessionState* s = intentbody::find_session(l.session);
+    intentbody::layer::SessionState* s = intentbody::layer::find_session(l.session);
     XrActionSet app_sets[2] = {reinterpret_cast<XrActionSet>(0x71), reinterpret_cast<XrActionSet>(0x72)};
     XrSessionActionSetsAttachInfo ai{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
     ai.countActionSets = 2;
@@ -508,7 +508,7 @@ TEST(LayerInProcess, WaitFrameAndSyncActionsOnTwoThreads) {
     ASSERT_EQ(l.create_instance(R"({"log_level": "warn"})"), XR_SUCCESS);
     ASSERT_TRUE(l.create_session());
     auto attach = l.fn<PFN_xrAttachSessionActionSets>("xrAttachSessionActionSets");
-    intentbody::SessionState* s = intentbody::find_session(l.session);
+    intentbody::layer::SessionState* s = intentbody::layer::find_session(l.session);
     ASSERT_NE(s, nullptr);
     std::atomic<bool> attached{false}, done{false};
     std::atomic<int> frames{0};
@@ -560,12 +560,12 @@ TEST(LayerInProcess, RepeatedValidationErrorsAreLoggedAFewTimesOnly) {
     ci.bodyJointSet = XrBodyJointSetHTC(7);  // not a joint set
     XrBodyTrackerHTC t = XR_NULL_HANDLE;
     for (int i = 0; i < 200; ++i) ASSERT_EQ(create(l.session, &ci, &t), XR_ERROR_VALIDATION_FAILURE);
-    intentbody::log_set_file("");  // flush and close
+    intentbody::layer::log_set_file("");  // flush and close
     const std::string text = testing_support::read_text(log);
     size_t lines = 0, repeated = 0;
     for (size_t at = 0; (at = text.find("xrCreateBodyTrackerHTC", at)) != std::string::npos; ++at) ++lines;
     for (size_t at = 0; (at = text.find("(repeated; not logged again)", at)) != std::string::npos; ++at) ++repeated;
-    EXPECT_EQ(lines, size_t(intentbody::kFailLogLines) + 1) << text;
+    EXPECT_EQ(lines, size_t(intentbody::layer::kFailLogLines) + 1) << text;
     EXPECT_EQ(repeated, 1u) << text;
 }
 
@@ -601,7 +601,7 @@ TEST(LayerInProcess, SessionBeyondTheTableIsPassedThroughWithoutLeaks) {
     const int destroyed = g_spaces_destroyed;
     XrSession extra = XR_NULL_HANDLE;
     EXPECT_EQ(create(l.inst, &sci, &extra), XR_SUCCESS);
-    EXPECT_EQ(intentbody::find_session(extra), nullptr);
+    EXPECT_EQ(intentbody::layer::find_session(extra), nullptr);
     EXPECT_EQ(g_spaces_destroyed, destroyed + 2);
     EXPECT_EQ(destroy(extra), XR_SUCCESS);
     for (XrSession s : sessions) EXPECT_EQ(destroy(s), XR_SUCCESS);

@@ -17,6 +17,7 @@
 #include "support/process.h"
 
 using namespace intentbody;
+using namespace intentbody::layer;
 
 namespace {
 

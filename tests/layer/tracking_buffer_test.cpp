@@ -20,7 +20,7 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-using intentbody::TrackingBuffer;
+using intentbody::layer::TrackingBuffer;
 using intentbody::TrackingSample;
 
 namespace {
