@@ -16,6 +16,7 @@
 #include "support/process.h"
 
 using namespace intentbody;
+using namespace intentbody::layer;  // the layer's config reader (parse_config, load_config_file)
 namespace ts = testing_support;
 
 namespace {
