@@ -5,7 +5,7 @@ target_include_directories(intentbody_sheet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(intentbody_sheet PUBLIC IntentBody::estimator)
 
 file(GLOB INTENTBODY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(intentbody main.cpp ${INTENTBODY_CLI_SOURCES})
+add_executable(intentbody main.cpp cli.cpp ${INTENTBODY_CLI_SOURCES})
 target_link_libraries(intentbody PRIVATE IntentBody::evaluation IntentBody::training IntentBody::motion intentbody_sheet)
 target_compile_definitions(intentbody PRIVATE INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}")
 install(TARGETS intentbody RUNTIME DESTINATION bin)

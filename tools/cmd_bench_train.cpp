@@ -1,5 +1,4 @@
-// intentbody bench-train [--hidden 256,1000] [--batch 32] [--steps 32] [--iters N] [--threads 2]
-//                        [--no-peer] [--python /usr/bin/python3]
+// intentbody bench-train [options] (kSpec below: sizes, batch, chunk length, steps, threads, peer)
 // Training throughput (frames/s: batch * steps per optimisation step) of the pose-network shape
 // (30 -> LSTM(H) -> 75: forward, MSE, truncated BPTT, clip, Adam), beside PyTorch 1.13
 // (tools/reference/train_throughput.py, same model, batch, chunk length and thread count) run in
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "estimator/text_util.h"
 #include "training/train_lstm.h"
 #include "training/train_rng.h"
 
@@ -69,24 +69,51 @@ double peer(const std::string& python, int hidden, int batch, int steps, int ite
     return fps;
 }
 
-int run_bench_train(const cli::Args& args) {
+// Optimisation steps timed without --iters, enough for a stable figure; PyTorch's generic-BLAS
+// build is slow at large H.
+struct Iters {
+    int ours, peer;
+};
+constexpr int kLargeH = 512;
+constexpr Iters kItersSmallH{30, 10}, kItersLargeH{6, 2};
+
+const cli::Spec kSpec{
+    .name = "bench-train",
+    .options = {
+        cli::text("--hidden", "H,H,...", "LSTM sizes, one row each").fallback("256,1000"),
+        cli::integer("--batch", "N", 1, 4096, "sequences per optimisation step").fallback(32),
+        cli::integer("--steps", "N", 1, 4096, "frames per sequence chunk").fallback(32),
+        cli::integer("--iters", "N", 1, 1000000,
+                     "optimisation steps timed")
+            .otherwise(strprintf("%d ours and %d PyTorch, %d and %d for H >= %d", kItersSmallH.ours, kItersSmallH.peer,
+                                 kItersLargeH.ours, kItersLargeH.peer, kLargeH)),
+        cli::integer("--threads", "N", 1, 256, "threads of both").fallback(2),
+        cli::flag("--no-peer", "ours only"),
+        cli::text("--python", "PYTHON", "the Python with PyTorch that runs the peer").fallback("/usr/bin/python3"),
+    },
+    .about =
+        "  Training throughput (frames/s) of the pose-network shape 30 -> LSTM(H) -> 75, ours beside\n"
+        "  PyTorch 1.13 (same model, batch, chunk length and threads) in one run, and the ratio.\n",
+};
+
+int run_bench_train(const cli::Parsed& args) {
     std::vector<int> hidden;
-    std::stringstream hs(cli::option(args, "--hidden", "256,1000"));
+    std::stringstream hs(args.text("--hidden"));
     for (std::string h; std::getline(hs, h, ',');) hidden.push_back(int(cli::parse_int(h, "--hidden entry", 1, 4096)));
     if (hidden.empty()) throw cli::UsageError("--hidden: expected sizes like 256,1000");
-    const int batch = int(cli::int_option(args, "--batch", 32, 1, 4096));
-    const int steps = int(cli::int_option(args, "--steps", 32, 1, 4096));
-    const int threads = int(cli::int_option(args, "--threads", 2, 1, 256));
-    const int iters = int(cli::int_option(args, "--iters", 0, 1, 1000000));  // 0: absent, per-H defaults
-    const std::string python = cli::option(args, "--python", "/usr/bin/python3");
-    const bool with_peer = !cli::flag(args, "--no-peer");
+    const int batch = int(args.integer("--batch"));
+    const int steps = int(args.integer("--steps"));
+    const int threads = int(args.integer("--threads"));
+    const int iters = args.given("--iters") ? int(args.integer("--iters")) : 0;  // 0: per-H defaults
+    const std::string python = args.text("--python");
+    const bool with_peer = !args.flag("--no-peer");
     std::printf("training throughput, pose-network shape 30 -> LSTM(H) -> 75, batch %d, chunk %d frames, %d threads\n",
                 batch, steps, threads);
     std::printf("%6s %16s %16s %8s\n", "H", "intentbody f/s", "PyTorch f/s", "ratio");
     for (int h : hidden) {
-        // Enough steps for a stable figure; PyTorch's generic-BLAS build is slow at large H.
-        const int it_ours = iters ? iters : (h >= 512 ? 6 : 30);
-        const int it_peer = iters ? iters : (h >= 512 ? 2 : 10);
+        const Iters fallback = h >= kLargeH ? kItersLargeH : kItersSmallH;
+        const int it_ours = iters ? iters : fallback.ours;
+        const int it_peer = iters ? iters : fallback.peer;
         const double a = ours(h, batch, steps, it_ours, threads);
         const double b = with_peer ? peer(python, h, batch, steps, it_peer, threads) : -1.0;
         if (b > 0) std::printf("%6d %16.0f %16.0f %7.1fx\n", h, a, b, a / b);
@@ -96,13 +123,6 @@ int run_bench_train(const cli::Args& args) {
     return 0;
 }
 
-const char* kUsage =
-    "usage: intentbody bench-train [--hidden 256,1000] [--batch 32] [--steps 32] [--iters N] [--threads 2]\n"
-    "                              [--no-peer] [--python /usr/bin/python3]\n"
-    "  Training throughput (frames/s) of the pose-network shape 30 -> LSTM(H) -> 75, ours beside\n"
-    "  PyTorch 1.13 (same model, batch, chunk length and threads) in one run, and the ratio.\n"
-    "  --no-peer: ours only. --iters: optimisation steps timed (default 30, 6 for H >= 512).\n";
-
-INTENTBODY_COMMAND("bench-train", "training throughput beside PyTorch (frames/s)", kUsage, run_bench_train);
+INTENTBODY_COMMAND("training throughput beside PyTorch (frames/s)", kSpec, run_bench_train);
 
 }  // namespace

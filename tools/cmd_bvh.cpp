@@ -13,71 +13,85 @@ namespace {
 namespace fs = std::filesystem;
 using namespace intentbody;
 
-const char* kUsage =
-    "usage: intentbody bvh info FILE.bvh\n"
-    "       intentbody bvh retarget FILE.bvh --out AVATAR.bvh [--joint-map MAP.json] [--units M_PER_UNIT]\n"
-    "                                        [--drop-first N] [--fps F] [--keep-size]\n"
-    "       intentbody bvh check [--mocap DIR] [--files-per-rig N]\n"
-    "  check: retargets files of every built-in rig found under DIR (default ../shared/data/mocap)\n"
-    "  and prints, per rig and end effector, the distance between the avatar's joint and the\n"
-    "  source joint after scaling the source to the avatar (max and mean over all frames, cm).\n";
+const cli::Spec kSpec{
+    .name = "bvh",
+    .subcommands = {
+        {.name = "info", .positional = {"FILE.bvh"}, .about = "  Joints, channels, frames, frame rate and rig of the file.\n"},
+        {.name = "retarget",
+         .positional = {"FILE.bvh"},
+         .options = {
+             cli::text("--out", "AVATAR.bvh", "the motion on the 25-joint avatar").needed(),
+             cli::text("--joint-map", "MAP.json", "the source rig's joint map").otherwise("the built-in rig it fits"),
+             cli::number("--units", "M_PER_UNIT", 1e-6, 1e3, "metres per file unit, with --joint-map").fallback(0.01),
+             cli::integer("--drop-first", "N", 0, 1000000000, "frames dropped at the start").otherwise("the rig's own"),
+             cli::number("--fps", "F", 1, 1000, "resample to this frame rate").otherwise("the file's"),
+             cli::flag("--keep-size", "keep the source's body size (without it: scaled to the avatar)"),
+         }},
+        {.name = "check",
+         .options = {
+             cli::text("--mocap", "DIR", "BVH folder, searched recursively").fallback(INTENTBODY_SOURCE_DIR "/../shared/data/mocap"),
+             cli::integer("--files-per-rig", "N", 1, 1000000000, "at most this many files of each rig").fallback(1000000),
+         },
+         .about =
+             "  Retargets files of every built-in rig found under DIR and prints, per rig and end effector,\n"
+             "  the distance between the avatar's joint and the source joint after scaling the source to the\n"
+             "  avatar (max and mean over all frames, cm).\n"},
+    },
+};
 
 const char* kEffectorNames[5] = {"head", "l_wrist", "r_wrist", "l_ankle", "r_ankle"};
 
-JointMap map_for(const cli::Args& args, const Bvh& bvh, const std::string& path) {
-    const std::string map_path = cli::option(args, "--joint-map");
+JointMap map_for(const cli::Parsed& args, const Bvh& bvh, const std::string& path) {
     JointMap map;
-    if (!map_path.empty()) {
-        map = read_joint_map(map_path);
-        map.unit_to_m = cli::number_option(args, "--units", 0.01, 1e-6, 1e3);
+    if (args.given("--joint-map")) {
+        map = read_joint_map(args.text("--joint-map"));
+        map.unit_to_m = args.number("--units");
     } else {
         const JointMap* m = detect_joint_map(bvh);
         if (!m) throw std::runtime_error(path + ": no built-in joint map fits this skeleton; pass --joint-map MAP.json");
         map = *m;
-        if (!cli::option(args, "--units").empty())  // was ignored silently
+        if (args.given("--units"))
             throw cli::UsageError("--units goes with --joint-map (built-in rig " + map.name + " has its own unit)");
     }
-    // Applies to a built-in rig too (it was read only with --joint-map and ignored otherwise).
-    map.drop_first_frames = int(cli::int_option(args, "--drop-first", map.drop_first_frames, 0, 1000000000));
+    if (args.given("--drop-first")) map.drop_first_frames = int(args.integer("--drop-first"));
     check_joint_map(map, bvh, path);
     return map;
 }
 
-int info(const cli::Args& args) {
-    if (args.size() < 2) return cli::usage_error(kUsage);
-    const Bvh bvh = read_bvh(args[1]);
+int info(const cli::Parsed& args) {
+    const std::string& path = args.positional()[0];
+    const Bvh bvh = read_bvh(path);
     const JointMap* m = detect_joint_map(bvh);
-    std::printf("%s: %zu joints, %d channels, %d frames, %.3f s at %.2f fps, rig: %s\n", args[1].c_str(),
+    std::printf("%s: %zu joints, %d channels, %d frames, %.3f s at %.2f fps, rig: %s\n", path.c_str(),
                 bvh.joints.size(), bvh.num_channels, bvh.num_frames(), bvh.num_frames() * bvh.frame_time, bvh.fps(),
                 is_avatar_bvh(bvh) ? "avatar" : m ? m->name.c_str() : "unknown");
     return 0;
 }
 
-int retarget_cmd(const cli::Args& args) {
-    const std::string out = cli::option(args, "--out");
-    if (args.size() < 2 || out.empty()) return cli::usage_error(kUsage);
-    const Bvh bvh = read_bvh(args[1]);
-    const JointMap map = map_for(args, bvh, args[1]);
+int retarget_cmd(const cli::Parsed& args) {
+    const std::string out = args.text("--out"), &path = args.positional()[0];
+    const Bvh bvh = read_bvh(path);
+    const JointMap map = map_for(args, bvh, path);
     RetargetOptions opt;
-    opt.keep_source_size = cli::flag(args, "--keep-size");
+    opt.keep_source_size = args.flag("--keep-size");
     RetargetStats st;
     MotionClip clip = retarget(bvh, map, opt, &st);
     if (clip.num_frames() == 0)
-        throw std::runtime_error(args[1] + ": no frames to write (" + std::to_string(bvh.num_frames()) +
+        throw std::runtime_error(path + ": no frames to write (" + std::to_string(bvh.num_frames()) +
                                  " in the file, --drop-first " + std::to_string(map.drop_first_frames) +
                                  "); expected a BVH with motion");
-    if (!cli::option(args, "--fps").empty()) clip = resampled(clip, cli::number_option(args, "--fps", 30, 1, 1000));
+    if (args.given("--fps")) clip = resampled(clip, args.number("--fps"));
     write_bvh(out, avatar_bvh_from_clip(clip));
-    std::printf("%s -> %s: rig %s, %d frames at %.2f fps; end-effector error max/mean (cm):", args[1].c_str(),
+    std::printf("%s -> %s: rig %s, %d frames at %.2f fps; end-effector error max/mean (cm):", path.c_str(),
                 out.c_str(), map.name.c_str(), clip.num_frames(), clip.fps);
     for (int e = 0; e < 5; ++e) std::printf(" %s %.2f/%.2f", kEffectorNames[e], st.max_error[e] * 100, st.mean_error[e] * 100);
     std::printf("\n");
     return 0;
 }
 
-int check(const cli::Args& args) {
-    const fs::path dir = cli::option(args, "--mocap", INTENTBODY_SOURCE_DIR "/../shared/data/mocap");
-    const int per_rig = int(cli::int_option(args, "--files-per-rig", 1000000, 1, 1000000000));
+int check(const cli::Parsed& args) {
+    const fs::path dir = args.text("--mocap");
+    const int per_rig = int(args.integer("--files-per-rig"));
     if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(dir))
@@ -132,12 +146,11 @@ int check(const cli::Args& args) {
     return worst;
 }
 
-int run_bvh(const cli::Args& args) {
-    const std::string sub = args.empty() ? "" : args[0];
+int run_bvh(const cli::Parsed& args) {
+    const std::string& sub = args.subcommand();
     if (sub == "info") return info(args);
     if (sub == "retarget") return retarget_cmd(args);
-    if (sub == "check") return check(args);
-    return cli::usage_error(kUsage);
+    return check(args);  // parse() accepts only the subcommands of kSpec
 }
-INTENTBODY_COMMAND("bvh", "inspect, retarget and check BVH motion files", kUsage, run_bvh);
+INTENTBODY_COMMAND("inspect, retarget and check BVH motion files", kSpec, run_bvh);
 }  // namespace

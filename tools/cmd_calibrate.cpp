@@ -13,27 +13,30 @@ namespace {
 
 using namespace intentbody;
 
-const char* kUsage =
-    "usage: intentbody calibrate --recording REC.csv [--config CONFIG.json] [--json]\n"
-    "  Measures your height for the layer's user_height_m. Run any app with the layer recording\n"
-    "  (INTENTBODY_RECORD=REC.csv, or \"record\" in the config) and stand upright and still, looking\n"
-    "  straight ahead, for a few seconds (3 or more); pass that recording. The stillest 1.5 s gives\n"
-    "  the headset height.\n"
-    "  --config: set \"user_height_m\" in that layer config file (created when missing; other keys kept).\n"
-    "  --json: print the result as a JSON object.\n";
+const cli::Spec kSpec{
+    .name = "calibrate",
+    .options = {
+        cli::text("--recording", "REC.csv", "a recording of you standing upright and still").needed(),
+        cli::text("--config", "CONFIG.json",
+                  "set \"user_height_m\" in that layer config file (created when missing; other keys kept)"),
+        cli::flag("--json", "print the result as a JSON object"),
+    },
+    .about =
+        "  Measures your height for the layer's user_height_m. Run any app with the layer recording\n"
+        "  (INTENTBODY_RECORD=REC.csv, or \"record\" in the config) and stand upright and still, looking\n"
+        "  straight ahead, for a few seconds (3 or more); pass that recording. The stillest 1.5 s gives\n"
+        "  the headset height.\n",
+};
 
-int run_calibrate(const cli::Args& args) {
-    const std::string rec_path = cli::option(args, "--recording"), config = cli::option(args, "--config");
-    if (rec_path.empty() || (cli::flag(args, "--config") && config.empty())) {
-        return cli::usage_error(kUsage);
-    }
+int run_calibrate(const cli::Parsed& args) {
+    const std::string rec_path = args.text("--recording"), config = args.text("--config");
     const Recording rec = read_recording(rec_path);
     if (const std::string note = partial_line_note(rec, rec_path); !note.empty())
         std::fprintf(stderr, "intentbody calibrate: warning: %s\n", note.c_str());
     const CalibrationResult r = calibrate_height(rec, rec_path);  // throws: main prints it, exit code 1
     if (!config.empty()) write_config_user_height(config, r.user_height_m);
     const double height = std::round(r.user_height_m * 1000.0) / 1000.0;  // as written to the config
-    if (cli::flag(args, "--json")) {
+    if (args.flag("--json")) {
         nlohmann::ordered_json j = {{"recording", rec_path},
                                     {"user_height_m", height},
                                     {"hmd_height_m", r.hmd_height_m},
@@ -58,6 +61,6 @@ int run_calibrate(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("calibrate", "measure the user's height from a standing recording", kUsage, run_calibrate);
+INTENTBODY_COMMAND("measure the user's height from a standing recording", kSpec, run_calibrate);
 
 }  // namespace

@@ -18,35 +18,47 @@ namespace {
 
 using namespace intentbody;
 
-const char* kUsage =
-    "usage: intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline]\n"
-    "                       [--smoothing S] [--head-follow SECONDS] [--head-follow-horizontal] [--no-hand-ik]\n"
-    "                       [--no-foot-lock]\n"
-    "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
-    "  held-out operators, per class and operator), MPJRE, jitter and foot sliding (docs/metrics.md).\n"
-    "  builtin:MODE[:N[:SEED]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
-    "  seated or direct (docs/training.md).\n"
-    "  --baseline: the mean pose (the networks' outputs zeroed) with the same head and hand fitting.\n";
+const EstimatorOptions kLayerDefaults;  // what the layer runs
 
-int run_eval(const cli::Args& args) {
-    const std::string model_path = cli::option(args, "--model"), data = cli::option(args, "--data");
-    if (model_path.empty() || data.empty()) return cli::usage_error(kUsage);
+const cli::Spec kSpec{
+    .name = "eval",
+    .options = {
+        cli::text("--model", "MODEL.safetensors", "the model").needed(),
+        cli::text("--data", "DIR|builtin:MODE[:N[:SEED]]", "a dataset folder, or the built-in generator").needed(),
+        cli::flag("--json", "print the report as JSON"),
+        cli::flag("--baseline", "the mean pose (the networks' outputs zeroed) with the same head and hand fitting"),
+        cli::number("--smoothing", "S", 0, 1, "One-Euro smoothing of the output body, 0 = off").fallback(kLayerDefaults.smoothing),
+        cli::number("--head-follow", "SECONDS", 0, 1e6, "time constant of the body following the head, 0 = at once")
+            .fallback(kLayerDefaults.head_follow_s),
+        cli::flag("--head-follow-horizontal", "the body follows the head horizontally only"),
+        cli::flag("--no-hand-ik", "the hands do not follow the controllers"),
+        cli::flag("--no-foot-lock", "no foot locking"),
+    },
+    .about =
+        "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
+        "  held-out operators, per class and operator), MPJRE, jitter and foot sliding (docs/metrics.md).\n"
+        "  builtin:MODE[:N[:SEED]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
+        "  seated or direct (docs/training.md). The post-processing options default to what the layer runs.\n",
+};
+
+int run_eval(const cli::Parsed& args) {
+    const std::string model_path = args.text("--model"), data = args.text("--data");
     EvalOptions eo;
     EstimatorOptions& est = eo.estimator;
-    est.smoothing = float(cli::number_option(args, "--smoothing", est.smoothing, 0, 1));
-    est.head_follow_s = float(cli::number_option(args, "--head-follow", est.head_follow_s, 0, 1e6));
-    if (cli::flag(args, "--head-follow-horizontal")) est.head_follow_vertical = false;
-    if (cli::flag(args, "--no-hand-ik")) est.hands_follow_controllers = false;
-    if (cli::flag(args, "--no-foot-lock")) est.foot_lock = false;
+    est.smoothing = float(args.number("--smoothing"));
+    est.head_follow_s = float(args.number("--head-follow"));
+    if (args.flag("--head-follow-horizontal")) est.head_follow_vertical = false;
+    if (args.flag("--no-hand-ik")) est.hands_follow_controllers = false;
+    if (args.flag("--no-foot-lock")) est.foot_lock = false;
     Model model = load_model(model_path);
-    if (cli::flag(args, "--baseline")) model = mean_pose_model(model);
+    if (args.flag("--baseline")) model = mean_pose_model(model);
     const auto clips = load_clips(data);
     const EvalReport rep = evaluate(model, clips, eo);
-    if (cli::flag(args, "--json")) {
+    if (args.flag("--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
         std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s%s\n\n%s",
-                    model_path.c_str(), cli::flag(args, "--baseline") ? " (mean-pose baseline)" : "", data.c_str(),
+                    model_path.c_str(), args.flag("--baseline") ? " (mean-pose baseline)" : "", data.c_str(),
                     clips.size(), est.smoothing, est.head_follow_s,
                     est.head_follow_vertical ? "" : " (horizontal only)", est.hands_follow_controllers ? "" : ", no hand IK",
                     est.foot_lock ? "" : ", no foot lock",
@@ -55,6 +67,6 @@ int run_eval(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("eval", "evaluate a model on a dataset as the layer runs it", kUsage, run_eval);
+INTENTBODY_COMMAND("evaluate a model on a dataset as the layer runs it", kSpec, run_eval);
 
 }  // namespace

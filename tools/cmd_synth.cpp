@@ -22,23 +22,34 @@ namespace {
 namespace fs = std::filesystem;
 using namespace intentbody;
 
-const char* kUsage =
-    "usage: intentbody synth --out DIR [options]\n"
-    "  --mocap DIR         BVH folder, searched recursively (default ../shared/data/mocap; 'none' to skip)\n"
-    "  --builtin N         built-in clips per motion class per operator and mode (default 3; 0 to skip)\n"
-    "  --classes SET       paper (the 11 classes, default) or all (adds step_left/step_right)\n"
-    "  --mode M            direct, seated or both (default both)\n"
-    "  --operators LIST    all (default), creator, heldout, or ids: C1,C2,H1\n"
-    "  --fps F             target frame rate (default 30)   --rate HZ  tracking rate (default 72)\n"
-    "  --segment S         cut mocap clips into pieces of at most S seconds (default 10)\n"
-    "  --augment N         augmented variants per mocap piece: mirror, tempo, body size, heading (default 1)\n"
-    "  --splices N         extra targets spliced from two random pieces (default 4)\n"
-    "  --arm-swaps N       extra targets per mocap piece: its body with the arms of another random\n"
-    "                      piece (default 0; named armswap_BODY+ARMS_K)\n"
-    "  --latency-ms MS     every operator's tracking latency (default: each its own, 10-30 ms; 0 = poses as\n"
-    "                      an OpenXR runtime predicts them for the requested time)\n"
-    "  --seed N            (default 1)\n"
-    "       intentbody synth --list-operators\n";
+const cli::Spec kSpec{
+    .name = "synth",
+    .options = {
+        cli::text("--out", "DIR", "the dataset folder"),
+        cli::text("--mocap", "DIR", "BVH folder, searched recursively; 'none' to skip")
+            .fallback(INTENTBODY_SOURCE_DIR "/../shared/data/mocap"),
+        cli::integer("--builtin", "N", 0, 1000, "built-in clips per motion class per operator and mode; 0 to skip").fallback(3),
+        cli::choice("--classes", {"paper", "all"}, "the 11 classes of the paper, or all (adds step_left/step_right)")
+            .fallback("paper"),
+        cli::choice("--mode", {"direct", "seated", "both"}, "operator mode").fallback("both"),
+        cli::text("--operators", "LIST", "all, creator, heldout, or ids: C1,C2,H1").fallback("all"),
+        cli::number("--fps", "F", 1, 1000, "target frame rate").fallback(30),
+        cli::number("--rate", "HZ", 1, 2000, "tracking rate").fallback(72),
+        cli::number("--segment", "S", 0.1, 1e5, "cut mocap clips into pieces of at most S seconds").fallback(10),
+        cli::integer("--augment", "N", 0, 100, "augmented variants per mocap piece: mirror, tempo, body size, heading")
+            .fallback(1),
+        cli::integer("--splices", "N", 0, 100000, "extra targets spliced from two random pieces").fallback(4),
+        cli::integer("--arm-swaps", "N", 0, 100, "extra targets per mocap piece: its body with the arms of another\n"
+                                                 "random piece (named armswap_BODY+ARMS_K)").fallback(0),
+        cli::number("--latency-ms", "MS", 0, 1000, "every operator's tracking latency; 0 = poses as an OpenXR runtime\n"
+                                                   "predicts them for the requested time")
+            .otherwise("each its own, 10-30 ms"),
+        cli::integer("--seed", "N", 0, 4294967295LL, "random seed").fallback(1),
+        cli::flag("--list-operators", "print the simulated operators and stop"),
+    },
+    .about = "  A dataset of target motions (mocap and/or built-in) performed by simulated operators.\n",
+    .forms = {"synth --out DIR [options]", "synth --list-operators"},
+};
 
 std::vector<const OperatorStyle*> pick_operators(const std::string& spec) {
     std::vector<const OperatorStyle*> out;
@@ -92,33 +103,31 @@ void print_operators() {
                     o.latency_s * 1000.f);
 }
 
-int run_synth(const cli::Args& args) {
-    if (cli::flag(args, "--list-operators")) return print_operators(), 0;
-    const std::string out = cli::option(args, "--out");
-    if (out.empty()) return cli::usage_error(kUsage);
+int run_synth(const cli::Parsed& args) {
+    if (args.flag("--list-operators")) return print_operators(), 0;
+    if (!args.given("--out")) cli::usage_error("expected --out DIR");
+    const std::string out = args.text("--out");
     const auto t_start = std::chrono::steady_clock::now();
-    const std::string mocap = cli::option(args, "--mocap", INTENTBODY_SOURCE_DIR "/../shared/data/mocap");
-    const int builtin = int(cli::int_option(args, "--builtin", 3, 0, 1000));
-    const std::string mode_s = cli::option(args, "--mode", "both");
-    const double fps = cli::number_option(args, "--fps", 30, 1, 1000);
-    const double rate = cli::number_option(args, "--rate", 72, 1, 2000);
-    const double segment = cli::number_option(args, "--segment", 10, 0.1, 1e5);
-    const int augment = int(cli::int_option(args, "--augment", 1, 0, 100));
-    const int splices = int(cli::int_option(args, "--splices", 4, 0, 100000));
-    const int arm_swaps = int(cli::int_option(args, "--arm-swaps", 0, 0, 100));
-    const unsigned seed = unsigned(cli::int_option(args, "--seed", 1, 0, 4294967295LL));
+    const std::string mocap = args.text("--mocap");
+    const int builtin = int(args.integer("--builtin"));
+    const std::string mode_s = args.text("--mode");
+    const double fps = args.number("--fps");
+    const double rate = args.number("--rate");
+    const double segment = args.number("--segment");
+    const int augment = int(args.integer("--augment"));
+    const int splices = int(args.integer("--splices"));
+    const int arm_swaps = int(args.integer("--arm-swaps"));
+    const unsigned seed = unsigned(args.integer("--seed"));
     std::vector<OperatorStyle> styles;
-    for (const OperatorStyle* o : pick_operators(cli::option(args, "--operators", "all"))) styles.push_back(*o);
-    if (!cli::option(args, "--latency-ms").empty()) {
-        const double ms = cli::number_option(args, "--latency-ms", 0, 0, 1000);
+    for (const OperatorStyle* o : pick_operators(args.text("--operators"))) styles.push_back(*o);
+    if (args.given("--latency-ms")) {
+        const double ms = args.number("--latency-ms");
         for (OperatorStyle& o : styles) o.latency_s = float(ms / 1000.0);
     }
     std::vector<OperatorMode> modes;
     if (mode_s == "direct" || mode_s == "both") modes.push_back(OperatorMode::kDirect);
     if (mode_s == "seated" || mode_s == "both") modes.push_back(OperatorMode::kSeated);
-    if (modes.empty()) throw std::runtime_error("--mode '" + mode_s + "', expected direct, seated or both");
-    const std::string classes = cli::option(args, "--classes", "paper");
-    if (classes != "paper" && classes != "all") throw std::runtime_error("--classes '" + classes + "', expected paper or all");
+    const std::string classes = args.text("--classes");
     std::mt19937 rng(seed);
 
     // Targets shared by every operator and mode (one BVH each).
@@ -250,5 +259,5 @@ int run_synth(const cli::Args& args) {
                 bytes / 1e6, secs);
     return 0;
 }
-INTENTBODY_COMMAND("synth", "make a dataset from target motions and simulated operators", kUsage, run_synth);
+INTENTBODY_COMMAND("make a dataset from target motions and simulated operators", kSpec, run_synth);
 }  // namespace

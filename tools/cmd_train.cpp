@@ -19,12 +19,20 @@ namespace {
 
 using namespace intentbody;
 
-const char* kUsage =
-    "usage: intentbody train --data DIR|builtin:MODE[:N[:SEED]] [--config train.json] --out MODEL.safetensors\n"
-    "                        [--checkpoint FILE | --no-checkpoint] [--quiet]\n"
-    "  Trains the pose network (operator features -> joint rotations) and the root network (rotations ->\n"
-    "  root translation) on a dataset; the config's fields and defaults are in docs/training.md.\n"
-    "  --checkpoint: resumable state (default MODEL.safetensors.ckpt; a matching one is resumed).\n";
+const cli::Spec kSpec{
+    .name = "train",
+    .options = {
+        cli::text("--data", "DIR|builtin:MODE[:N[:SEED]]", "a dataset folder, or the built-in generator").needed(),
+        cli::text("--out", "MODEL.safetensors", "the trained model").needed(),
+        cli::text("--config", "train.json", "the training settings").otherwise("every field's default"),
+        cli::text("--checkpoint", "FILE", "resumable state; a matching one is resumed").otherwise("MODEL.safetensors.ckpt"),
+        cli::flag("--no-checkpoint", "no checkpoint"),
+        cli::flag("--quiet", "progress only when a validation runs"),
+    },
+    .about =
+        "  Trains the pose network (operator features -> joint rotations) and the root network (rotations ->\n"
+        "  root translation) on a dataset; the config's fields and defaults are in docs/training.md.\n",
+};
 
 std::string utc_now() {
     const std::time_t t = std::time(nullptr);
@@ -40,18 +48,19 @@ std::string duration(double s) {
     return buf;
 }
 
-int run_train(const cli::Args& args) {
-    const std::string data = cli::option(args, "--data"), out = cli::option(args, "--out");
-    if (data.empty() || out.empty()) return cli::usage_error(kUsage);
-    const std::string config_path = cli::option(args, "--config");
+int run_train(const cli::Parsed& args) {
+    const std::string data = args.text("--data"), out = args.text("--out");
+    const std::string config_path = args.text("--config");
     TrainConfig cfg = config_path.empty() ? TrainConfig{} : TrainConfig::from_json(read_file(config_path, "a training config (JSON)"), config_path);
-    const std::string ckpt = cli::flag(args, "--no-checkpoint") ? "" : cli::option(args, "--checkpoint", out + ".ckpt");
-    const bool quiet = cli::flag(args, "--quiet");
+    const std::string ckpt = args.flag("--no-checkpoint") ? ""
+                             : args.given("--checkpoint") ? args.text("--checkpoint")
+                                                          : out + ".ckpt";
+    const bool quiet = args.flag("--quiet");
 
     const auto clips = load_clips(data);
     std::fprintf(stderr, "train: %zu clips from %s; config %s\n", clips.size(), data.c_str(), cfg.to_json().c_str());
     std::string command = "intentbody train";
-    for (const auto& a : args) command += " " + a;
+    for (const auto& a : args.args()) command += " " + a;
     nlohmann::json prov = {{"command", command},
                            {"data", data},
                            {"dataset_clips", clips.size()},
@@ -81,6 +90,6 @@ int run_train(const cli::Args& args) {
     return 0;
 }
 
-INTENTBODY_COMMAND("train", "train the pose and root networks on a dataset", kUsage, run_train);
+INTENTBODY_COMMAND("train the pose and root networks on a dataset", kSpec, run_train);
 
 }  // namespace

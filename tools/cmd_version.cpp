@@ -3,9 +3,10 @@
 #include "cli.h"
 
 namespace {
-int run_version(const intentbody::cli::Args&) {
+const intentbody::cli::Spec kSpec{.name = "version"};
+int run_version(const intentbody::cli::Parsed&) {
     std::printf("intentbody 0.1.0\n");
     return 0;
 }
-INTENTBODY_COMMAND("version", "print the version", "usage: intentbody version\n", run_version);
+INTENTBODY_COMMAND("print the version", kSpec, run_version);
 }  // namespace

@@ -22,15 +22,22 @@ namespace {
 
 using namespace intentbody;
 
-const char* kUsage =
-    "usage: intentbody view --bvh FILE.bvh --out SHEET.svg [--frames N]\n"
-    "       intentbody view --recording REC.csv [--model M.safetensors [--mode seated-intent|standing-direct]\n"
-    "                       [--height M]] --out SHEET.svg [--frames N]\n"
-    "  Draws N (default 8) evenly spaced frames, front view above side view, as an SVG sheet.\n"
-    "  --bvh: the motion retargeted to the 25-joint avatar (the avatar's own BVH or a built-in rig).\n"
-    "  --recording: the tracked head (green) and hands (orange); with --model also the body the\n"
-    "  estimator produces from the recording (--mode: default the model's own; --height: the user's\n"
-    "  height in metres, default 1.70 as the layer's config).\n";
+const cli::Spec kSpec{
+    .name = "view",
+    .options = {
+        cli::text("--bvh", "FILE.bvh", "the motion retargeted to the 25-joint avatar (the avatar's own BVH or a\n"
+                                       "built-in rig)"),
+        cli::text("--recording", "REC.csv", "the tracked head (green) and hands (orange)"),
+        cli::text("--model", "M.safetensors", "with --recording: also the body the estimator produces from it"),
+        cli::choice("--mode", {"seated-intent", "standing-direct"}, "with --model").otherwise("the model's own"),
+        cli::number("--height", "M", 0.5, 3.0, "with --model: the user's height in metres, as the layer's config").fallback(1.70),
+        cli::text("--out", "SHEET.svg", "the SVG sheet").needed(),
+        cli::integer("--frames", "N", 1, 100, "evenly spaced frames drawn").fallback(8),
+    },
+    .about = "  Draws evenly spaced frames, front view above side view, as an SVG sheet.\n",
+    .forms = {"view --bvh FILE.bvh --out SHEET.svg [--frames N]",
+              "view --recording REC.csv [--model M.safetensors [--mode MODE] [--height M]] --out SHEET.svg [--frames N]"},
+};
 
 // Bones of a body on `skeleton` (joint positions `p`), coloured by the joint names' side.
 void add_body(const Skeleton& skeleton, const Eigen::Vector3f* p, sheet::Frame* out) {
@@ -134,25 +141,20 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
     return s;
 }
 
-int run_view(const cli::Args& args) {
-    const std::string bvh = cli::option(args, "--bvh"), rec = cli::option(args, "--recording"),
-                      out = cli::option(args, "--out"), model = cli::option(args, "--model"),
-                      mode = cli::option(args, "--mode");
-    if (out.empty() || bvh.empty() == rec.empty() || (!bvh.empty() && (!model.empty() || !mode.empty())) ||
-        (model.empty() && (!mode.empty() || cli::flag(args, "--height"))))
-        return cli::usage_error(kUsage);
-    if (!mode.empty() && mode != "seated-intent" && mode != "standing-direct") {
-        std::fprintf(stderr, "intentbody view: --mode is '%s', expected seated-intent or standing-direct\n", mode.c_str());
-        return 2;
-    }
-    const int n = int(cli::int_option(args, "--frames", 8, 1, 100));
-    const float h = float(cli::number_option(args, "--height", 1.70, 0.5, 3.0));  // metres
+int run_view(const cli::Parsed& args) {
+    const std::string bvh = args.text("--bvh"), rec = args.text("--recording"), out = args.text("--out"),
+                      model = args.text("--model"), mode = args.text("--mode");
+    if (bvh.empty() == rec.empty()) cli::usage_error("expected --bvh or --recording (one of them)");
+    if (!bvh.empty() && (!model.empty() || !mode.empty())) cli::usage_error("--model and --mode go with --recording");
+    if (model.empty() && (!mode.empty() || args.given("--height"))) cli::usage_error("--mode and --height go with --model");
+    const int n = int(args.integer("--frames"));
+    const float h = float(args.number("--height"));  // metres
     const sheet::Sheet s = bvh.empty() ? recording_sheet(rec, model, mode, h, n) : bvh_sheet(bvh, n);
     sheet::write_svg(out, s);
     std::printf("%s: %zu frames of %s\n", out.c_str(), s.frames.size(), (bvh.empty() ? rec : bvh).c_str());
     return 0;
 }
 
-INTENTBODY_COMMAND("view", "draw frames of a BVH or a recording (and a model's body) as an SVG sheet", kUsage, run_view);
+INTENTBODY_COMMAND("draw frames of a BVH or a recording (and a model's body) as an SVG sheet", kSpec, run_view);
 
 }  // namespace

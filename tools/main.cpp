@@ -1,8 +1,8 @@
+// `intentbody COMMAND [options]`: looks the command up, answers --help from its option table,
+// parses the command line against that table and runs it; exit 2 for a usage error, 1 for a failure.
 #include "cli.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -15,73 +15,20 @@ std::map<std::string, Command>& registry() {
     static std::map<std::string, Command> commands;
     return commands;
 }
+
 }  // namespace
 
 bool register_command(const Command& cmd) {
-    registry()[cmd.name] = cmd;
-    return true;
-}
-
-std::string option(const Args& args, const std::string& name, const std::string& fallback) {
-    const std::string eq = name + "=";
-    for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == name) {
-            // "--name --other" or "--name" last: the value is missing (it is not "--other").
-            if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0)
-                throw UsageError(name + ": expected a value after it");
-            return args[i + 1];
-        }
-        if (args[i].rfind(eq, 0) == 0) return args[i].substr(eq.size());
+    // A table that breaks its own rules stops the program at start-up (so any test run finds it),
+    // not only when that command runs.
+    try {
+        check_table(*cmd.spec);
+    } catch (const std::logic_error& e) {
+        std::fprintf(stderr, "intentbody: %s\n", e.what());
+        std::abort();
     }
-    return fallback;
-}
-
-namespace {
-const std::string kAbsent = "\x01(absent)";  // no argument is this
-std::string number_text(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return buf;
-}
-}  // namespace
-
-long long parse_int(const std::string& value, const std::string& what, long long lo, long long hi) {
-    errno = 0;
-    char* end = nullptr;
-    const long long x = value.empty() ? 0 : std::strtoll(value.c_str(), &end, 10);
-    if (value.empty() || end != value.c_str() + value.size() || errno == ERANGE || x < lo || x > hi)
-        throw UsageError(what + " is '" + value + "', expected a whole number from " + std::to_string(lo) + " to " +
-                         std::to_string(hi));
-    return x;
-}
-
-double parse_number(const std::string& value, const std::string& what, double lo, double hi) {
-    errno = 0;
-    char* end = nullptr;
-    const double x = value.empty() ? 0.0 : std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(x) || !(x >= lo && x <= hi))
-        throw UsageError(what + " is '" + value + "', expected a number from " + number_text(lo) + " to " +
-                         number_text(hi));
-    return x;
-}
-
-long long int_option(const Args& args, const std::string& name, long long fallback, long long lo, long long hi) {
-    const std::string v = option(args, name, kAbsent);
-    return v == kAbsent ? fallback : parse_int(v, name, lo, hi);
-}
-
-double number_option(const Args& args, const std::string& name, double fallback, double lo, double hi) {
-    const std::string v = option(args, name, kAbsent);
-    return v == kAbsent ? fallback : parse_number(v, name, lo, hi);
-}
-
-int usage_error(const char* usage) {
-    std::fprintf(stderr, "%s", usage);
-    return 2;
-}
-
-bool flag(const Args& args, const std::string& name) {
-    return std::find(args.begin(), args.end(), name) != args.end();
+    registry()[cmd.spec->name] = cmd;
+    return true;
 }
 
 }  // namespace intentbody::cli
@@ -101,17 +48,18 @@ int main(int argc, char** argv) {
     }
     const Command& cmd = registry()[sub];
     const Args args(argv + 2, argv + argc);
-    if (flag(args, "--help") || flag(args, "-h")) {
-        std::printf("%s", cmd.usage);
+    if (std::find(args.begin(), args.end(), "--help") != args.end() || std::find(args.begin(), args.end(), "-h") != args.end()) {
+        std::printf("%s", help_text(*cmd.spec).c_str());
         return 0;
     }
     try {
-        return cmd.run(args);
+        return cmd.run(parse(*cmd.spec, args));
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "intentbody %s: error: out of memory\n", sub.c_str());
         return 1;
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "intentbody %s: %s\n", sub.c_str(), e.what());
+        if (e.show_usage) std::fprintf(stderr, "%s", help_text(*cmd.spec).c_str());
+        if (*e.what()) std::fprintf(stderr, "intentbody %s: %s\n", sub.c_str(), e.what());
         return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "intentbody %s: error: %s\n", sub.c_str(), e.what());

@@ -1,10 +1,14 @@
 // The `intentbody` command's option parsing, run as a child process: a missing or malformed value
-// is a usage error (exit 2) naming the option and what it takes, never std::stoi's "stoi", a
-// crash or a silent fallback.
+// or an unknown option is a usage error (exit 2) naming the option and what it takes (or the
+// closest known one), never std::stoi's "stoi", a crash or a silent fallback; the defaults --help
+// shows are the ones used.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <regex>
 
+#include "estimator/estimator.h"
 #include "support/process.h"
 
 namespace {
@@ -26,7 +30,134 @@ void expect_usage_error(const std::vector<std::string>& args, const std::string&
     EXPECT_EQ(r.err.find("stod"), std::string::npos) << r.err;
 }
 
+// The default `intentbody CMD --help` shows for `option` ("" when it shows none): the text after
+// "default " in the option's entry (its line and the indented lines under it).
+std::string help_default(const std::vector<std::string>& cmd, const std::string& option) {
+    std::vector<std::string> args = cmd;
+    args.push_back("--help");
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const size_t at = r.out.find("\n  " + option + " ");
+    if (at == std::string::npos) {
+        ADD_FAILURE() << option << " not in the help of " << cmd[0] << ":\n" << r.out;
+        return "";
+    }
+    size_t end = r.out.find('\n', at + 1);
+    while (end != std::string::npos && r.out.compare(end, 5, "\n    ") == 0) end = r.out.find('\n', end + 1);
+    const std::string entry = r.out.substr(at + 1, end - at - 1);
+    std::smatch m;
+    return std::regex_search(entry, m, std::regex("[(;] ?default ([^;)]+)\\)")) ? m[1].str() : "";
+}
+
 }  // namespace
+
+// A misspelt option ran with the default (`eval --smoothingg 0` evaluated smoothing 0.5, exit 0).
+TEST(CliOptions, UnknownOptionIsRefusedNamingTheClosestKnownOne) {
+    const std::string dir = ts::make_temp_dir("cli-unknown");
+    struct Case {
+        std::vector<std::string> args;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {{"eval", "--model", "m.safetensors", "--data", "d", "--smoothingg", "0"},
+         "intentbody eval: unknown option --smoothingg (did you mean --smoothing?)"},
+        {{"eval", "--model", "m.safetensors", "--data", "d", "--smoothingg=0"},
+         "intentbody eval: unknown option --smoothingg (did you mean --smoothing?)"},
+        {{"eval", "--model", "m.safetensors", "--data", "d", "--no-hand-kit"},
+         "intentbody eval: unknown option --no-hand-kit (did you mean --no-hand-ik?)"},
+        {{"synth", "--out", dir + "/ds", "--mocap", "none", "--buildin", "1"},
+         "intentbody synth: unknown option --buildin (did you mean --builtin?)"},
+        {{"synth", "--out", dir + "/ds", "--mocap", "none", "--arm-swap", "1"},
+         "intentbody synth: unknown option --arm-swap (did you mean --arm-swaps?)"},
+        {{"view", "--recording", "r.csv", "--out", dir + "/s.svg", "--frame", "3"},
+         "intentbody view: unknown option --frame (did you mean --frames?)"},
+        {{"train", "--data", "d", "--out", dir + "/m.safetensors", "--no-checkpiont"},
+         "intentbody train: unknown option --no-checkpiont (did you mean --no-checkpoint?)"},
+        {{"bench-train", "--hidden", "8", "--no-peer", "--thread", "1"},
+         "intentbody bench-train: unknown option --thread (did you mean --threads?)"},
+        {{"calibrate", "--recording", "r.csv", "--jsno"}, "intentbody calibrate: unknown option --jsno (did you mean --json?)"},
+        {{"record", "--dataset", dir + "/ds", "--input", "r.csv", "--target", "t.bvh", "--operator", "P1", "--label", "squat",
+          "-group", "creator"},
+         "intentbody record: unknown option -group (did you mean --group?)"},
+        {{"bvh", "retarget", "x.bvh", "--out", dir + "/o.bvh", "--unit", "0.01"},
+         "intentbody bvh: unknown option --unit (did you mean --units?)"},
+        {{"bvh", "info", "x.bvh", "--out", dir + "/o.bvh"}, "intentbody bvh: unknown option --out (bvh info takes no options)"},
+        {{"version", "--verbose"}, "intentbody version: unknown option --verbose (version takes no options)"},
+        {{"train", "--data", "d", "--out", dir + "/m.safetensors", "--xyzzy"},
+         "intentbody train: unknown option --xyzzy (known: --data, --out, --config, --checkpoint, --no-checkpoint, --quiet)"},
+    };
+    for (const auto& c : cases) {
+        const auto r = run_cli(c.args);
+        EXPECT_EQ(r.exit_code, 2) << c.message << "\n" << r.err;
+        EXPECT_EQ(r.err, c.message + "\n") << c.args[0];  // the message alone: no usage text, nothing ran
+        EXPECT_EQ(r.out, "") << c.args[0];
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/ds"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/m.safetensors"));
+    expect_usage_error({"bvh", "retarget", "x.bvh", "--out", dir + "/o.bvh", "--drop-firts", "1"},
+                       "unknown option --drop-firts (did you mean --drop-first?)");
+    expect_usage_error({"bvh", "retargte", "x.bvh"}, "unknown subcommand 'retargte' (did you mean retarget?)");
+}
+
+// Words and repeats that were ignored: an extra argument, an option given twice (the first one
+// won), a value given to a flag.
+TEST(CliOptions, ExtraWordsRepeatsAndFlagValuesAreRefused) {
+    const std::vector<std::string> eval = {"eval", "--model", "m.safetensors", "--data", "d"};
+    auto with = [&](std::initializer_list<std::string> extra) {
+        std::vector<std::string> a = eval;
+        a.insert(a.end(), extra);
+        return a;
+    };
+    expect_usage_error(with({"extra"}), "unexpected argument 'extra'");
+    expect_usage_error(with({"--smoothing", "0", "--smoothing", "1"}), "--smoothing is given twice");
+    expect_usage_error(with({"--json=yes"}), "--json takes no value");
+    expect_usage_error(with({"--smoothing="}), "--smoothing: expected a value after it");
+    expect_usage_error({"bvh", "info"}, "expected FILE.bvh");
+    expect_usage_error({"bvh", "info", "a.bvh", "b.bvh"}, "unexpected argument 'b.bvh'");
+    const auto missing = run_cli({"eval", "--data", "d"});  // the usage, then what is missing
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_EQ(missing.err.rfind("usage: intentbody eval", 0), 0u) << missing.err;
+    EXPECT_NE(missing.err.find("intentbody eval: expected --model MODEL.safetensors\n"), std::string::npos) << missing.err;
+}
+
+// Each default is declared once, in the command's option table: --help shows the value the
+// command then runs with (the usage text and the parsing call each had their own copy).
+TEST(CliOptions, DefaultShownInHelpIsTheOneUsed) {
+    const std::string builtin = help_default({"synth"}, "--builtin"), fps = help_default({"synth"}, "--fps");
+    ASSERT_FALSE(builtin.empty());
+    ASSERT_FALSE(fps.empty());
+    const std::string ds = ts::make_temp_dir("cli-defaults") + "/ds";
+    const auto synth = run_cli({"synth", "--out", ds, "--mocap", "none", "--operators", "C1", "--mode", "direct"});
+    ASSERT_EQ(synth.exit_code, 0) << synth.err;
+    EXPECT_NE(synth.out.find("(11 classes x " + builtin + ")"), std::string::npos) << builtin << "\n" << synth.out;
+    const std::string target = ds + "/targets/builtin_squat_0.bvh";
+    const std::string bvh = ts::read_text(target);
+    char frame_time[32];
+    std::snprintf(frame_time, sizeof frame_time, "Frame Time: %.8g\n", 1.0 / std::stod(fps));  // as write_bvh writes it
+    EXPECT_NE(bvh.find(frame_time), std::string::npos) << "--fps default " << fps;
+
+    const std::string frames = help_default({"view"}, "--frames");
+    ASSERT_FALSE(frames.empty());
+    const auto view = run_cli({"view", "--bvh", target, "--out", ds + "/sheet.svg"});
+    ASSERT_EQ(view.exit_code, 0) << view.err;
+    EXPECT_NE(view.out.find("sheet.svg: " + frames + " frames of"), std::string::npos) << frames << "\n" << view.out;
+
+    // eval's post-processing defaults are the layer's (EstimatorOptions), shown and used.
+    const std::string smoothing = help_default({"eval"}, "--smoothing"), follow = help_default({"eval"}, "--head-follow");
+    const intentbody::EstimatorOptions layer;
+    ASSERT_FALSE(smoothing.empty());
+    ASSERT_FALSE(follow.empty());
+    EXPECT_EQ(float(std::stod(smoothing)), layer.smoothing);
+    EXPECT_EQ(float(std::stod(follow)), layer.head_follow_s);
+    const auto eval = run_cli({"eval", "--model", INTENTBODY_SOURCE_DIR "/models/standing-direct.safetensors", "--data", ds});
+    ASSERT_EQ(eval.exit_code, 0) << eval.err;
+    char used[64];
+    std::snprintf(used, sizeof used, "smoothing %.2f, head follow %.2f s\n", std::stod(smoothing), std::stod(follow));
+    EXPECT_NE(eval.out.find(used), std::string::npos) << used << "\n" << eval.out;
+
+    EXPECT_EQ(help_default({"bvh"}, "--units"), "0.01");  // bvh retarget's, under its subcommand
+    EXPECT_EQ(help_default({"synth"}, "--latency-ms"), "");  // no one default: each operator its own
+}
 
 TEST(CliOptions, SynthNumbersAreCheckedBeforeAnythingRuns) {
     const std::string out = ts::make_temp_dir("cli-synth") + "/ds";
