@@ -57,6 +57,7 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       root_out_(size_t(kRootDims)),
       fit_(skeleton_),
       smoother_(options.smoothing) {
+    foot_plant_.configure(skeleton_, fit_);
     model_.pose = NetworkWeights{};  // packed into pose_net_ / root_net_; keep one copy only
     model_.root = NetworkWeights{};
     reset();
@@ -74,6 +75,7 @@ void Estimator::restart_state() {
     root_net_.reset();
     smoother_.reset();
     foot_lock_.reset();
+    foot_plant_.reset();
     have_root_ = false;
 }
 
@@ -124,6 +126,7 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     smoother_.apply(out, 1.f / rate);
     if (!opt_.seated) hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
     if (opt_.foot_lock) foot_lock_.apply(fit_, scale_, 1.f / rate, out);
+    if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, fit_, scale_, 1.f / rate, out);
     if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
     out->t = s.t;
     out->valid = true;

@@ -13,6 +13,7 @@
 
 #include "estimator/body_fit.h"
 #include "estimator/features.h"
+#include "estimator/ik_body.h"
 #include "estimator/model.h"
 #include "estimator/network.h"
 #include "estimator/resampler.h"
@@ -35,6 +36,10 @@ struct EstimatorOptions {
     bool hands_follow_controllers = true;
     float smoothing = 0.5f;  // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1
     bool foot_lock = true;   // feet on the floor stay where they touched it (body_fit.h FootLock)
+    // Standing direct only (ignored when seated): while the user stands still, a foot on the floor
+    // is pinned where it is whatever the network's legs do, and steps only when the pelvis moves
+    // away from it (ik_body.h FootPlant). The network alone swings a leg of a still user.
+    bool still_feet = true;
     WeightStorage storage = WeightStorage::kFloat32;
     ResamplerOptions resampler;
 };
@@ -85,6 +90,7 @@ private:
     FitJoints fit_;
     BodySmoother smoother_;
     FootLock foot_lock_;
+    FootPlant foot_plant_;
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     bool have_root_ = false;
     Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();

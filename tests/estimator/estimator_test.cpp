@@ -237,9 +237,10 @@ TEST(Estimator, AbsurdTrackedPositionDoesNotPoisonLaterFrames) {
             }
             EXPECT_GT(frames, 85);
             // 2 s later the body is the one the same input without that sample gives, but for where
-            // a foot happened to be pinned (the seat frame did not follow the garbage either).
+            // a foot happened to be pinned (the seat frame did not follow the garbage either; a
+            // standing user's still feet stay where they were pinned: EstimatorOptions::still_feet).
             for (int j = 0; j < 25; ++j)
-                EXPECT_LT((f.positions[size_t(j)] - c.positions[size_t(j)]).norm(), 0.05f)
+                EXPECT_LT((f.positions[size_t(j)] - c.positions[size_t(j)]).norm(), !seated && j >= kLeftUpLeg ? 0.10f : 0.05f)
                     << "seated " << seated << " part " << part << " joint " << j;
         }
 }

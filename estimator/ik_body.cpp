@@ -1,0 +1,335 @@
+#include "estimator/ik_body.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace intentbody {
+
+using Eigen::Quaternionf;
+using Eigen::Vector3f;
+
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+Vector3f horizontal(Vector3f v) {
+    v.y() = 0.f;
+    return v;
+}
+
+float wrap(float a) {
+    while (a > kPi) a -= 2.f * kPi;
+    while (a < -kPi) a += 2.f * kPi;
+    return a;
+}
+
+// The heading (radians about +Y, 0 = facing -Z) of a frame's forward (-Z) axis; when that points
+// nearly straight up or down, of its up axis (a head looking down faces where its top points).
+float heading_of_frame(const Quaternionf& q) {
+    Vector3f f = horizontal(q * Vector3f(0.f, 0.f, -1.f));
+    if (f.norm() < 0.2f) {
+        const Vector3f fwd = q * Vector3f(0.f, 0.f, -1.f);
+        f = horizontal(q * Vector3f::UnitY()) * (fwd.y() < 0.f ? 1.f : -1.f);
+    }
+    if (!(f.norm() > 1e-6f)) return 0.f;
+    return std::atan2(-f.x(), -f.z());
+}
+
+Quaternionf yaw_rotation(float heading) { return Quaternionf(Eigen::AngleAxisf(heading, Vector3f::UnitY())); }
+
+// Share of the way per frame of a first-order follow with time constant tau.
+float follow(float dt, float tau) { return tau > 0.f && dt > 0.f ? 1.f - std::exp(-dt / tau) : 1.f; }
+
+bool finite_body(const BodyFrame& b) {
+    for (int j = 0; j < b.joint_count; ++j)
+        if (!b.positions[size_t(j)].allFinite() || !b.orientations[size_t(j)].coeffs().allFinite()) return false;
+    return true;
+}
+
+}  // namespace
+
+bool two_bone_ik(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, const Vector3f& bend,
+                 TwoBoneResult* out) {
+    const float l1 = (b - a).norm(), l2 = (c - b).norm();
+    const Vector3f to_target = target - a;
+    float d = to_target.norm();
+    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite() || !bend.allFinite()) return false;
+    const Vector3f u = to_target / d;
+    d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
+    Vector3f v = bend - u * u.dot(bend);
+    if (v.norm() < 1e-5f) v = (b - a) - u * u.dot(b - a);
+    if (v.norm() < 1e-5f) v = u.unitOrthogonal();
+    v.normalize();
+    const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
+    out->b = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
+    out->c = a + d * u;
+    out->upper = Quaternionf::FromTwoVectors(b - a, out->b - a);
+    out->lower = Quaternionf::FromTwoVectors(out->upper * (c - b), out->c - out->b) * out->upper;
+    return true;
+}
+
+void place_foot(const FitJoints& j, int k, const Vector3f& ankle, const Quaternionf& foot, const Vector3f& bend,
+                BodyFrame* body) {
+    const int hip = j.up_leg[k], knee = j.leg[k], an = j.foot[k], toe = j.toe[k], end = j.toe_end[k];
+    if (hip < 0 || an >= body->joint_count || toe >= body->joint_count || end >= body->joint_count) return;
+    auto& P = body->positions;
+    auto& Q = body->orientations;
+    TwoBoneResult r;
+    if (!two_bone_ik(P[size_t(hip)], P[size_t(knee)], P[size_t(an)], ankle, bend, &r)) return;
+    Q[size_t(hip)] = (r.upper * Q[size_t(hip)]).normalized();
+    Q[size_t(knee)] = (r.lower * Q[size_t(knee)]).normalized();
+    P[size_t(knee)] = r.b;
+    // The toe chain moves rigidly with the foot: turned from the old foot orientation to the new.
+    const Quaternionf turn = (foot * Q[size_t(an)].conjugate()).normalized();
+    const Vector3f old_ankle = P[size_t(an)];
+    P[size_t(an)] = r.c;
+    Q[size_t(an)] = foot.normalized();
+    for (int t : {toe, end}) {
+        if (t < 0) continue;
+        P[size_t(t)] = r.c + turn * (P[size_t(t)] - old_ankle);
+        Q[size_t(t)] = (turn * Q[size_t(t)]).normalized();
+    }
+}
+
+void FootStep::start(const Vector3f& p, const Quaternionf& q) {
+    active = true;
+    u = 0.f;
+    from = p;
+    from_q = q;
+}
+
+bool FootStep::advance(float dt, float duration_s, float lift_m, const Vector3f& to, const Quaternionf& to_q,
+                       Vector3f* p, Quaternionf* q) {
+    u += duration_s > 0.f ? dt / duration_s : 1.f;
+    const float s = std::clamp(u, 0.f, 1.f), e = s * s * (3.f - 2.f * s);
+    const float length = horizontal(to - from).norm();
+    const float lift = lift_m * std::min(1.f, length / 0.1f) * std::sin(kPi * s);  // short steps lift less
+    *p = from + (to - from) * e + Vector3f(0.f, lift, 0.f);
+    *q = from_q.slerp(e, to_q).normalized();
+    if (s >= 1.f) active = false;
+    return !active;
+}
+
+// --- IkBody ---
+
+IkBody::IkBody(const Skeleton& skeleton, float scale, IkBodyOptions options)
+    : skeleton_(skeleton), scale_(scale), opt_(options), fit_(skeleton_) {
+    if (skeleton_.size() > kMaxBodyJoints)
+        throw std::invalid_argument("IkBody: skeleton: expected at most " + std::to_string(kMaxBodyJoints) +
+                                    " joints, found " + std::to_string(skeleton_.size()));
+    auto need = [](int j, const char* name) {
+        if (j < 0) throw std::invalid_argument(std::string("IkBody: skeleton: expected a joint chain for ") + name);
+    };
+    need(fit_.head, "Head");
+    for (int k = 0; k < 2; ++k) {
+        need(fit_.hand[k], k == 0 ? "LeftArm -> LeftForeArm -> LeftHand" : "RightArm -> RightForeArm -> RightHand");
+        need(fit_.toe[k], k == 0 ? "LeftUpLeg -> LeftLeg -> LeftFoot -> LeftToeBase"
+                                 : "RightUpLeg -> RightLeg -> RightFoot -> RightToeBase");
+    }
+    // The head's ancestors below the root, root first.
+    int stack[kMaxBodyJoints], n = 0;
+    for (int p = skeleton_.parents[size_t(fit_.head)]; p > 0; p = skeleton_.parents[size_t(p)]) stack[n++] = p;
+    if (skeleton_.parents[size_t(fit_.head)] < 0 || n == 0)
+        throw std::invalid_argument("IkBody: skeleton: expected the Head below a spine, found it at the root");
+    for (int i = 0; i < n; ++i) chain_[size_t(i)] = stack[n - 1 - i];
+    chain_len_ = n;
+    // Hanging arms: the upper arm turned from the T-pose's horizontal down to 80 degrees below it,
+    // the forearm bent 30 degrees forward (so the elbow points back: the bend plane reach_hands keeps).
+    constexpr float kDown = 80.f * kPi / 180.f, kBend = 30.f * kPi / 180.f;
+    arm_rest_[0] = Quaternionf(Eigen::AngleAxisf(kDown, Vector3f::UnitZ()));
+    arm_rest_[1] = Quaternionf(Eigen::AngleAxisf(-kDown, Vector3f::UnitZ()));
+    forearm_rest_[0] = Quaternionf(Eigen::AngleAxisf(-kBend, Vector3f::UnitY()));
+    forearm_rest_[1] = Quaternionf(Eigen::AngleAxisf(kBend, Vector3f::UnitY()));
+    const std::vector<Vector3f> rest = rest_positions(skeleton_);
+    for (int k = 0; k < 2; ++k) ankle_rest_y_[k] = rest[size_t(fit_.foot[k])].y();
+    reset();
+}
+
+void IkBody::reset() {
+    started_ = false;
+    heading_ = 0.f;
+    hips_velocity_ = Vector3f::Zero();
+    for (Foot& f : feet_) f = Foot{};
+}
+
+void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
+    const int J = skeleton_.size();
+    out->t = s.t;
+    out->joint_count = J;
+    Vector3f head = last_head_;
+    Quaternionf head_q = last_head_q_;
+    if ((s.flags & kHeadValid) && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite() &&
+        s.head.orientation.squaredNorm() > 1e-6f) {
+        head_q = s.head.orientation.normalized();
+        head = head_joint_target(Pose{s.head.position, head_q}, scale_);
+    } else if (!started_) {
+        out->valid = false;
+        return;
+    }
+    last_head_ = head;
+    last_head_q_ = head_q;
+
+    // Spine and pelvis from the head.
+    const float head_heading = heading_of_frame(head_q);
+    heading_ = started_ ? heading_ + wrap(head_heading - heading_) * follow(dt, opt_.heading_follow_s) : head_heading;
+    heading_ = wrap(heading_);
+    const Quaternionf body_yaw = yaw_rotation(heading_);
+    const Quaternionf tilt = (body_yaw.conjugate() * head_q).normalized();
+    for (int j = 0; j < J; ++j) local_[size_t(j)] = Quaternionf::Identity();
+    local_[0] = body_yaw;
+    Quaternionf world = body_yaw;
+    for (int i = 0; i < chain_len_; ++i) {
+        const bool neck = i == chain_len_ - 1 && chain_len_ > 1;
+        const float share = neck ? opt_.neck_tilt_share : opt_.spine_tilt_share / float(std::max(1, chain_len_ - 1));
+        const Quaternionf l = Quaternionf::Identity().slerp(share, tilt).normalized();
+        local_[size_t(chain_[size_t(i)])] = l;
+        world = world * l;
+    }
+    local_[size_t(fit_.head)] = (world.conjugate() * head_q).normalized();
+    for (int k = 0; k < 2; ++k) {
+        local_[size_t(fit_.arm[k])] = arm_rest_[size_t(k)];
+        local_[size_t(fit_.forearm[k])] = forearm_rest_[size_t(k)];
+    }
+    forward_kinematics(skeleton_, local_.data(), Vector3f::Zero(), out->positions.data(), out->orientations.data());
+    const Vector3f shift = head - out->positions[size_t(fit_.head)];
+    for (int j = 0; j < J; ++j) out->positions[size_t(j)] += shift;
+    const Vector3f hips = out->positions[0];
+    if (started_ && dt > 0.f)
+        hips_velocity_ += (horizontal(hips - prev_hips_) / dt - hips_velocity_) * follow(dt, 0.1f);
+    prev_hips_ = hips;
+
+    // Feet: planted under the hips, stepping when the pelvis has moved away from them.
+    Vector3f rest[2];
+    Vector3f lead = hips_velocity_ * opt_.step_lead_s;
+    const float max_lead = 0.3f * scale_;
+    if (lead.norm() > max_lead) lead *= max_lead / lead.norm();
+    for (int k = 0; k < 2; ++k) {
+        const Vector3f hip = out->positions[size_t(fit_.up_leg[k])];
+        rest[k] = Vector3f(hip.x(), ankle_rest_y_[k], hip.z()) + lead;
+        if (!started_) {
+            feet_[k].p = Vector3f(hip.x(), ankle_rest_y_[k], hip.z());
+            feet_[k].q = body_yaw;
+        }
+    }
+    if (!feet_[0].step.active && !feet_[1].step.active) {
+        int pick = -1;
+        float worst = 1.f;
+        for (int k = 0; k < 2; ++k) {
+            const float d = horizontal(feet_[k].p - rest[k]).norm() / (opt_.step.threshold_m * scale_);
+            const float a = std::fabs(wrap(heading_of_frame(feet_[k].q) - heading_)) / opt_.step.angle_rad;
+            const float need = std::max(d, a);
+            if (need > worst) worst = need, pick = k;
+        }
+        if (pick >= 0) feet_[pick].step.start(feet_[pick].p, feet_[pick].q);
+    }
+    const Vector3f knee_forward = body_yaw * Vector3f(0.f, 0.f, -1.f);
+    for (int k = 0; k < 2; ++k) {
+        Foot& f = feet_[k];
+        if (f.step.active) f.step.advance(dt, opt_.step.duration_s, opt_.step.lift_m * scale_, rest[k], body_yaw, &f.p, &f.q);
+        place_foot(fit_, k, f.p, f.q, knee_forward, out);
+    }
+
+    // Arms by two-bone IK to the controllers.
+    reach_hands(s, scale_, fit_, out);
+    started_ = true;
+    out->valid = finite_body(*out);
+    if (!out->valid) reset();
+}
+
+// --- FootPlant ---
+
+void FootPlant::configure(const Skeleton& skeleton, const FitJoints& j) {
+    if (j.head < 0 || j.foot[0] < 0 || j.foot[1] < 0) return;
+    const std::vector<Vector3f> rest = rest_positions(skeleton);
+    for (int k = 0; k < 2; ++k) {
+        ankle_rest_y_[k] = rest[size_t(j.foot[k])].y();
+        ankle_from_head_[k] = horizontal(rest[size_t(j.foot[k])] - rest[size_t(j.head)]);
+    }
+}
+
+void FootPlant::reset() {
+    ring_n_ = ring_at_ = 0;
+    for (Foot& f : feet_) f = Foot{};
+}
+
+void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, float dt, BodyFrame* body) {
+    auto& P = body->positions;
+    auto& Q = body->orientations;
+    // The head's horizontal speed over the last speed_window_s (the head joint, not the headset, so
+    // nodding is not motion). Untracked: no new pins, and the pinned feet go.
+    float speed = -1.f, head_heading = 0.f;
+    Vector3f head_h = Vector3f::Zero();
+    const bool head_ok = (s.flags & kHeadValid) != 0 && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite();
+    if (head_ok) {
+        const Vector3f h = head_joint_target(s.head, scale);
+        head_h = horizontal(h);
+        head_heading = heading_of_frame(s.head.orientation);
+        head_ring_[size_t(ring_at_)] = h;
+        ring_at_ = (ring_at_ + 1) % kRing;
+        ring_n_ = std::min(ring_n_ + 1, kRing);
+        // Over what history there is: the first frame counts as still, so a user who starts
+        // standing has the feet pinned from the first body on.
+        const int back = std::min(ring_n_ - 1, std::clamp(int(std::lround(opt_.speed_window_s / std::max(dt, 1e-4f))), 1, kRing - 1));
+        if (back == 0) speed = 0.f;
+        else if (dt > 0.f) speed = horizontal(h - head_ring_[size_t((ring_at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
+    } else {
+        ring_n_ = 0;
+    }
+    const bool still = speed >= 0.f && speed < opt_.still_speed_m_s;
+    const bool moving = !head_ok || speed > opt_.move_speed_m_s;
+    const Vector3f hips = P[0];
+    const float heading = heading_of_frame(Q[0]);
+    for (int k = 0; k < 2; ++k) {
+        Foot& f = feet_[k];
+        const int hip = j.up_leg[k], knee = j.leg[k], an = j.foot[k];
+        if (hip < 0 || j.toe[k] >= body->joint_count) continue;
+        const Vector3f ankle = P[size_t(an)];
+        const Quaternionf foot_q = Q[size_t(an)];
+        const Vector3f bend = P[size_t(knee)] - P[size_t(hip)];
+        const float reach = (P[size_t(knee)] - P[size_t(hip)]).norm() + (ankle - P[size_t(knee)]).norm();
+        if (f.state == State::kFree) {
+            // The first pin after a restart is where the IK peer stands (under the hip as the
+            // standing skeleton has it below the tracked head, facing the head's heading; the
+            // network's heading for the foot, upright): the network's first
+            // frames, before its state has settled, put the feet anywhere.
+            const bool first = f.first;
+            if (still && (first || ankle.y() < ankle_rest_y_[k] + opt_.plant_height_m * scale) && ankle.allFinite()) {
+                f.state = State::kPinned;
+                f.first = false;
+                // At the standing ankle height, or as low as the network's hip reaches there.
+                const Vector3f under = head_h + yaw_rotation(head_heading) * ankle_from_head_[k];
+                const Vector3f hp = P[size_t(hip)];
+                const float dh = horizontal(under - hp).norm(), r = std::max(0.f, reach - 0.002f * scale);
+                const float low = hp.y() - std::sqrt(std::max(0.f, r * r - dh * dh));
+                f.pin = first ? Vector3f(under.x(), std::max(ankle_rest_y_[k], low), under.z()) : ankle;
+                f.pin_q = first ? yaw_rotation(heading_of_frame(foot_q)) : foot_q.normalized();
+                f.hips_at_pin = hips;
+                f.heading_at_pin = heading;
+                if (first) place_foot(j, k, f.pin, f.pin_q, bend, body);
+            }
+            continue;  // free: the network's foot
+        }
+        if (f.state == State::kPinned) {
+            const bool step = moving || horizontal(hips - f.hips_at_pin).norm() > opt_.step.threshold_m * scale ||
+                              std::fabs(wrap(heading - f.heading_at_pin)) > opt_.step.angle_rad ||
+                              (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
+            if (!step) {
+                place_foot(j, k, f.pin, f.pin_q, bend, body);
+                continue;
+            }
+            f.state = State::kStepping;
+            f.step.start(f.pin, f.pin_q);
+        }
+        Vector3f p;
+        Quaternionf q;
+        const bool done = f.step.advance(dt, opt_.step.duration_s, opt_.step.lift_m * scale, ankle, foot_q, &p, &q);
+        place_foot(j, k, p, q, bend, body);
+        if (done) f.state = State::kFree;
+    }
+}
+
+}  // namespace intentbody

@@ -1,0 +1,150 @@
+// A body built as VR IK rigs build it (Final IK's VRIK and the usual engine rigs), from the head
+// and the two controllers alone: the IK peer the networks are measured against (`intentbody eval
+// --baseline ik`), and the parts the shipped estimator uses to keep planted feet still (FootPlant).
+//  - Spine and pelvis from the head: the body faces the head's heading; the spine and neck take a
+//    share of the head's tilt and the pelvis hangs below the head at the user's proportions (so it
+//    leans and drops with the head).
+//  - Arms by two-bone IK to the controllers (body_fit.h reach_hands), from a hanging arm whose
+//    elbow points back and down.
+//  - Feet planted under the hips; a foot steps only when the pelvis has moved (or turned) away
+//    from it: when it is farther than a threshold from its rest spot under its hip, it moves there
+//    over a fraction of a second with a small lift, one foot at a time. Knees bend forward.
+// World = the input samples' base space (floor y = 0). Nothing here allocates after construction.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+
+#include "estimator/body_fit.h"
+#include "estimator/skeleton.h"
+#include "estimator/tracking.h"
+
+namespace intentbody {
+
+// Two-bone IK: joint c (child of b, child of a) onto `target`, keeping |ab| and |bc|; the knee or
+// elbow b bends towards `bend` (any vector; its part orthogonal to the line a-target is used; when
+// that part vanishes, the current b's). Out of reach the chain straightens towards the target.
+// Returns false (nothing written) for degenerate input.
+struct TwoBoneResult {
+    Eigen::Vector3f b, c;
+    Eigen::Quaternionf upper, lower;  // rotations applied to the bones ab and bc (world, left-multiplied)
+};
+bool two_bone_ik(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+                 const Eigen::Vector3f& target, const Eigen::Vector3f& bend, TwoBoneResult* out);
+
+// Puts leg k's ankle (FitJoints foot) at `ankle` with world orientation `foot`: two-bone IK on thigh
+// and shin (knee bending towards `bend`), the toe chain carried rigidly with the foot. No-op when
+// the leg is not in `j` or the IK is degenerate.
+void place_foot(const FitJoints& j, int k, const Eigen::Vector3f& ankle, const Eigen::Quaternionf& foot,
+                const Eigen::Vector3f& bend, BodyFrame* body);
+
+// One step of a foot: from where it stood to a (possibly moving) destination over `duration_s`,
+// eased, with a lift of sin(pi u) * lift_m (smaller for short steps).
+struct FootStep {
+    bool active = false;
+    float u = 0.f;
+    Eigen::Vector3f from = Eigen::Vector3f::Zero();
+    Eigen::Quaternionf from_q = Eigen::Quaternionf::Identity();
+    void start(const Eigen::Vector3f& p, const Eigen::Quaternionf& q);
+    // Advances by dt and writes the foot's pose on the way to (to, to_q); returns true when it has
+    // arrived (active is then false).
+    bool advance(float dt, float duration_s, float lift_m, const Eigen::Vector3f& to, const Eigen::Quaternionf& to_q,
+                 Eigen::Vector3f* p, Eigen::Quaternionf* q);
+};
+
+struct StepOptions {
+    float threshold_m = 0.15f;    // a planted foot steps when this far from where it should be (x scale)
+    float angle_rad = 0.7f;       // ... or turned this far from the body's heading (about 40 deg)
+    float duration_s = 0.25f;     // a step's duration
+    float lift_m = 0.05f;         // lift at mid-step (x scale)
+};
+
+struct IkBodyOptions {
+    StepOptions step;
+    float spine_tilt_share = 0.3f;  // share of the head's tilt (relative to the body's heading) in Spine..Spine2
+    float neck_tilt_share = 0.2f;   // ... and in the neck; the head takes the rest
+    float heading_follow_s = 0.15f; // the body's heading follows the head's with this time constant
+    float step_lead_s = 0.1f;       // a step aims where the hips will be this much later
+};
+
+class IkBody {
+public:
+    // `skeleton` is the user's (already scaled); `scale` = the user's size relative to the 1.75 m
+    // avatar (for the tracker mounts and the step sizes). Needs the default avatar's joint names
+    // (Hips .. Head chain, arms, legs); throws std::invalid_argument naming a missing joint.
+    IkBody(const Skeleton& skeleton, float scale, IkBodyOptions options = {});
+    void reset();
+    // The body for one sample at model rate (dt seconds after the previous). Without a valid head
+    // (nor one before) the body is not valid. No allocation.
+    void solve(const TrackingSample& sample, float dt, BodyFrame* out);
+    const Skeleton& skeleton() const { return skeleton_; }
+
+private:
+    Skeleton skeleton_;
+    float scale_;
+    IkBodyOptions opt_;
+    FitJoints fit_;
+    std::array<int, kMaxBodyJoints> chain_{};  // Spine .. Neck (the head's ancestors below the Hips), hips-first
+    int chain_len_ = 0;
+    std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
+    std::array<Eigen::Quaternionf, 2> arm_rest_, forearm_rest_;
+    float ankle_rest_y_[2] = {0.f, 0.f};
+    bool started_ = false;
+    float heading_ = 0.f;
+    Eigen::Vector3f last_head_ = Eigen::Vector3f::Zero();
+    Eigen::Quaternionf last_head_q_ = Eigen::Quaternionf::Identity();
+    Eigen::Vector3f prev_hips_ = Eigen::Vector3f::Zero();
+    Eigen::Vector3f hips_velocity_ = Eigen::Vector3f::Zero();
+    struct Foot {
+        Eigen::Vector3f p = Eigen::Vector3f::Zero();
+        Eigen::Quaternionf q = Eigen::Quaternionf::Identity();
+        FootStep step;
+    } feet_[2];
+};
+
+// The standing-direct estimator's leg fix (EstimatorOptions::still_feet): while the user stands
+// still, a foot that is on the floor is pinned where it is, horizontally and vertically, whatever
+// the network's legs do; two-bone leg IK (knee in the network's bend plane) keeps the rest of the
+// leg. A pinned foot is let go only when a step is needed: the pelvis has moved (or turned) away
+// from where it was when the foot was pinned, the head moves fast (the user walks), or the hip
+// can no longer reach it; then it steps to the network's foot as the IK peer steps (FootStep), and
+// follows the network until the user stands still again.
+class FootPlant {
+public:
+    struct Options {
+        float still_speed_m_s = 0.10f;  // the head's horizontal speed below which a foot may be pinned
+        float move_speed_m_s = 0.35f;   // above which pinned feet step (the user walks or lunges)
+        float speed_window_s = 0.2f;    // the head's speed is measured over this window
+        float plant_height_m = 0.08f;   // a foot may be pinned while its ankle is this far above its rest height (x scale)
+        StepOptions step{0.15f, 1.0f, 0.25f, 0.03f};  // threshold = how far the pelvis may move; angle = how far it may turn
+    };
+    FootPlant() = default;
+    explicit FootPlant(Options o) : opt_(o) {}
+    // The user-scaled skeleton's standing ankle heights and where the ankles stand relative to the
+    // head. Allocates (once, not per frame).
+    void configure(const Skeleton& skeleton, const FitJoints& joints);
+    void reset();
+    // After the head anchoring (and the foot lock) of a standing-direct body.
+    void apply(const TrackingSample& sample, const FitJoints& j, float scale, float dt, BodyFrame* body);
+    bool pinned(int foot) const { return feet_[foot].state == State::kPinned; }
+
+private:
+    enum class State { kFree, kPinned, kStepping };
+    Options opt_;
+    float ankle_rest_y_[2] = {0.f, 0.f};
+    Eigen::Vector3f ankle_from_head_[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};  // horizontal, heading 0
+    static constexpr int kRing = 32;
+    std::array<Eigen::Vector3f, kRing> head_ring_{};
+    int ring_n_ = 0, ring_at_ = 0;
+    struct Foot {
+        State state = State::kFree;
+        Eigen::Vector3f pin = Eigen::Vector3f::Zero();
+        Eigen::Quaternionf pin_q = Eigen::Quaternionf::Identity();
+        Eigen::Vector3f hips_at_pin = Eigen::Vector3f::Zero();
+        float heading_at_pin = 0.f;
+        bool first = true;  // no pin since the last reset
+        FootStep step;
+    } feet_[2];
+};
+
+}  // namespace intentbody

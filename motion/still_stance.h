@@ -1,0 +1,39 @@
+// Clips of a person standing still while the arms move (issue 20, "Still stance"): the frames
+// where a standing user's legs must not move at all, made from existing motions. The lower body,
+// spine and head are frozen in one standing frame; the arm chains (clavicles, upper arms,
+// forearms, hands) move as in any other clip, on that still chest.
+#pragma once
+#include <vector>
+
+#include "motion/dataset.h"
+#include "motion/motion.h"
+
+namespace intentbody {
+
+// `arms`' arm motion over a still body: every frame takes the Hips position and rotation and
+// every local rotation but the arm chains' from `stand`'s frame `stand_frame` (the Hips height
+// scaled by arms' / stand's skeleton height), and the arm chains' local rotations (LeftShoulder,
+// LeftArm, LeftForeArm, LeftHand and the right ones) from `arms`, frame by frame. Skeleton and
+// fps are `arms`'. Throws std::invalid_argument when the joint layouts differ, `stand_frame` is
+// not a frame of `stand`, or an arm joint is missing.
+MotionClip still_stance_clip(const MotionClip& stand, int stand_frame, const MotionClip& arms);
+
+// The standing pose every still-stance clip here uses: the built-in motions' first frame (upright,
+// arms hanging, feet under the hips), on the default skeleton.
+const MotionClip& builtin_stance();
+
+// The built-in still-stance set: for each operator (options.operators; empty: the 9 default ones)
+// and each of the 11 published motion classes, options.clips_per_class clips whose arms do that
+// class's motion (random_motion_params, as make_builtin_dataset) over that clip's own first,
+// standing frame; the operator's head and controllers simulated in direct mode. Labels
+// "still_" + class (e.g. "still_raise_both_hands"), mode "direct". options.mode is ignored.
+// Deterministic for a given seed.
+std::vector<DatasetClip> make_still_stance_dataset(const BuiltinDatasetOptions& options);
+
+// Still-stance clips from any clips: each clip's target arms (at most max_seconds of it, from its
+// start) over builtin_stance() sized to the clip's skeleton, inputs simulated in direct mode for
+// the clip's operator (C1 when its id is not a built-in operator). Names and labels get "still_".
+std::vector<DatasetClip> still_stance_from_clips(const std::vector<DatasetClip>& clips, unsigned seed,
+                                                 double max_seconds = 10.0);
+
+}  // namespace intentbody

@@ -1,0 +1,146 @@
+// The shipped standing-direct estimator keeps the feet of a user who stands still where they are
+// (EstimatorOptions::still_feet, ik_body.h FootPlant), whatever the arms do; and the IK peer's
+// parts (two-bone IK, a foot step) do what ik_body.h says.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "estimator/estimator.h"
+#include "estimator/ik_body.h"
+#include "estimator/model.h"
+#include "motion/still_stance.h"
+
+namespace intentbody {
+namespace {
+
+struct Drift {
+    double drift_cm = 0, lift_cm = 0;
+};
+
+// Largest horizontal drift and rise of every ankle and toe from its first valid frame.
+Drift feet_drift(const Model& model, const DatasetClip& clip, bool still_feet) {
+    EstimatorOptions eo;
+    eo.seated = false;
+    eo.still_feet = still_feet;
+    eo.user_height_m = clip.target.skeleton.height();
+    Estimator est(model, eo);
+    BodyFrame frames[Estimator::kMaxFramesPerPush];
+    bool have_first = false;
+    Eigen::Vector3f first[4];
+    const int joints[4] = {kLeftFoot, kLeftToeBase, kRightFoot, kRightToeBase};
+    Drift d;
+    for (const TrackingSample& s : clip.input.samples) {
+        const int n = est.push_all(s, frames);
+        for (int i = 0; i < n; ++i) {
+            if (!frames[i].valid) continue;
+            for (int k = 0; k < 4; ++k) {
+                const Eigen::Vector3f p = frames[i].positions[size_t(joints[k])];
+                if (!have_first) first[k] = p;
+                const Eigen::Vector3f e = p - first[k];
+                d.drift_cm = std::max(d.drift_cm, 100.0 * std::hypot(double(e.x()), double(e.z())));
+                d.lift_cm = std::max(d.lift_cm, 100.0 * double(e.y()));
+            }
+            have_first = true;
+        }
+    }
+    EXPECT_TRUE(have_first) << clip.name;
+    return d;
+}
+
+TEST(StillFeet, ShippedStandingDirectModelKeepsStillFeetStill) {
+    const std::string path = std::string(INTENTBODY_SOURCE_DIR) + "/models/standing-direct.safetensors";
+    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is not in the tree";
+    const Model model = load_model(path);
+    BuiltinDatasetOptions o;
+    o.operators = {"C1", "H5"};
+    o.seed = 4242;  // not a training seed
+    const auto clips = make_still_stance_dataset(o);
+    ASSERT_EQ(clips.size(), 22u);
+    Drift worst_fixed, worst_raw;
+    for (const DatasetClip& c : clips) {
+        const Drift fixed = feet_drift(model, c, true), raw = feet_drift(model, c, false);
+        EXPECT_LE(fixed.drift_cm, 2.0) << c.name;
+        EXPECT_LE(fixed.lift_cm, 2.0) << c.name;
+        worst_fixed.drift_cm = std::max(worst_fixed.drift_cm, fixed.drift_cm);
+        worst_fixed.lift_cm = std::max(worst_fixed.lift_cm, fixed.lift_cm);
+        worst_raw.drift_cm = std::max(worst_raw.drift_cm, raw.drift_cm);
+        worst_raw.lift_cm = std::max(worst_raw.lift_cm, raw.lift_cm);
+    }
+    std::printf("still stance, 22 clips: worst foot drift %.2f cm, lift %.2f cm (network legs alone: %.2f / %.2f cm)\n",
+                worst_fixed.drift_cm, worst_fixed.lift_cm, worst_raw.drift_cm, worst_raw.lift_cm);
+}
+
+TEST(IkBody, TwoBoneReachesAndBendsTowardsTheHint) {
+    const Eigen::Vector3f a(0, 1, 0), b(0, 0.55f, 0), c(0, 0.1f, 0);  // a straight leg, 0.45 + 0.45
+    TwoBoneResult r;
+    ASSERT_TRUE(two_bone_ik(a, b, c, Eigen::Vector3f(0, 0.3f, 0), Eigen::Vector3f(0, 0, -1), &r));
+    EXPECT_NEAR((r.c - Eigen::Vector3f(0, 0.3f, 0)).norm(), 0.f, 1e-5f);
+    EXPECT_NEAR((r.b - a).norm(), 0.45f, 1e-5f);
+    EXPECT_NEAR((r.c - r.b).norm(), 0.45f, 1e-5f);
+    EXPECT_LT(r.b.z(), -0.2f);  // the knee went forward (-Z), as hinted
+    EXPECT_NEAR(r.b.x(), 0.f, 1e-5f);
+    // The rotations carry the bones onto the new positions.
+    EXPECT_NEAR((r.upper * (b - a) - (r.b - a)).norm(), 0.f, 1e-5f);
+    EXPECT_NEAR((r.lower * (c - b) - (r.c - r.b)).norm(), 0.f, 1e-5f);
+}
+
+TEST(IkBody, StandsUnderTheHeadAndStepsOnlyWhenThePelvisMovesAway) {
+    const Skeleton& sk = default_skeleton();
+    IkBody ik(sk, 1.f);
+    const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
+    TrackingSample s;
+    s.flags = kHeadValid;
+    s.head.orientation = Eigen::Quaternionf::Identity();
+    s.head.position = rest[kHead] + hmd_offset();
+    BodyFrame b;
+    auto run = [&](int frames, const Eigen::Vector3f& head_velocity) {
+        for (int f = 0; f < frames; ++f) {
+            s.head.position += head_velocity / 30.f;
+            s.t += 1.0 / 30;
+            ik.solve(s, 1.f / 30, &b);
+            ASSERT_TRUE(b.valid);
+        }
+    };
+    run(10, Eigen::Vector3f::Zero());
+    // Standing as the rest pose: head joint on its target, feet under the hips on the floor.
+    EXPECT_NEAR((b.positions[kHead] - rest[kHead]).norm(), 0.f, 1e-4f);
+    for (int j : {kLeftFoot, kRightFoot, kLeftToeBase, kRightToeBase, kHips})
+        EXPECT_NEAR((b.positions[size_t(j)] - rest[size_t(j)]).norm(), 0.f, 2e-3f) << sk.names[size_t(j)];
+    // The head moves 10 cm forward and 5 cm down slowly (within the legs' reach): below the step
+    // threshold, the feet stay; the knees bend.
+    const Eigen::Vector3f left0 = b.positions[kLeftFoot], right0 = b.positions[kRightFoot];
+    run(30, Eigen::Vector3f(0, -0.05f, -0.10f));
+    EXPECT_NEAR((b.positions[kLeftFoot] - left0).norm(), 0.f, 1e-4f);
+    EXPECT_NEAR((b.positions[kRightFoot] - right0).norm(), 0.f, 1e-4f);
+    EXPECT_NEAR(b.positions[kHips].z(), rest[kHips].z() - 0.10f, 2e-3f);
+    EXPECT_NEAR(b.positions[kHips].y(), rest[kHips].y() - 0.05f, 2e-3f);
+    EXPECT_LT(b.positions[kLeftLeg].z(), rest[kLeftLeg].z() - 0.05f);  // the knee went forward
+    // Walking on 40 cm more: the feet step (one at a time) and end under the hips again.
+    run(30, Eigen::Vector3f(0, 0, -0.40f));
+    run(30, Eigen::Vector3f::Zero());
+    for (int j : {kLeftFoot, kRightFoot}) {
+        EXPECT_NEAR(b.positions[size_t(j)].z(), rest[size_t(j)].z() - 0.50f, 0.16f) << sk.names[size_t(j)];
+        EXPECT_NEAR(b.positions[size_t(j)].y(), rest[size_t(j)].y(), 1e-3f) << sk.names[size_t(j)];
+    }
+}
+
+TEST(IkBody, FootStepLiftsMidwayAndArrives) {
+    FootStep st;
+    st.start(Eigen::Vector3f(0, 0.07f, 0), Eigen::Quaternionf::Identity());
+    Eigen::Vector3f p;
+    Eigen::Quaternionf q;
+    const Eigen::Vector3f to(0.3f, 0.07f, 0);
+    EXPECT_FALSE(st.advance(0.125f, 0.25f, 0.05f, to, Eigen::Quaternionf::Identity(), &p, &q));
+    EXPECT_NEAR(p.x(), 0.15f, 1e-5f);
+    EXPECT_NEAR(p.y(), 0.07f + 0.05f, 1e-5f);
+    EXPECT_TRUE(st.advance(0.125f, 0.25f, 0.05f, to, Eigen::Quaternionf::Identity(), &p, &q));
+    EXPECT_NEAR((p - to).norm(), 0.f, 1e-5f);
+    EXPECT_FALSE(st.active);
+}
+
+}  // namespace
+}  // namespace intentbody
