@@ -2,11 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 #include <stdexcept>
 
 #include "estimator/features.h"
+#include "estimator/ik_body.h"
+#include "estimator/resampler.h"
 #include "evaluation/metrics.h"
 #include "motion/target_placement.h"
 
@@ -28,6 +31,14 @@ void accumulate(EvalMetrics& into, const EvalMetrics& m) {
     mix(into.jitter_gt, m.jitter_gt);
     mix(into.foot_sliding_cm_s, m.foot_sliding_cm_s);
     mix(into.foot_sliding_gt_cm_s, m.foot_sliding_gt_cm_s);
+    const double sa = double(into.still_frames), sb = double(m.still_frames);
+    if (sa + sb > 0) {
+        into.still_drift_mean_cm = (into.still_drift_mean_cm * sa + m.still_drift_mean_cm * sb) / (sa + sb);
+        into.still_lift_mean_cm = (into.still_lift_mean_cm * sa + m.still_lift_mean_cm * sb) / (sa + sb);
+    }
+    into.still_frames += m.still_frames;
+    into.still_drift_cm = std::max(into.still_drift_cm, m.still_drift_cm);
+    into.still_lift_cm = std::max(into.still_lift_cm, m.still_lift_cm);
     into.frames += m.frames;
     into.clips += m.clips;
 }
@@ -45,7 +56,12 @@ nlohmann::json metrics_json(const EvalMetrics& m) {
             {"jitter", m.jitter},
             {"jitter_gt", m.jitter_gt},
             {"foot_sliding_cm_s", m.foot_sliding_cm_s},
-            {"foot_sliding_gt_cm_s", m.foot_sliding_gt_cm_s}};
+            {"foot_sliding_gt_cm_s", m.foot_sliding_gt_cm_s},
+            {"still_frames", m.still_frames},
+            {"still_drift_cm", m.still_drift_cm},
+            {"still_lift_cm", m.still_lift_cm},
+            {"still_drift_mean_cm", m.still_drift_mean_cm},
+            {"still_lift_mean_cm", m.still_lift_mean_cm}};
 }
 
 }  // namespace
@@ -63,6 +79,21 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     eo.seated = !target_in_room_frame(clip);
     if (options.scale_to_target) eo.user_height_m = sk.height();
     Estimator est(model, eo);
+    // The IK peer: the estimator's resampler and user-sized skeleton, the body from IkBody.
+    const float ik_scale = eo.user_height_m > 0.f ? eo.user_height_m / model.skeleton.height() : 1.f;
+    IkBody ik(model.skeleton.scaled(ik_scale), ik_scale);
+    Resampler ik_resampler(model.meta.frame_rate_hz, eo.resampler);
+    std::vector<ResampledSample> resampled(size_t(Resampler::kMaxOutputsPerPush));
+    const float ik_dt = float(1.0 / model.meta.frame_rate_hz);
+    auto push_all = [&](const TrackingSample& s, BodyFrame* out) {
+        if (!options.ik_peer) return est.push_all(s, out);
+        const int n = ik_resampler.push(s, resampled.data());
+        for (int i = 0; i < n; ++i) {
+            if (resampled[size_t(i)].restart) ik.reset();
+            ik.solve(resampled[size_t(i)].sample, ik_dt, out + i);
+        }
+        return n;
+    };
 
     // The first seat frame, computed as the estimator computes it, places the target.
     std::vector<double> times;
@@ -79,7 +110,7 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     std::vector<Eigen::Vector3f> world_p(static_cast<size_t>(J));
     std::vector<BodyFrame> frames(size_t(Estimator::kMaxFramesPerPush));
     for (const TrackingSample& s : clip.input.samples) {
-        const int produced = est.push_all(s, frames.data());
+        const int produced = push_all(s, frames.data());
         for (int i = 0; i < produced; ++i) {
             const BodyFrame& frame = frames[size_t(i)];
             if (!frame.valid) continue;
@@ -122,6 +153,13 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     const std::vector<int> feet = {kLeftToeBase, kRightToeBase};
     m.foot_sliding_cm_s = foot_sliding_cm_s(pred, feet);
     m.foot_sliding_gt_cm_s = foot_sliding_cm_s(gt, feet);
+    StillStanceOptions so;
+    so.head = kHead;
+    so.feet = {{kLeftFoot, kLeftToeBase}, {kRightFoot, kRightToeBase}};
+    const StillStance still = still_stance(pred, gt, so);
+    m.still_frames = still.frames;
+    m.still_drift_cm = m.still_drift_mean_cm = still.drift_cm;
+    m.still_lift_cm = m.still_lift_mean_cm = still.lift_cm;
     return r;
 }
 
@@ -191,18 +229,23 @@ std::string report_table(const EvalReport& r) {
     for (const auto& g : groups) add(" %10.2f", r.by_group.at(g).mpjpe_cm);
     add(" %10.2f\n\n", r.overall.mpjpe_cm);
 
-    add("%-12s %8s %6s %8s %8s %8s %8s %8s %8s %9s %9s %8s %8s\n", "group", "frames", "clips", "MPJPE", "rootrel",
-        "upper", "lower", "MPJRE", "hands", "jitter", "jitterGT", "slide", "slideGT");
+    add("%-12s %8s %6s %8s %8s %8s %8s %8s %8s %9s %9s %8s %8s %8s %7s %7s %7s %7s\n", "group", "frames", "clips",
+        "MPJPE", "rootrel", "upper", "lower", "MPJRE", "hands", "jitter", "jitterGT", "slide", "slideGT", "still",
+        "drift", "lift", "driftAv", "liftAv");
     auto row = [&](const std::string& name, const EvalMetrics& m) {
-        add("%-12s %8lld %6d %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %8.2f %8.2f\n", name.c_str(), m.frames,
-            m.clips, m.mpjpe_cm, m.mpjpe_root_relative_cm, m.upper_body_cm, m.lower_body_cm, m.mpjre_deg,
-            m.hand_error_cm, m.jitter, m.jitter_gt, m.foot_sliding_cm_s, m.foot_sliding_gt_cm_s);
+        add("%-12s %8lld %6d %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %8.2f %8.2f %8lld %7.2f %7.2f %7.2f %7.2f\n",
+            name.c_str(), m.frames, m.clips, m.mpjpe_cm, m.mpjpe_root_relative_cm, m.upper_body_cm, m.lower_body_cm,
+            m.mpjre_deg, m.hand_error_cm, m.jitter, m.jitter_gt, m.foot_sliding_cm_s, m.foot_sliding_gt_cm_s,
+            m.still_frames, m.still_drift_cm, m.still_lift_cm, m.still_drift_mean_cm, m.still_lift_mean_cm);
     };
     for (const auto& [g, m] : r.by_group) row(g, m);
     row("all", r.overall);
     add("\nper operator\n");
     for (const auto& [op, m] : r.by_operator) row(op, m);
-    add("\n(cm; upper = Spine to the hands, lower = Hips and legs; MPJRE deg; jitter m/s^3; foot sliding cm/s; GT = the target's own value)\n");
+    add("\n(cm; upper = Spine to the hands, lower = Hips and legs; MPJRE deg; jitter m/s^3; foot sliding cm/s; GT = the target's own value;\n");
+    add(" still = frames where the true feet are planted and the true head slower than 5 cm/s; drift / lift = the\n");
+    add(" avatar's largest ankle/toe drift (horizontal) / lift (vertical) over such an interval, worst clip, cm;\n");
+    add(" driftAv / liftAv = the same, mean over clips weighted by still frames)\n");
     return out;
 }
 

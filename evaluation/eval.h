@@ -18,6 +18,10 @@ namespace intentbody {
 struct EvalOptions {
     EstimatorOptions estimator;   // `seated` is set per clip (direct mode -> standing)
     bool scale_to_target = true;  // user height = the target skeleton's height (a calibrated user)
+    // The IK peer instead of the model (estimator/ik_body.h IkBody: spine from the head, arms by
+    // two-bone IK, feet planted under the hips): the same input samples resampled to the model's
+    // rate, the same user size, placement and metrics; the model's skeleton and rate only.
+    bool ik_peer = false;
 };
 
 struct EvalMetrics {
@@ -27,6 +31,12 @@ struct EvalMetrics {
     double upper_body_cm = 0, lower_body_cm = 0;  // MPJPE of Spine..hands / of Hips and legs
     double jitter = 0, jitter_gt = 0;                   // m/s^3
     double foot_sliding_cm_s = 0, foot_sliding_gt_cm_s = 0;
+    // Still stance (metrics.h still_stance: the true feet planted, the true head slower than
+    // 5 cm/s): frames, and the avatar's foot drift (horizontal) and lift (vertical) from where each
+    // ankle / toe was when the interval began; worst clip (max) and the mean over clips weighted
+    // by their still frames.
+    long long still_frames = 0;
+    double still_drift_cm = 0, still_lift_cm = 0, still_drift_mean_cm = 0, still_lift_mean_cm = 0;
 };
 
 struct ClipEval {

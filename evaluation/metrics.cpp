@@ -1,5 +1,6 @@
 #include "evaluation/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -113,6 +114,55 @@ double foot_sliding_cm_s(const JointSequence& s, const std::vector<int>& feet, f
         }
     }
     return n ? 100.0 * sum / double(n) : 0.0;
+}
+
+StillStance still_stance(const JointSequence& p, const JointSequence& g, const StillStanceOptions& o) {
+    check_pair(p, g);
+    auto check_joint = [&](int j) {
+        if (j < 0 || j >= p.joints) throw std::invalid_argument("metrics: still stance: joint index " + std::to_string(j) + " out of range");
+    };
+    check_joint(o.head);
+    if (o.feet.empty()) throw std::invalid_argument("metrics: still stance: feet: expected at least one foot, found none");
+    for (const StillStanceFoot& f : o.feet) {
+        check_joint(f.ankle);
+        check_joint(f.toe);
+    }
+    // Speed of joint j of the truth at frame f (backward difference; forward at frame 0).
+    auto speed = [&](int f, int j, bool horizontal) {
+        if (g.frames < 2) return 0.0;
+        const int a = f > 0 ? f - 1 : 0, b = f > 0 ? f : 1;
+        Eigen::Vector3f d = at(g, b, j) - at(g, a, j);
+        if (horizontal) d.y() = 0.f;
+        return double(d.norm()) * g.fps;
+    };
+    auto still = [&](int f) {
+        if (!(speed(f, o.head, false) < o.head_speed_m_s)) return false;
+        for (const StillStanceFoot& ft : o.feet)
+            if (!(at(g, f, ft.ankle).y() < o.ankle_height_m) || !(at(g, f, ft.toe).y() < o.toe_height_m) ||
+                !(speed(f, ft.ankle, true) < o.foot_speed_m_s) || !(speed(f, ft.toe, true) < o.foot_speed_m_s))
+                return false;
+        return true;
+    };
+    StillStance r;
+    int start = -1;
+    for (int f = 0; f < p.frames; ++f) {
+        if (!still(f)) {
+            start = -1;
+            continue;
+        }
+        if (start < 0) {
+            start = f;
+            ++r.intervals;
+        }
+        ++r.frames;
+        for (const StillStanceFoot& ft : o.feet)
+            for (int j : {ft.ankle, ft.toe}) {
+                const Eigen::Vector3f d = at(p, f, j) - at(p, start, j);
+                r.drift_cm = std::max(r.drift_cm, 100.0 * std::hypot(double(d.x()), double(d.z())));
+                r.lift_cm = std::max(r.lift_cm, 100.0 * double(d.y()));
+            }
+    }
+    return r;
 }
 
 }  // namespace intentbody

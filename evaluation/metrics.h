@@ -35,4 +35,25 @@ double joint_error_cm(const JointSequence& pred, const JointSequence& gt, const 
 // pairs where that foot is in contact (height below contact_height_m in both frames); 0 if none.
 double foot_sliding_cm_s(const JointSequence& seq, const std::vector<int>& foot_joints, float contact_height_m = 0.05f);
 
+// Still stance (docs/metrics.md): the frames where the TRUE body stands still, i.e. every listed
+// true foot is planted (its ankle below ankle_height_m and its toe below toe_height_m, both
+// moving slower than foot_speed_m_s horizontally) and the true head moves slower than
+// head_speed_m_s; speeds from backward differences * fps (frame 0: forward). Over each maximal run
+// of such frames (a still interval), every predicted ankle and toe is compared with where it was
+// at the interval's first frame: drift = largest horizontal distance, lift = largest rise (never
+// negative). Results: the largest over intervals and joints, in cm.
+struct StillStanceFoot {
+    int ankle = -1, toe = -1;
+};
+struct StillStanceOptions {
+    int head = -1;
+    std::vector<StillStanceFoot> feet;
+    float ankle_height_m = 0.12f, toe_height_m = 0.05f, foot_speed_m_s = 0.10f, head_speed_m_s = 0.05f;
+};
+struct StillStance {
+    int frames = 0, intervals = 0;  // still frames, still intervals
+    double drift_cm = 0, lift_cm = 0;
+};
+StillStance still_stance(const JointSequence& pred, const JointSequence& gt, const StillStanceOptions& options);
+
 }  // namespace intentbody

@@ -3,12 +3,19 @@
 #include <charconv>
 #include <stdexcept>
 
+#include "motion/still_stance.h"
+
 namespace intentbody {
 
 constexpr unsigned long long kMaxBuiltinClipsPerClass = 1000;
 
 std::vector<DatasetClip> load_clips(const std::string& spec) {
-    const std::string prefix = "builtin:";
+    const std::string prefix = "builtin:", still = "still:";
+    if (spec.rfind(still, 0) == 0) {  // still:DIR: the dataset's arm motions over a still stance
+        auto clips = still_stance_from_clips(load_clips(spec.substr(still.size())), 1);
+        if (clips.empty()) throw std::invalid_argument("--data " + spec + ": expected at least one clip with frames, found none");
+        return clips;
+    }
     if (spec.rfind(prefix, 0) != 0) {
         auto clips = load_dataset(spec);
         if (clips.empty()) throw std::invalid_argument(spec + "/dataset.json: clips: expected at least one clip, found none");
@@ -24,8 +31,8 @@ std::vector<DatasetClip> load_clips(const std::string& spec) {
     }
     BuiltinDatasetOptions o;
     o.mode = parts[0];
-    if (o.mode != "seated" && o.mode != "direct")
-        throw std::invalid_argument("--data " + spec + ": mode: expected seated or direct, found '" + o.mode + "'");
+    if (o.mode != "seated" && o.mode != "direct" && o.mode != "still")
+        throw std::invalid_argument("--data " + spec + ": mode: expected seated, direct or still, found '" + o.mode + "'");
     // The whole part must be the number ("1x" and "-1" are refused, not read as 1 and 4294967295).
     auto whole = [](const std::string& s, unsigned long long hi, unsigned long long* out) {
         const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
@@ -38,7 +45,7 @@ std::vector<DatasetClip> load_clips(const std::string& spec) {
                                     std::to_string(kMaxBuiltinClipsPerClass) + ", SEED 0 to 4294967295");
     o.clips_per_class = int(n);
     o.seed = unsigned(seed);
-    return make_builtin_dataset(o);
+    return o.mode == "still" ? make_still_stance_dataset(o) : make_builtin_dataset(o);
 }
 
 }  // namespace intentbody

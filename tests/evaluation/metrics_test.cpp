@@ -64,3 +64,73 @@ TEST(Metrics, SingleSequenceMetricsCheckTheirSize) {
     EXPECT_THROW(foot_sliding_cm_s(s, {0}), std::invalid_argument);
     EXPECT_NO_THROW(jitter(seq(10, 25)));
 }
+
+namespace {
+// Joints: 0 head, 1 ankle, 2 toe. The truth stands (head at 1.6 m, ankle 7 cm, toe 2 cm).
+JointSequence standing(int frames) {
+    JointSequence s = seq(frames, 3);
+    for (int f = 0; f < frames; ++f) {
+        s.positions[size_t(f * 3)] = Eigen::Vector3f(0, 1.6f, 0);
+        s.positions[size_t(f * 3 + 1)] = Eigen::Vector3f(0.1f, 0.07f, 0);
+        s.positions[size_t(f * 3 + 2)] = Eigen::Vector3f(0.1f, 0.02f, -0.13f);
+    }
+    return s;
+}
+StillStanceOptions three_joints() {
+    StillStanceOptions o;
+    o.head = 0;
+    o.feet = {{1, 2}};
+    return o;
+}
+}  // namespace
+
+TEST(Metrics, StillStanceDriftAndLiftPerStillInterval) {
+    JointSequence gt = standing(25), pr = standing(25);
+    // The true head walks away over frames 10..14 (1 m/s), then stands again from 15 on.
+    for (int f = 10; f < 25; ++f) gt.positions[size_t(f * 3)].x() = 0.033f * float(std::min(f, 14) - 9);
+    // First interval (frames 0..9): the predicted ankle slides 3 cm sideways and back, rises 2 cm.
+    pr.positions[size_t(5 * 3 + 1)] += Eigen::Vector3f(0.03f, 0, 0);
+    pr.positions[size_t(7 * 3 + 1)] += Eigen::Vector3f(0, 0.02f, 0);
+    // While the truth moves, the prediction may do anything: 50 cm away and 20 cm up, and it stays
+    // there in the second interval (15..24), where only the toe moves by a further 1 cm forward
+    // and sinks 4 cm (a drop is no lift).
+    for (int f = 11; f < 25; ++f)
+        for (int j = 1; j < 3; ++j) pr.positions[size_t(f * 3 + j)] += Eigen::Vector3f(0.5f, 0.2f, 0);
+    pr.positions[size_t(20 * 3 + 2)] += Eigen::Vector3f(0, -0.04f, -0.01f);
+    const StillStance r = still_stance(pr, gt, three_joints());
+    EXPECT_EQ(r.intervals, 2);
+    EXPECT_EQ(r.frames, 10 + 10);  // frames 10..14 move (backward differences), 15 still again
+    EXPECT_NEAR(r.drift_cm, 3.0, 1e-3);
+    EXPECT_NEAR(r.lift_cm, 2.0, 1e-3);
+
+    // Only the second interval counts when the first has a lifted true foot: 1 cm drift, no lift.
+    JointSequence lifted = gt;
+    for (int f = 0; f < 10; ++f) lifted.positions[size_t(f * 3 + 2)].y() = 0.08f;
+    const StillStance r2 = still_stance(pr, lifted, three_joints());
+    EXPECT_EQ(r2.intervals, 1);
+    EXPECT_EQ(r2.frames, 10);
+    EXPECT_NEAR(r2.drift_cm, 1.0, 1e-3);
+    EXPECT_NEAR(r2.lift_cm, 0.0, 1e-6);
+}
+
+TEST(Metrics, StillStanceNeedsASlowTrueHeadAndSlowTrueFeet) {
+    JointSequence gt = standing(10), pr = standing(10);
+    for (int f = 0; f < 10; ++f) pr.positions[size_t(f * 3 + 1)].z() = 0.01f * float(f);  // 9 cm drift
+    // A head at 6 cm/s is not still (threshold 5 cm/s); at 4 cm/s it is.
+    JointSequence fast = gt, slow = gt;
+    for (int f = 0; f < 10; ++f) {
+        fast.positions[size_t(f * 3)].z() = 0.06f / 30.f * float(f);
+        slow.positions[size_t(f * 3)].z() = 0.04f / 30.f * float(f);
+    }
+    EXPECT_EQ(still_stance(pr, fast, three_joints()).frames, 0);
+    EXPECT_EQ(still_stance(pr, fast, three_joints()).drift_cm, 0.0);
+    EXPECT_EQ(still_stance(pr, slow, three_joints()).frames, 10);
+    EXPECT_NEAR(still_stance(pr, slow, three_joints()).drift_cm, 9.0, 1e-3);
+    // A true toe sliding at 15 cm/s is not planted.
+    JointSequence sliding = gt;
+    for (int f = 0; f < 10; ++f) sliding.positions[size_t(f * 3 + 2)].x() = 0.15f / 30.f * float(f);
+    EXPECT_EQ(still_stance(pr, sliding, three_joints()).frames, 0);
+    StillStanceOptions bad = three_joints();
+    bad.feet = {{1, 7}};
+    EXPECT_THROW(still_stance(pr, gt, bad), std::invalid_argument);
+}
