@@ -1,8 +1,10 @@
-// intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline]
+// intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline mean|ik]
 // Runs every clip through the streaming estimator exactly as the layer does and prints MPJPE for
 // the creator group vs the others, per motion class and per operator, MPJRE, jitter and foot
-// sliding (evaluation/eval.h). --baseline evaluates the model's mean pose instead (its networks'
-// output fixed at the training mean), the trivial reference a model must beat.
+// sliding, still-stance foot drift and lift (evaluation/eval.h). --baseline mean evaluates the
+// model's mean pose instead (its networks' output fixed at the training mean), the trivial
+// reference a model must beat; --baseline ik the IK peer (estimator/ik_body.h, as VR IK rigs
+// build a body), the reference a standing-direct model must beat.
 // The estimator's post-processing (EstimatorOptions, estimator/estimator.h) defaults to what the
 // layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik and
 // --no-foot-lock change it, to tune it.
@@ -26,19 +28,22 @@ const cli::Spec kSpec{
         cli::text("--model", "MODEL.safetensors", "the model").needed(),
         cli::text("--data", "DIR|builtin:MODE[:N[:SEED]]", "a dataset folder, or the built-in generator").needed(),
         cli::flag("--json", "print the report as JSON"),
-        cli::flag("--baseline", "the mean pose (the networks' outputs zeroed) with the same head and hand fitting"),
+        cli::choice("--baseline", {"mean", "ik"},
+                    "mean: the mean pose (the networks' outputs zeroed) with the same head and hand fitting; ik: the IK peer"),
         cli::number("--smoothing", "S", 0, 1, "One-Euro smoothing of the output body, 0 = off").fallback(kLayerDefaults.smoothing),
         cli::number("--head-follow", "SECONDS", 0, 1e6, "time constant of the body following the head, 0 = at once")
             .fallback(kLayerDefaults.head_follow_s),
         cli::flag("--head-follow-horizontal", "the body follows the head horizontally only"),
         cli::flag("--no-hand-ik", "the hands do not follow the controllers"),
         cli::flag("--no-foot-lock", "no foot locking"),
+        cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
     },
     .about =
         "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
         "  held-out operators, per class and operator), MPJRE, jitter and foot sliding (docs/metrics.md).\n"
         "  builtin:MODE[:N[:SEED]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
-        "  seated or direct (docs/training.md). The post-processing options default to what the layer runs.\n",
+        "  seated, direct or still (the still-stance set); still:SPEC = SPEC's arms over a still stance\n"
+        "  (docs/training.md). The post-processing options default to what the layer runs.\n",
 };
 
 int run_eval(const cli::Parsed& args) {
@@ -50,18 +55,22 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--head-follow-horizontal")) est.head_follow_vertical = false;
     if (args.flag("--no-hand-ik")) est.hands_follow_controllers = false;
     if (args.flag("--no-foot-lock")) est.foot_lock = false;
+    if (args.flag("--no-still-feet")) est.still_feet = false;
+    const std::string baseline = args.text("--baseline");
+    eo.ik_peer = baseline == "ik";
     Model model = load_model(model_path);
-    if (args.flag("--baseline")) model = mean_pose_model(model);
+    if (baseline == "mean") model = mean_pose_model(model);
     const auto clips = load_clips(data);
     const EvalReport rep = evaluate(model, clips, eo);
     if (args.flag("--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
-        std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s%s\n\n%s",
-                    model_path.c_str(), args.flag("--baseline") ? " (mean-pose baseline)" : "", data.c_str(),
+        std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s%s%s\n\n%s",
+                    model_path.c_str(),
+                    baseline == "mean" ? " (mean-pose baseline)" : eo.ik_peer ? " (IK peer instead)" : "", data.c_str(),
                     clips.size(), est.smoothing, est.head_follow_s,
                     est.head_follow_vertical ? "" : " (horizontal only)", est.hands_follow_controllers ? "" : ", no hand IK",
-                    est.foot_lock ? "" : ", no foot lock",
+                    est.foot_lock ? "" : ", no foot lock", est.still_feet ? "" : ", no still feet",
                     report_table(rep).c_str());
     }
     return 0;
