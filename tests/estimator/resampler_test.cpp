@@ -43,7 +43,9 @@ TEST(Resampler, IrregularInputGivesExactGridSamples) {
     EXPECT_TRUE(all.front().restart);
     for (size_t i = 0; i < all.size(); ++i) {
         const TrackingSample& s = all[i].sample;
-        if (i) EXPECT_FALSE(all[i].restart);
+        if (i) {
+            EXPECT_FALSE(all[i].restart);
+        }
         EXPECT_NEAR(s.t, 0.25 + double(i) / 30.0, 1e-9);
         const TrackingSample ref = linear_sample(s.t);
         EXPECT_LT((s.head.position - ref.head.position).norm(), 1e-5);
@@ -93,7 +95,9 @@ TEST(Resampler, DroppedHandHoldsThenDecaysWithoutNaN) {
         EXPECT_EQ(r.sample.flags & kLeftValid, 0u);
         const double age = r.sample.t - (lost_at - 1.0 / 90);
         const float moved = (r.sample.left.position - last_left).norm();
-        if (age < opt.hold_s - 0.02) EXPECT_LT(moved, 1e-6) << "held at age " << age;
+        if (age < opt.hold_s - 0.02) {
+            EXPECT_LT(moved, 1e-6) << "held at age " << age;
+        }
         // Where the hand goes: 0.2 m to the head's left (-X in its heading), 0.6 m below, 0.1 m ahead.
         const Eigen::Vector3f neutral =
             r.sample.head.position + yaw_quat(heading_of(r.sample.head.orientation)) * Eigen::Vector3f(-0.2f, -0.6f, -0.1f);

@@ -376,7 +376,9 @@ TEST(Recorder, AFileDeletedWhileRecordingIsCreatedAgainForTheRest) {
     }
     EXPECT_EQ(continued, 1);
     EXPECT_EQ(origins, 1);
-    if (!r.samples.empty()) EXPECT_NEAR(r.samples.front().t, 0.0, 1e-9);
+    if (!r.samples.empty()) {
+        EXPECT_NEAR(r.samples.front().t, 0.0, 1e-9);
+    }
 }
 
 }  // namespace
