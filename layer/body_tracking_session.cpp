@@ -31,11 +31,7 @@ EstimatorWorker* ensure_worker(SessionState& s) {
         const Config& cfg = s.instance->config;
         WorkerOptions o;
         o.model_path = cfg.model;
-        o.seated = cfg.mode != "standing-direct";
-        o.user_height_m = float(cfg.user_height_m);
-        o.smoothing = float(cfg.smoothing);
-        o.foot_lock = cfg.foot_lock;
-        parse_storage(cfg.weights, &o.storage);  // validated by the config reader; fp32 otherwise
+        o.estimator = cfg.estimator;
         body->worker = std::make_unique<EstimatorWorker>(s.buffer, std::move(o));
         body->ready.store(body->worker.get(), std::memory_order_release);
     }

@@ -36,29 +36,74 @@ struct Reader {
         auto it = doc.find(key);
         return it == doc.end() ? nullptr : &*it;
     }
-    void string(const char* key, std::string* out) const {
-        if (const json* v = get(key)) {
-            if (v->is_string()) *out = v->get<std::string>();
-            else bad(key, "a string", *v);
-        }
+    void string(const char* key, const json& v, std::string* out) const {
+        if (v.is_string()) *out = v.get<std::string>();
+        else bad(key, "a string", v);
     }
-    void number(const char* key, double lo, double hi, double* out) const {
-        if (const json* v = get(key)) {
-            if (v->is_number() && v->get<double>() >= lo && v->get<double>() <= hi) *out = v->get<double>();
-            else bad(key, "a number in [" + trim(lo) + ", " + trim(hi) + "]", *v);
-        }
+    void number(const char* key, const json& v, double lo, double hi, float* out) const {
+        if (v.is_number() && v.get<double>() >= lo && v.get<double>() <= hi) *out = float(v.get<double>());
+        else bad(key, "a number in [" + trim(lo) + ", " + trim(hi) + "]", v);
     }
-    void boolean(const char* key, bool* out) const {
-        if (const json* v = get(key)) {
-            if (v->is_boolean()) *out = v->get<bool>();
-            else bad(key, "true or false", *v);
-        }
+    void boolean(const char* key, const json& v, bool* out) const {
+        if (v.is_boolean()) *out = v.get<bool>();
+        else bad(key, "true or false", v);
     }
     static std::string trim(double x) {
         std::ostringstream s;
         s << x;
         return s.str();
     }
+};
+
+// Every config key: its name and how it is read into the config (range checks and messages in
+// Reader). Read in this order; a new option is one field (Config or EstimatorOptions) and one row.
+struct Key {
+    const char* name;
+    void (*read)(const Reader& r, const json& v, Config* cfg);
+};
+const Key kKeys[] = {
+    {"record", [](const Reader& r, const json& v, Config* c) { r.string("record", v, &c->record); }},
+    {"log_level",
+     [](const Reader& r, const json& v, Config* c) {
+         const auto level = v.is_string() ? parse_log_level(v.get<std::string>()) : std::nullopt;
+         if (level) c->log_level = *level;
+         else r.bad("log_level", "one of the strings \"error\", \"warn\", \"info\", \"debug\"", v);
+     }},
+    {"log_file", [](const Reader& r, const json& v, Config* c) { r.string("log_file", v, &c->log_file); }},
+    {"model", [](const Reader& r, const json& v, Config* c) { r.string("model", v, &c->model); }},
+    {"mode",
+     [](const Reader& r, const json& v, Config* c) {
+         if (v.is_string() && (v == "seated-intent" || v == "standing-direct")) c->estimator.seated = v == "seated-intent";
+         else r.bad("mode", "the string \"seated-intent\" or \"standing-direct\"", v);
+     }},
+    {"user_height_m",
+     [](const Reader& r, const json& v, Config* c) { r.number("user_height_m", v, 0.5, 3.0, &c->estimator.user_height_m); }},
+    {"weights",
+     [](const Reader& r, const json& v, Config* c) {
+         if (!v.is_string() || !(v == "fp32" || v == "bf16" || v == "int8") ||
+             !parse_storage(v.get<std::string>(), &c->estimator.storage))
+             r.bad("weights", "one of the strings \"fp32\", \"bf16\", \"int8\"", v);
+     }},
+    {"smoothing", [](const Reader& r, const json& v, Config* c) { r.number("smoothing", v, 0.0, 1.0, &c->estimator.smoothing); }},
+    {"foot_lock", [](const Reader& r, const json& v, Config* c) { r.boolean("foot_lock", v, &c->estimator.foot_lock); }},
+    {"extensions",
+     [](const Reader& r, const json& v, Config* c) {
+         bool ok = v.is_array();
+         std::vector<std::string> names;
+         if (ok) {
+             for (const auto& e : v) {
+                 const bool known = e.is_string() && find_layer_extension(e.get<std::string>().c_str());
+                 if (!known) ok = false;
+                 else names.push_back(e.get<std::string>());
+             }
+         }
+         if (ok) c->extensions = names;
+         else r.bad("extensions", "an array of extension names from " + known_extension_list(), v);
+     }},
+    {"override_runtime_body_tracking",
+     [](const Reader& r, const json& v, Config* c) {
+         r.boolean("override_runtime_body_tracking", v, &c->override_runtime_body_tracking);
+     }},
 };
 
 }  // namespace
@@ -82,50 +127,16 @@ Config parse_config(const std::string& text, const std::string& name, const std:
         return cfg;
     }
     const Reader r{doc, name, out_messages};
-    static const char* kKeys[] = {"record", "log_level", "log_file", "model", "mode", "user_height_m",
-                                  "weights", "smoothing", "foot_lock", "extensions", "override_runtime_body_tracking"};
+    std::string known;
+    for (const Key& k : kKeys) known += (known.empty() ? "" : ", ") + std::string(k.name);
     for (auto it = doc.begin(); it != doc.end(); ++it) {
-        bool known = false;
-        for (const char* k : kKeys) known = known || it.key() == k;
-        if (!known && it.key().rfind("_", 0) != 0 && out_messages)  // "_comment"-style keys are allowed
-            out_messages->push_back(name + ": unknown key \"" + it.key() +
-                                    "\" ignored (known: record, log_level, log_file, model, mode, user_height_m, "
-                                    "weights, smoothing, foot_lock, extensions, override_runtime_body_tracking)");
+        bool is_known = false;
+        for (const Key& k : kKeys) is_known = is_known || it.key() == k.name;
+        if (!is_known && it.key().rfind("_", 0) != 0 && out_messages)  // "_comment"-style keys are allowed
+            out_messages->push_back(name + ": unknown key \"" + it.key() + "\" ignored (known: " + known + ")");
     }
-    r.string("record", &cfg.record);
-    r.string("log_file", &cfg.log_file);
-    r.string("model", &cfg.model);
-    if (const json* v = r.get("log_level")) {
-        const auto level = v->is_string() ? parse_log_level(v->get<std::string>()) : std::nullopt;
-        if (level) cfg.log_level = *level;
-        else r.bad("log_level", "one of the strings \"error\", \"warn\", \"info\", \"debug\"", *v);
-    }
-    if (const json* v = r.get("mode")) {
-        if (v->is_string() && (*v == "seated-intent" || *v == "standing-direct")) cfg.mode = v->get<std::string>();
-        else r.bad("mode", "the string \"seated-intent\" or \"standing-direct\"", *v);
-    }
-    r.number("user_height_m", 0.5, 3.0, &cfg.user_height_m);
-    if (const json* v = r.get("weights")) {
-        if (v->is_string() && (*v == "fp32" || *v == "bf16" || *v == "int8")) cfg.weights = v->get<std::string>();
-        else r.bad("weights", "one of the strings \"fp32\", \"bf16\", \"int8\"", *v);
-    }
-    r.number("smoothing", 0.0, 1.0, &cfg.smoothing);
-    r.boolean("foot_lock", &cfg.foot_lock);
-    r.boolean("override_runtime_body_tracking", &cfg.override_runtime_body_tracking);
-    if (const json* v = r.get("extensions")) {
-        bool ok = v->is_array();
-        std::vector<std::string> names;
-        if (ok) {
-            for (const auto& e : *v) {
-                const bool known = e.is_string() && find_layer_extension(e.get<std::string>().c_str());
-                if (!known) ok = false;
-                else names.push_back(e.get<std::string>());
-            }
-        }
-        if (ok) cfg.extensions = names;
-        else
-            r.bad("extensions", "an array of extension names from " + known_extension_list(), *v);
-    }
+    for (const Key& k : kKeys)
+        if (const json* v = r.get(k.name)) k.read(r, *v, &cfg);
     cfg.record = platform::resolve_path(base_dir, cfg.record);
     cfg.log_file = platform::resolve_path(base_dir, cfg.log_file);
     cfg.model = platform::resolve_path(base_dir, cfg.model);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/estimator.h"
 #include "layer/api.h"
 #include "layer/log.h"
 
@@ -16,11 +17,10 @@ struct Config {
     LogLevel log_level = LogLevel::Info;
     std::string log_file;             // "" = stderr only
     std::string model;                // model file (.safetensors); "" = none
-    std::string mode = "seated-intent";  // "seated-intent" | "standing-direct"
-    double user_height_m = 1.70;      // 0.5 .. 3.0
-    std::string weights = "fp32";     // weight storage: "fp32" | "bf16" | "int8" (estimator/network.h)
-    double smoothing = 0.5;           // 0 .. 1 (0 = none): One-Euro strength (estimator/body_fit.h)
-    bool foot_lock = true;            // planted feet stay put (estimator/body_fit.h FootLock)
+    // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
+    // "standing-direct": seated), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
+    // "int8": storage), "smoothing" (0 .. 1), "foot_lock"; the rest keep the estimator's defaults.
+    EstimatorOptions estimator{.user_height_m = 1.70f};
     // Body-tracking extensions the layer serves: names from layer/api.h kLayerExtensions, all by default.
     std::vector<std::string> extensions = layer_extension_names();
     // When the runtime has a body-tracking extension natively: false = pass it through untouched,

@@ -57,7 +57,7 @@ Skeleton initial_skeleton(float user_height_m) {
 
 EstimatorWorker::EstimatorWorker(const TrackingBuffer& input, WorkerOptions options)
     : input_(input), opt_(std::move(options)) {
-    publish_rig(initial_skeleton(opt_.user_height_m));
+    publish_rig(initial_skeleton(opt_.estimator.user_height_m));
     thread_ = std::thread([this] { run(); });
 }
 
@@ -169,13 +169,8 @@ void EstimatorWorker::run() {
         } else {
             model = load_model(opt_.model_path);
         }
-        EstimatorOptions eo;
-        eo.user_height_m = opt_.user_height_m;
-        eo.seated = opt_.seated;
-        eo.hands_follow_controllers = opt_.hands_follow_controllers;
-        eo.smoothing = std::min(opt_.smoothing, 1.f);
-        eo.storage = opt_.storage;
-        eo.foot_lock = opt_.foot_lock;
+        EstimatorOptions eo = opt_.estimator;
+        eo.smoothing = std::min(eo.smoothing, 1.f);
         hidden = model.pose.hidden_size();
         est = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {
@@ -193,7 +188,8 @@ void EstimatorWorker::run() {
     try {
         if (!same_skeleton(est->skeleton(), rig().avatar)) publish_rig(est->skeleton());
         IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights)", opt_.model_path.c_str(),
-                hidden, est->frame_rate_hz(), opt_.seated ? "seated-intent" : "standing-direct", storage_name(opt_.storage));
+                hidden, est->frame_rate_hz(), opt_.estimator.seated ? "seated-intent" : "standing-direct",
+                storage_name(opt_.estimator.storage));
         status_.store(Status::kActive, std::memory_order_release);
 
         const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "estimator/estimator.h"
 #include "estimator/model.h"
 #include "estimator/network.h"
 #include "estimator/skeleton.h"
@@ -27,13 +28,8 @@ namespace intentbody::layer {
 
 struct WorkerOptions {
     std::string model_path;           // .safetensors; "" = no model (inactive)
-    bool seated = true;               // seated-intent (true) or standing-direct
-    // EstimatorOptions (estimator/estimator.h) of the same names:
-    bool hands_follow_controllers = true;  // standing-direct only: wrists on the controllers
-    float user_height_m = 0.f;        // 0 = the model's skeleton as is
-    float smoothing = 0.f;            // 0 = off, (0, 1] = One-Euro, stronger towards 1
-    WeightStorage storage = WeightStorage::kFloat32;
-    bool foot_lock = true;
+    // Handed whole to the Estimator (smoothing capped at 1); here smoothing defaults to off.
+    EstimatorOptions estimator{.smoothing = 0.f};
     double max_extrapolation_s = 0.05;
     double stale_after_s = 0.5;       // no input newer than this before the requested time: inactive
     double max_backlog_s = 0.2;       // behind by more than this: skip to the newest input

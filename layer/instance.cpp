@@ -88,8 +88,9 @@ void apply_logging(const Config& cfg, const std::vector<std::string>& messages) 
     for (const auto& m : messages) IB_WARN("config: %s", m.c_str());
     IB_INFO("config %s: record=%s model=%s mode=%s user_height_m=%.2f weights=%s smoothing=%.2f foot_lock=%s",
             cfg.source.empty() ? "(built-in defaults)" : cfg.source.c_str(), cfg.record.empty() ? "(off)" : cfg.record.c_str(),
-            cfg.model.empty() ? "(none)" : cfg.model.c_str(), cfg.mode.c_str(), cfg.user_height_m, cfg.weights.c_str(),
-            cfg.smoothing, cfg.foot_lock ? "on" : "off");
+            cfg.model.empty() ? "(none)" : cfg.model.c_str(), cfg.estimator.seated ? "seated-intent" : "standing-direct",
+            cfg.estimator.user_height_m, storage_name(cfg.estimator.storage), cfg.estimator.smoothing,
+            cfg.estimator.foot_lock ? "on" : "off");
 }
 
 XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* info, const XrApiLayerCreateInfo* li,

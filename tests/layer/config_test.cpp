@@ -33,11 +33,11 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_EQ(c.log_level, LogLevel::Debug);
     EXPECT_EQ(c.log_file, "/etc/ib/logs/x.log");  // relative, like record: against the config's folder
     EXPECT_EQ(c.model, "/etc/models/m.safetensors");
-    EXPECT_EQ(c.mode, "standing-direct");
-    EXPECT_DOUBLE_EQ(c.user_height_m, 1.82);
-    EXPECT_DOUBLE_EQ(c.smoothing, 0.25);
-    EXPECT_EQ(c.weights, "int8");
-    EXPECT_FALSE(c.foot_lock);
+    EXPECT_FALSE(c.estimator.seated);
+    EXPECT_FLOAT_EQ(c.estimator.user_height_m, 1.82f);
+    EXPECT_FLOAT_EQ(c.estimator.smoothing, 0.25f);
+    EXPECT_EQ(c.estimator.storage, intentbody::WeightStorage::kInt8);
+    EXPECT_FALSE(c.estimator.foot_lock);
     ASSERT_EQ(c.extensions.size(), 1u);
     EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
     EXPECT_TRUE(c.override_runtime_body_tracking);
@@ -63,14 +63,14 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_TRUE(any_contains(msgs, "key \"foot_lock\" must be true or false"));
     EXPECT_EQ(c.record, "");
     EXPECT_EQ(c.log_level, d.log_level);
-    EXPECT_EQ(c.mode, d.mode);
-    EXPECT_EQ(c.user_height_m, d.user_height_m);
+    EXPECT_EQ(c.estimator.seated, d.estimator.seated);
+    EXPECT_EQ(c.estimator.user_height_m, d.estimator.user_height_m);
     EXPECT_EQ(c.extensions, d.extensions);
     // Every rejected key keeps its default, including those out of range (smoothing 2) and of the
     // wrong type (foot_lock 1, a number, is not a boolean).
-    EXPECT_EQ(c.smoothing, d.smoothing);
-    EXPECT_EQ(c.weights, d.weights);
-    EXPECT_EQ(c.foot_lock, d.foot_lock);
+    EXPECT_EQ(c.estimator.smoothing, d.estimator.smoothing);
+    EXPECT_EQ(c.estimator.storage, d.estimator.storage);
+    EXPECT_EQ(c.estimator.foot_lock, d.estimator.foot_lock);
     EXPECT_EQ(c.override_runtime_body_tracking, d.override_runtime_body_tracking);
     EXPECT_EQ(c.model, d.model);
 }
@@ -82,14 +82,14 @@ TEST(LayerConfig, RangeEndsAreAcceptedAndJustOutsideIsNot) {
         std::vector<std::string> msgs;
         const Config c = parse_config(text, "ends.json", "/", &msgs);
         EXPECT_TRUE(msgs.empty()) << text << ": " << msgs.front();
-        EXPECT_DOUBLE_EQ(c.user_height_m, height) << text;
-        EXPECT_DOUBLE_EQ(c.smoothing, smoothing) << text;
+        EXPECT_FLOAT_EQ(c.estimator.user_height_m, float(height)) << text;
+        EXPECT_FLOAT_EQ(c.estimator.smoothing, float(smoothing)) << text;
     }
     std::vector<std::string> msgs;
     const Config c = parse_config(R"({"user_height_m": 0.49, "smoothing": -0.01})", "out.json", "/", &msgs);
     EXPECT_EQ(msgs.size(), 2u);
-    EXPECT_EQ(c.user_height_m, Config{}.user_height_m);
-    EXPECT_EQ(c.smoothing, Config{}.smoothing);
+    EXPECT_EQ(c.estimator.user_height_m, Config{}.estimator.user_height_m);
+    EXPECT_EQ(c.estimator.smoothing, Config{}.estimator.smoothing);
 }
 
 TEST(LayerConfig, OnlyExtensionsTheLayerImplementsAreAccepted) {
@@ -127,7 +127,7 @@ TEST(LayerConfig, NumberOutOfRangeIsReportedNotThrown) {
     EXPECT_NO_THROW(c = parse_config(R"({"user_height_m": 1e400, "record": "x.csv"})", "huge.json", "/", &msgs));
     ASSERT_EQ(msgs.size(), 1u);
     EXPECT_NE(msgs[0].find("huge.json: not valid JSON"), std::string::npos) << msgs[0];
-    EXPECT_EQ(c.user_height_m, Config{}.user_height_m);
+    EXPECT_EQ(c.estimator.user_height_m, Config{}.estimator.user_height_m);
     EXPECT_EQ(c.record, "");
 }
 
@@ -135,7 +135,7 @@ TEST(LayerConfig, ShippedDefaultConfigIsClean) {
     std::vector<std::string> msgs;
     const Config c = intentbody::layer::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
-    EXPECT_EQ(c.mode, "seated-intent");
+    EXPECT_TRUE(c.estimator.seated);
     // The default config drives the shipped seated model (the path resolves against manifest/).
     EXPECT_EQ(std::filesystem::path(c.model).filename(), "seated-intent.safetensors");
     EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;

@@ -40,7 +40,7 @@ TrackingSample seated_sample(double t, float noise = 0.f, uint32_t seed = 0) {
 WorkerOptions random_model_options(float smoothing = 0.f) {
     WorkerOptions o;
     o.model_path = "(random test model)";
-    o.smoothing = smoothing;
+    o.estimator.smoothing = smoothing;
     o.model_source = [] { return random_model(32, 5); };
     return o;
 }
@@ -274,7 +274,7 @@ TEST(EstimatorWorker, SkeletonGenerationChangesWhenTheModelsSkeletonDiffers) {
 TEST(EstimatorWorker, StandingDirectPutsTheHandsOnTheControllers) {
     TrackingBuffer buf;
     WorkerOptions o = random_model_options();
-    o.seated = false;
+    o.estimator.seated = false;
     EstimatorWorker w(buf, o);
     ASSERT_TRUE(w.wait_until_idle(10.0));
     feed_paced(buf, w, 0.0, 1.0);

@@ -325,7 +325,8 @@ TEST(LayerInProcess, ConfigWithAnOutOfRangeNumberDoesNotFailTheInstance) {
     InProcess l;
     EXPECT_EQ(l.create_instance(R"({"log_level": "warn", "user_height_m": 1e400})"), XR_SUCCESS);
     ASSERT_NE(intentbody::layer::find_instance(l.inst), nullptr);
-    EXPECT_DOUBLE_EQ(intentbody::layer::find_instance(l.inst)->config.user_height_m, intentbody::layer::Config{}.user_height_m);
+    EXPECT_EQ(intentbody::layer::find_instance(l.inst)->config.estimator.user_height_m,
+              intentbody::layer::Config{}.estimator.user_height_m);
 }
 
 // Two-call idiom with the layer's own name: capacity > 0 with a null array is a validation error
