@@ -33,7 +33,7 @@ for k in "${!FOLDS[@]}"; do
   [ -f "$dir/model.safetensors" ] ||
     "$BIN" train --data "$dir" --config "$CONFIG" --out "$dir/model.safetensors" --no-checkpoint --quiet | tail -1
   "$BIN" eval --model "$dir/model.safetensors" --data "$dir" --json > "$dir/eval.json"
-  "$BIN" eval --model "$dir/model.safetensors" --data "$dir" --json --baseline > "$dir/baseline.json"
+  "$BIN" eval --model "$dir/model.safetensors" --data "$dir" --json --baseline mean > "$dir/baseline.json"
 done
 /usr/bin/python3 - "$OUT" "${FOLDS[@]}" <<'PY'
 import json, sys
