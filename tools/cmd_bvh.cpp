@@ -1,4 +1,5 @@
-// `intentbody bvh`: inspect BVH files, retarget them to the avatar, and check retargeting.
+// `intentbody bvh`: inspect motion files (BVH, or Acclaim .amc with its .asf), retarget them to the
+// avatar, and check retargeting.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -6,6 +7,7 @@
 #include <map>
 
 #include "cli.h"
+#include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/retarget.h"
 
@@ -16,9 +18,9 @@ using namespace intentbody;
 const cli::Spec kSpec{
     .name = "bvh",
     .subcommands = {
-        {.name = "info", .positional = {"FILE.bvh"}, .about = "  Joints, channels, frames, frame rate and rig of the file.\n"},
+        {.name = "info", .positional = {"FILE.bvh|FILE.amc"}, .about = "  Joints, channels, frames, frame rate and rig of the file.\n"},
         {.name = "retarget",
-         .positional = {"FILE.bvh"},
+         .positional = {"FILE.bvh|FILE.amc"},
          .options = {
              cli::text("--out", "AVATAR.bvh", "the motion on the 25-joint avatar").needed(),
              cli::text("--joint-map", "MAP.json", "the source rig's joint map").otherwise("the built-in rig it fits"),
@@ -29,7 +31,7 @@ const cli::Spec kSpec{
          }},
         {.name = "check",
          .options = {
-             cli::text("--mocap", "DIR", "BVH folder, searched recursively").fallback(INTENTBODY_SOURCE_DIR "/../shared/data/mocap"),
+             cli::text("--mocap", "DIR", "motion folder (BVH and ASF/AMC), searched recursively").fallback(INTENTBODY_SOURCE_DIR "/../shared/data/mocap"),
              cli::integer("--files-per-rig", "N", 1, 1000000000, "at most this many files of each rig").fallback(1000000),
          },
          .about =
@@ -60,7 +62,7 @@ JointMap map_for(const cli::Parsed& args, const Bvh& bvh, const std::string& pat
 
 int info(const cli::Parsed& args) {
     const std::string& path = args.positional()[0];
-    const Bvh bvh = read_bvh(path);
+    const Bvh bvh = read_mocap(path);
     const JointMap* m = detect_joint_map(bvh);
     std::printf("%s: %zu joints, %d channels, %d frames, %.3f s at %.2f fps, rig: %s\n", path.c_str(),
                 bvh.joints.size(), bvh.num_channels, bvh.num_frames(), bvh.num_frames() * bvh.frame_time, bvh.fps(),
@@ -70,7 +72,7 @@ int info(const cli::Parsed& args) {
 
 int retarget_cmd(const cli::Parsed& args) {
     const std::string out = args.text("--out"), &path = args.positional()[0];
-    const Bvh bvh = read_bvh(path);
+    const Bvh bvh = read_mocap(path);
     const JointMap map = map_for(args, bvh, path);
     RetargetOptions opt;
     opt.keep_source_size = args.flag("--keep-size");
@@ -95,7 +97,7 @@ int check(const cli::Parsed& args) {
     if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(dir))
-        if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+        if (e.is_regular_file() && is_mocap_file(e.path().string())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     struct Acc {
         int files = 0;
@@ -106,7 +108,7 @@ int check(const cli::Parsed& args) {
     std::map<std::string, Acc> acc;
     int worst = 0;
     for (const auto& f : files) {
-        const Bvh bvh = read_bvh(f.string());
+        const Bvh bvh = read_mocap(f.string());
         const JointMap* m = detect_joint_map(bvh);
         if (!m) {
             std::printf("skip %s: no built-in rig fits\n", f.string().c_str());
@@ -152,5 +154,5 @@ int run_bvh(const cli::Parsed& args) {
     if (sub == "retarget") return retarget_cmd(args);
     return check(args);  // parse() accepts only the subcommands of kSpec
 }
-INTENTBODY_COMMAND("inspect, retarget and check BVH motion files", kSpec, run_bvh);
+INTENTBODY_COMMAND("inspect, retarget and check motion files (BVH, ASF/AMC)", kSpec, run_bvh);
 }  // namespace

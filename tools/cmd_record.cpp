@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cli.h"
+#include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/dataset.h"
 #include "estimator/recording.h"
@@ -48,7 +49,7 @@ int run_record(const cli::Parsed& args) {
     if (args.given("--joint-map")) {
         JointMap map = read_joint_map(args.text("--joint-map"));
         map.unit_to_m = args.number("--units");
-        const Bvh bvh = read_bvh(target);
+        const Bvh bvh = read_mocap(target);
         check_joint_map(map, bvh, target);
         clip = retarget(bvh, map);
     } else {
