@@ -203,9 +203,10 @@ TEST(Features, OrientationSetAndNonFinite) {
     float f[42];
     TrackingSample s = sample_at(0, Eigen::Quaternionf::Identity());
     s.left.position.x() = NAN;
+    s.left.orientation = grip_from_wrist(Eigen::Quaternionf::Identity(), true);
     fb.push(s, f);
     for (float v : f) EXPECT_TRUE(std::isfinite(v));
-    EXPECT_NEAR(f[30], 1.f, 1e-6);  // identity: first column (1, 0, 0)
+    EXPECT_NEAR(f[30], 1.f, 1e-6);  // the grip of a wrist in the T-pose: first column (1, 0, 0)
     meta.feature_set = "paper99";
     EXPECT_THROW(FeatureBuilder{meta}, std::invalid_argument);
 }
