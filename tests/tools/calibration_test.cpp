@@ -222,12 +222,12 @@ TEST(CalibrationConfig, UpdateKeepsEveryOtherKeyAndTheLayerReadsIt) {
     const Config c0 = parse_config(original, "orig", dir, &msgs_before);
     const Config c1 = load_config_file(path, &msgs_after);
     EXPECT_TRUE(msgs_after.empty()) << msgs_after.front();
-    EXPECT_DOUBLE_EQ(c1.user_height_m, 1.823);
+    EXPECT_FLOAT_EQ(c1.estimator.user_height_m, 1.823f);
     EXPECT_EQ(c1.model, c0.model);
-    EXPECT_EQ(c1.mode, c0.mode);
+    EXPECT_EQ(c1.estimator.seated, c0.estimator.seated);
     EXPECT_EQ(c1.extensions, c0.extensions);
-    EXPECT_EQ(c1.smoothing, c0.smoothing);
-    EXPECT_EQ(c1.foot_lock, c0.foot_lock);
+    EXPECT_EQ(c1.estimator.smoothing, c0.estimator.smoothing);
+    EXPECT_EQ(c1.estimator.foot_lock, c0.estimator.foot_lock);
     // No temporary file left behind.
     int files = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
