@@ -11,6 +11,7 @@
 
 #include "estimator/rotation.h"
 #include "estimator/text_util.h"
+#include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/dataset.h"
 #include "motion/retarget.h"
@@ -44,12 +45,13 @@ std::string safe(std::string s) {
     return s;
 }
 
-// Every take of the folder once, on the avatar at the target rate, cut into pieces of at most
+// Every take of the folder once (BVH or Acclaim .amc; a take both converted to BVH and raw is read
+// from the file that sorts first, the conversion), on the avatar at the target rate, cut into pieces of at most
 // `segment_s` that each start above the origin facing -Z, like the built-in motions.
 std::vector<Target> mocap_pieces(const SynthOptions& opt, SynthReport* rep) {
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(opt.mocap_dir))
-        if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+        if (e.is_regular_file() && is_mocap_file(e.path().string())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     std::set<std::string> seen;
     std::vector<Target> pieces;
@@ -58,7 +60,7 @@ std::vector<Target> mocap_pieces(const SynthOptions& opt, SynthReport* rep) {
             ++rep->duplicate_takes;
             continue;
         }
-        const Bvh bvh = read_bvh(f.string());
+        const Bvh bvh = read_mocap(f.string());
         const JointMap* map = detect_joint_map(bvh);
         if (!map) {
             if (opt.note) opt.note(f.string() + ": no built-in rig fits");
