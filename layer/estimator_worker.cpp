@@ -83,28 +83,14 @@ void EstimatorWorker::publish(const Snapshot& s, uint32_t flags) {
     p.newer = s;
     p.count = p.count < 2 ? p.count + 1 : 2;
     p.flags = flags;
-    uint64_t w[kWords] = {};
-    std::memcpy(w, &p, sizeof(Published));
-    const uint64_t seq = seq_.load(std::memory_order_relaxed);
-    seq_.store(seq + 1, std::memory_order_relaxed);  // odd: writing
-    std::atomic_thread_fence(std::memory_order_release);
-    for (size_t i = 0; i < kWords; ++i) words_[i].store(w[i], std::memory_order_relaxed);
-    seq_.store(seq + 2, std::memory_order_release);
+    published_.write(p, frames_.load(std::memory_order_relaxed));
     frames_.fetch_add(1, std::memory_order_relaxed);
 }
 
 bool EstimatorWorker::read_published(Published* out) const {
-    uint64_t w[kWords];
-    for (int attempt = 0; attempt < 1000; ++attempt) {
-        const uint64_t before = seq_.load(std::memory_order_acquire);
-        if (before & 1u) continue;
-        for (size_t i = 0; i < kWords; ++i) w[i] = words_[i].load(std::memory_order_relaxed);
-        std::atomic_thread_fence(std::memory_order_acquire);
-        if (seq_.load(std::memory_order_relaxed) == before) {
-            std::memcpy(out, w, sizeof(Published));
-            return true;
-        }
-    }
+    uint64_t version = 0;
+    for (int attempt = 0; attempt < 1000; ++attempt)
+        if (published_.try_read(out, &version)) return true;
     *out = Published{};  // the writer never holds the lock this long; treat as "no frame"
     return false;
 }
@@ -209,9 +195,8 @@ void EstimatorWorker::run() {
                 (input_.read(cursor, &first) && input_.latest(&last) && last.t - first.t > opt_.max_backlog_s)) {
                 const uint64_t keep = std::min<uint64_t>(n - cursor, 4);
                 skipped_.fetch_add(n - keep - cursor, std::memory_order_relaxed);
-                if (skip_log.allow())
-                    IB_WARN("body tracking: estimator behind, skipped %llu input samples",
-                            static_cast<unsigned long long>(n - keep - cursor));
+                IB_LOG_LIMITED(skip_log, LogLevel::Warn, "body tracking: estimator behind, skipped %llu input samples",
+                               static_cast<unsigned long long>(n - keep - cursor));
                 cursor = n - keep;
             }
             for (; cursor < n; ++cursor) {

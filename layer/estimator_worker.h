@@ -22,6 +22,7 @@
 #include "estimator/network.h"
 #include "estimator/skeleton.h"
 #include "layer/joint_map.h"
+#include "layer/seqlock.h"
 #include "layer/tracking_buffer.h"
 
 namespace intentbody::layer {
@@ -112,10 +113,7 @@ private:
     std::atomic<const BodyRig*> rig_{nullptr};
     std::array<std::unique_ptr<BodyRig>, kMaxRigs> rigs_;  // keeps every published rig alive
     std::array<std::atomic<const BodyRig*>, kMaxRigs> by_generation_{};
-    // Seqlock over the published frames, stored as words so racing reads are not data races.
-    static constexpr size_t kWords = (sizeof(Published) + 7) / 8;
-    std::atomic<uint64_t> seq_{0};
-    std::array<std::atomic<uint64_t>, kWords> words_{};
+    Seqlock<Published> published_;  // version = frames published before it
     std::atomic<uint32_t> last_flags_{0};
     std::atomic<double> last_input_t_{0.0};
     std::atomic<uint64_t> consumed_{0};

@@ -2,7 +2,6 @@
 #pragma once
 #include <openxr/openxr.h>
 
-#include <atomic>
 #include <exception>
 #include <new>
 
@@ -30,20 +29,17 @@ XrResult guarded(const char* function, F&& body) noexcept {
 
 // Logs "function: why" and returns `result`: one shape for every early error return. Use it as
 // IB_FAIL(result, function, why): each call site logs its first kFailLogLines occurrences and one
-// more saying it repeats, then none, so an app repeating a bad call every frame does not pay a log
-// line (a stderr write under a mutex) per frame.
+// more saying it repeats, then none (LogLimiter), so an app repeating a bad call every frame does
+// not pay a log line (a stderr write under a mutex) per frame.
 inline constexpr unsigned kFailLogLines = 3;
-inline XrResult fail(std::atomic<unsigned>& site_count, XrResult result, const char* function, const char* why) {
-    if (site_count.load(std::memory_order_relaxed) > kFailLogLines) return result;
-    const unsigned n = site_count.fetch_add(1, std::memory_order_relaxed);
-    if (n < kFailLogLines) IB_ERROR("%s: %s", function, why);
-    else if (n == kFailLogLines) IB_ERROR("%s: %s (repeated; not logged again)", function, why);
+inline XrResult fail(LogLimiter& site, XrResult result, const char* function, const char* why) {
+    IB_LOG_LIMITED(site, LogLevel::Error, "%s: %s", function, why);
     return result;
 }
 #define IB_FAIL(result, function, why)                                                                   \
     ([&]() -> XrResult {                                                                                 \
-        static std::atomic<unsigned> ib_fail_site_count{0};                                              \
-        return ::intentbody::layer::fail(ib_fail_site_count, result, function, why);                            \
+        static ::intentbody::layer::LogLimiter ib_fail_site{::intentbody::layer::kFailLogLines};         \
+        return ::intentbody::layer::fail(ib_fail_site, result, function, why);                           \
     }())
 
 }  // namespace intentbody::layer

@@ -66,11 +66,4 @@ void log_line(LogLevel level, const char* fmt, ...) {
     }
 }
 
-bool LogLimiter::allow() {
-    const int left = left_.fetch_sub(1, std::memory_order_relaxed);
-    if (left > 0) return true;
-    if (left == 0) log_line(LogLevel::Warn, "(further lines of this kind suppressed)");
-    return false;
-}
-
 }  // namespace intentbody::layer

@@ -130,7 +130,8 @@ void Recorder::run() {
         // loses at most the samples of the last drain interval.
         if (!writer_.flush()) {
             static LogLimiter limiter(3);
-            if (limiter.allow()) IB_ERROR("recording %s: write failed (disk full?); samples are being lost", path_.c_str());
+            IB_LOG_LIMITED(limiter, LogLevel::Error, "recording %s: write failed (disk full?); samples are being lost",
+                           path_.c_str());
         }
         lock.lock();
     }

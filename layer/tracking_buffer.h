@@ -1,8 +1,7 @@
 // Single-producer ring of TrackingSamples. The app thread pushes (never blocks, never allocates);
 // any number of reader threads (the estimator worker, the recorder) read by sample index without
-// locks. Each slot carries a sequence number (seqlock): a reader that raced the producer, or
-// fell more than kCapacity samples behind, gets `false` instead of a torn sample. The payload is
-// atomic words, so the race itself is well defined (as the estimator worker's seqlock).
+// locks. Each slot is a Seqlock (seqlock.h) whose version is the sample index: a reader that raced
+// the producer, or fell more than kCapacity samples behind, gets `false` instead of a torn sample.
 #pragma once
 #include <array>
 #include <atomic>
@@ -11,6 +10,7 @@
 #include <type_traits>
 
 #include "estimator/tracking.h"
+#include "layer/seqlock.h"
 
 namespace intentbody::layer {
 
@@ -21,14 +21,7 @@ public:
     // Producer (app thread) only.
     void push(const TrackingSample& s) {
         const uint64_t i = count_.load(std::memory_order_relaxed);
-        Slot& slot = slots_[i % kCapacity];
-        slot.seq.store(2 * i + 1, std::memory_order_relaxed);  // odd: being written
-        std::atomic_thread_fence(std::memory_order_release);
-        const Packed p = pack(s);
-        uint64_t w[kWords];
-        std::memcpy(w, &p, sizeof p);
-        for (size_t k = 0; k < kWords; ++k) slot.words[k].store(w[k], std::memory_order_relaxed);
-        slot.seq.store(2 * i + 2, std::memory_order_release);
+        slots_[i % kCapacity].write(pack(s), i);
         count_.store(i + 1, std::memory_order_release);
     }
 
@@ -38,15 +31,9 @@ public:
     // Copies sample `index`; false if it is not written yet or was overwritten meanwhile.
     bool read(uint64_t index, TrackingSample* out) const {
         if (index >= count()) return false;
-        const Slot& slot = slots_[index % kCapacity];
-        const uint64_t before = slot.seq.load(std::memory_order_acquire);
-        if (before != 2 * index + 2) return false;
-        uint64_t w[kWords];
-        for (size_t k = 0; k < kWords; ++k) w[k] = slot.words[k].load(std::memory_order_relaxed);
-        std::atomic_thread_fence(std::memory_order_acquire);
-        if (slot.seq.load(std::memory_order_relaxed) != before) return false;
         Packed p;
-        std::memcpy(&p, w, sizeof p);
+        uint64_t version = 0;
+        if (!slots_[index % kCapacity].try_read(&p, &version) || version != index) return false;
         *out = unpack(p);
         return true;
     }
@@ -58,14 +45,12 @@ public:
     }
 
 private:
-    // A slot holds the sample as relaxed atomic words (plain floats packed), so a reader racing the
-    // producer reads stale or mixed words, never a data race; the sequence check throws those away.
+    // A slot holds the sample as plain floats packed into the seqlock's words.
     struct Packed {
         double t;
         float v[3][7];  // head, left, right: position xyz, orientation xyzw
         uint32_t flags;
     };
-    static constexpr size_t kWords = sizeof(Packed) / sizeof(uint64_t);
     static_assert(sizeof(Packed) % sizeof(uint64_t) == 0 && std::is_trivially_copyable_v<Packed>);
     static Packed pack(const TrackingSample& s) {
         Packed p{};
@@ -92,11 +77,7 @@ private:
         s.flags = p.flags;
         return s;
     }
-    struct Slot {
-        std::atomic<uint64_t> seq{0};
-        std::array<std::atomic<uint64_t>, kWords> words{};
-    };
-    std::array<Slot, kCapacity> slots_{};
+    std::array<Seqlock<Packed>, kCapacity> slots_{};
     std::atomic<uint64_t> count_{0};
 };
 
