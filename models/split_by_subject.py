@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
-"""Marks the clips of a direct-mode mocap dataset made by `intentbody synth` by CMU subject:
-clips of the held-out subjects get group "heldout", the others "creator" (the group that trains);
+"""Marks the clips of a direct-mode mocap dataset made by `intentbody synth` by CMU subject or
+HDM05 actor: clips of the held-out subjects get group "heldout", the others "creator" (the group
+that trains). --heldout takes CMU subject numbers and HDM05 actor names (bd, bk, dg, mm, tr; the
+actor of hdm05_asfamc_mm_HDM_mm_squat3Reps_011_120_s0 is mm), mixed as wanted: `--heldout mm,tr`
+is HDM05's own test split, `--heldout 8,14` a CMU fold (HDM05 clips then train);
 spliced clips (pieces of two random takes, possibly of a held-out subject) are dropped, and so
 are arm swaps (`synth --arm-swaps`: one take's body with another's arms) unless both takes are of
 training subjects, so no held-out subject's motion reaches training. Rewrites DIR/dataset.json in
@@ -19,11 +22,29 @@ import re
 
 
 SUBJECT = r"cmu_(?:cc3_|amc2bvh_)?(\d+)_"
+ACTOR = r"hdm05_(?:asfamc_|amc2bvh_)([a-z]{2})_"  # hdm05_asfamc_mm_HDM_mm_..., hdm05_amc2bvh_bd_HDM_bd_...
 
 
 def subject(name):
+    """The CMU subject (an int) or the HDM05 actor (a str) of a clip, None for neither."""
     m = re.search(SUBJECT, name)
-    return int(m.group(1)) if m else None
+    if m:
+        return int(m.group(1))
+    m = re.search(ACTOR, name)
+    return m.group(1) if m else None
+
+
+def subjects(name):
+    """Every CMU subject and HDM05 actor named in a clip's name (both takes of an arm swap)."""
+    return {int(s) for s in re.findall(SUBJECT, name)} | set(re.findall(ACTOR, name))
+
+
+def held_subject(s):
+    if s.isdigit():
+        return int(s)
+    if re.fullmatch(r"[a-z]{2}", s):
+        return s
+    raise ValueError(s)
 
 
 def main():
@@ -34,18 +55,25 @@ def main():
     a = ap.parse_args()
     if not 0 < a.train_fraction <= 1:
         ap.error("--train-fraction is %g, expected a number in (0, 1]" % a.train_fraction)
-    held = {int(s) for s in a.heldout.split(",")}
+    try:
+        held = {held_subject(s) for s in a.heldout.split(",")}
+    except ValueError as e:
+        ap.error("--heldout has '%s', expected CMU subject numbers or HDM05 actor names (bd, bk, dg, mm, tr)"
+                 % e)
     path = a.dir + "/dataset.json"
     d = json.load(open(path))
-    training = sorted({subject(e["name"]) for e in d["clips"]} - held - {None})
-    random.Random(0).shuffle(training)
-    dropped = set(training[math.ceil(a.train_fraction * len(training)):])
+    every = {subject(e["name"]) for e in d["clips"]} - held - {None}
+    dropped = set()
+    for kind in (int, str):  # CMU subjects, then HDM05 actors: each source's fraction on its own
+        training = sorted(s for s in every if isinstance(s, kind))
+        random.Random(0).shuffle(training)
+        dropped |= set(training[math.ceil(a.train_fraction * len(training)):])
     kept, count = [], collections.Counter()
     for e in d["clips"]:
         if "splice" in e["name"]:
             continue
         if "armswap_" in e["name"]:
-            if (held | dropped) & {int(s) for s in re.findall(SUBJECT, e["name"])}:
+            if (held | dropped) & subjects(e["name"]):
                 continue
             e["group"] = "creator"
             count["creator (arm swaps)"] += 1
@@ -59,8 +87,13 @@ def main():
         kept.append(e)
     d["clips"] = kept
     json.dump(d, open(path, "w"), indent=1)
-    print("%s: %d clips, %s; held-out subjects %s%s" % (path, len(kept), dict(count), sorted(held),
-                                                       "; dropped subjects %s" % sorted(dropped) if dropped else ""))
+    print("%s: %d clips, %s; held-out subjects %s%s" % (path, len(kept), dict(count), ordered(held),
+                                                       "; dropped subjects %s" % ordered(dropped) if dropped else ""))
+
+
+def ordered(subjects):
+    """CMU subjects in order, then HDM05 actors (sorted() alone cannot compare an int with a str)."""
+    return sorted(s for s in subjects if isinstance(s, int)) + sorted(s for s in subjects if isinstance(s, str))
 
 
 if __name__ == "__main__":
