@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "layer/api.h"
-#include "layer/guard.h"
-#include "layer/input.h"
+#include "layer/entry_point.h"
+#include "layer/actions.h"
 #include "layer/instance.h"
 #include "layer/session.h"
 

@@ -1,4 +1,5 @@
-// What the layer is to the app: the extensions it implements and the functions it intercepts.
+// What the layer is to the loader and the app: its name, the extensions it implements and the
+// functions it intercepts.
 // Everything that needs these names derives them from this file: the config's allowed extension
 // names and their default (config.h, config.cpp), the extension filter at instance creation and
 // xrEnumerateInstanceExtensionProperties (instance.cpp), the system-properties structs the layer
@@ -14,6 +15,9 @@
 #include "xr/body_tracking_ext.h"
 
 namespace intentbody::layer {
+
+// The layer's name in its manifest, checked at negotiation and instance creation.
+inline constexpr const char* kLayerName = "XR_APILAYER_INTENTBODY_full_body";
 
 struct LayerExtension {
     const char* name;

@@ -3,8 +3,9 @@
 // skeletonGenerationId this session has handed out, as the spec requires.
 #include "layer/api.h"
 #include "xr/body_tracking_ext.h"
-#include "layer/body_tracking_session.h"
-#include "layer/guard.h"
+#include "layer/body_placement.h"
+#include "layer/body_trackers.h"
+#include "layer/entry_point.h"
 #include "layer/instance.h"
 #include "layer/session.h"
 

@@ -1,8 +1,8 @@
 // xrWaitFrame: remembers the predicted display time, and tracks head and hands for apps that
 // never sync actions (for the others, sampling happens in their xrSyncActions).
 #include "layer/api.h"
-#include "layer/guard.h"
-#include "layer/input.h"
+#include "layer/entry_point.h"
+#include "layer/actions.h"
 #include "layer/instance.h"
 #include "layer/session.h"
 

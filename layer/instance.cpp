@@ -6,7 +6,7 @@
 #include <string>
 
 #include "layer/api.h"
-#include "layer/guard.h"
+#include "layer/entry_point.h"
 #include "xr/loader_interfaces.h"
 #include "layer/platform.h"
 #include "layer/session.h"

@@ -53,7 +53,4 @@ InstanceState* first_instance();
 // Session lookup across instances; nullptr for sessions the layer has no state for.
 SessionState* find_session(XrSession session);
 
-// Creates the layer's action set and grip action once per instance. False on failure (logged).
-bool ensure_layer_actions(InstanceState& inst);
-
 }  // namespace intentbody::layer

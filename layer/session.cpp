@@ -6,8 +6,9 @@
 #include <vector>
 
 #include "layer/api.h"
-#include "layer/body_tracking_session.h"
-#include "layer/guard.h"
+#include "layer/actions.h"
+#include "layer/body_trackers.h"
+#include "layer/entry_point.h"
 #include "layer/instance.h"
 #include "layer/recorder.h"
 

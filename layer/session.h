@@ -42,7 +42,7 @@ struct SessionState {
     TrackingBuffer buffer;             // single producer: the app thread
     std::unique_ptr<Recorder> recorder;
 
-    // Body-tracking state (body_tracking_session.h): created and destroyed with this state.
+    // Body-tracking state (body_trackers.h): created and destroyed with this state.
     std::unique_ptr<SessionBody> body_tracking;
 
     SessionState();

@@ -1,7 +1,7 @@
 // What the body-tracking endpoints (body_tracking_fb.cpp, body_tracking_htc.cpp) share: the
-// per-session body (the estimator worker, started when the first tracker is created), the
-// registry of live trackers (handles are never-reused ids, so a destroyed handle is recognised),
-// and the placement of the avatar in the app's base space.
+// per-session body (the estimator worker, created with the first tracker) and the registry of
+// live trackers (handles are never-reused ids, so a destroyed handle is recognised). Where the
+// body is placed in the app's spaces: body_placement.h.
 #pragma once
 #include <openxr/openxr.h>
 
@@ -51,24 +51,6 @@ uint64_t create_tracker(SessionState& s, TrackerApi api, JointSet set);
 BodyTracker* find_tracker(uint64_t id, TrackerApi api);
 bool destroy_tracker(uint64_t id, TrackerApi api);
 
-// The avatar's joints of one tracker at `time`, in `app_space`. Returns an XrResult for the
-// space lookup (errors the app must see: XR_ERROR_HANDLE_INVALID, XR_ERROR_TIME_INVALID, ...);
-// *out_active false when there is no usable body (no frame yet, model missing, head lost, the
-// spaces not locatable). Per-frame: no allocation, no lock.
-struct LocatedBody {
-    bool active = false;
-    float confidence = 0.f;
-    XrTime time = 0;
-    uint32_t generation = 1;
-    int count = 0;
-    std::array<XrPosef, kMaxSetJoints> poses;
-};
-XrResult locate_body(const BodyTracker& tracker, XrSpace app_space, XrTime time, LocatedBody* out);
-
-// The tracker's T-pose skeleton joint poses: in the body frame (app_space == XR_NULL_HANDLE), or
-// placed at the body's current root in `app_space` (HTC); of skeleton `generation`, 0 = the current
-// one (HTC asks for the generation it was given). `out` holds the set's joint count.
-XrResult skeleton_poses(const BodyTracker& tracker, XrSpace app_space, uint32_t generation, XrPosef* out);
 const JointMap& tracker_map(const BodyTracker& tracker);
 
 // HTC skeleton generations: noted when xrLocateBodyJointsHTC returns one, checked by

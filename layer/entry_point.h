@@ -1,4 +1,5 @@
-// Every XRAPI_CALL body runs through guarded(): no exception ever crosses into the app.
+// What every entry point uses: guarded() runs each XRAPI_CALL body, so no exception ever crosses
+// into the app; IB_FAIL is the one shape of an early error return.
 #pragma once
 #include <openxr/openxr.h>
 
@@ -8,8 +9,6 @@
 #include "layer/log.h"
 
 namespace intentbody::layer {
-
-inline constexpr const char* kLayerName = "XR_APILAYER_INTENTBODY_full_body";
 
 template <typename F>
 XrResult guarded(const char* function, F&& body) noexcept {
