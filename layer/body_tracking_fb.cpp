@@ -21,21 +21,19 @@ XrResult XRAPI_CALL layer_xrCreateBodyTrackerFB(XrSession session, const XrBodyT
                                                 XrBodyTrackerFB* out_tracker) {
     return guarded("xrCreateBodyTrackerFB", [&]() -> XrResult {
         SessionState* s = find_session(session);
-        if (!s) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrCreateBodyTrackerFB", "unknown session");
+        if (!s) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "unknown session");
         if (!info || info->type != XR_TYPE_BODY_TRACKER_CREATE_INFO_FB)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerFB",
-                        "createInfo is null or its type is not XR_TYPE_BODY_TRACKER_CREATE_INFO_FB");
-        if (!out_tracker) return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerFB", "bodyTracker is null");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "createInfo is null or its type is not XR_TYPE_BODY_TRACKER_CREATE_INFO_FB");
+        if (!out_tracker) return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "bodyTracker is null");
         JointSet set;
         if (info->bodyJointSet == XR_BODY_JOINT_SET_DEFAULT_FB) {
             set = JointSet::kFB;
         } else if (info->bodyJointSet == XR_BODY_JOINT_SET_FULL_BODY_META) {
             if (!layer_serves(*s, kMeta))
-                return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerFB",
-                            "XR_BODY_JOINT_SET_FULL_BODY_META needs XR_META_body_tracking_full_body enabled");
+                return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "XR_BODY_JOINT_SET_FULL_BODY_META needs XR_META_body_tracking_full_body enabled");
             set = JointSet::kMetaFullBody;
         } else {
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerFB", "bodyJointSet is not a valid XrBodyJointSetFB");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "bodyJointSet is not a valid XrBodyJointSetFB");
         }
         const uint64_t id = create_tracker(*s, TrackerApi::kFB, set);
         if (!id) return XR_ERROR_LIMIT_REACHED;
@@ -48,7 +46,7 @@ XrResult XRAPI_CALL layer_xrCreateBodyTrackerFB(XrSession session, const XrBodyT
 XrResult XRAPI_CALL layer_xrDestroyBodyTrackerFB(XrBodyTrackerFB tracker) {
     return guarded("xrDestroyBodyTrackerFB", [&]() -> XrResult {
         if (!destroy_tracker(handle_id(tracker), TrackerApi::kFB))
-            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrDestroyBodyTrackerFB", "bodyTracker is null or already destroyed");
+            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "bodyTracker is null or already destroyed");
         return XR_SUCCESS;
     });
 }
@@ -57,20 +55,17 @@ XrResult XRAPI_CALL layer_xrLocateBodyJointsFB(XrBodyTrackerFB handle, const XrB
                                                XrBodyJointLocationsFB* locations) {
     return guarded("xrLocateBodyJointsFB", [&]() -> XrResult {
         const BodyTracker* t = find_tracker(handle_id(handle), TrackerApi::kFB);
-        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrLocateBodyJointsFB", "bodyTracker is null or destroyed");
+        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "bodyTracker is null or destroyed");
         if (!info || info->type != XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsFB",
-                        "locateInfo is null or its type is not XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "locateInfo is null or its type is not XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB");
         if (!locations || locations->type != XR_TYPE_BODY_JOINT_LOCATIONS_FB)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsFB",
-                        "locations is null or its type is not XR_TYPE_BODY_JOINT_LOCATIONS_FB");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "locations is null or its type is not XR_TYPE_BODY_JOINT_LOCATIONS_FB");
         const uint32_t n = uint32_t(joint_count(t->set));
         if (locations->jointCount != n || !locations->jointLocations)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsFB",
-                        "jointCount does not match the tracker's joint set, or jointLocations is null");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "jointCount does not match the tracker's joint set, or jointLocations is null");
         if (info->baseSpace == XR_NULL_HANDLE)
-            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrLocateBodyJointsFB", "baseSpace is XR_NULL_HANDLE");
-        if (info->time <= 0) return IB_FAIL(XR_ERROR_TIME_INVALID, "xrLocateBodyJointsFB", "time is not a valid XrTime");
+            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "baseSpace is XR_NULL_HANDLE");
+        if (info->time <= 0) return IB_FAIL(XR_ERROR_TIME_INVALID, "time is not a valid XrTime");
         LocatedBody body;
         const XrResult r = locate_body(*t, info->baseSpace, info->time, &body);
         if (XR_FAILED(r)) return r;
@@ -91,14 +86,12 @@ XrResult XRAPI_CALL layer_xrLocateBodyJointsFB(XrBodyTrackerFB handle, const XrB
 XrResult XRAPI_CALL layer_xrGetBodySkeletonFB(XrBodyTrackerFB handle, XrBodySkeletonFB* skeleton) {
     return guarded("xrGetBodySkeletonFB", [&]() -> XrResult {
         const BodyTracker* t = find_tracker(handle_id(handle), TrackerApi::kFB);
-        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrGetBodySkeletonFB", "bodyTracker is null or destroyed");
+        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "bodyTracker is null or destroyed");
         if (!skeleton || skeleton->type != XR_TYPE_BODY_SKELETON_FB)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonFB",
-                        "skeleton is null or its type is not XR_TYPE_BODY_SKELETON_FB");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "skeleton is null or its type is not XR_TYPE_BODY_SKELETON_FB");
         const uint32_t n = uint32_t(joint_count(t->set));
         if (skeleton->jointCount != n || !skeleton->joints)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonFB",
-                        "jointCount does not match the tracker's joint set, or joints is null");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "jointCount does not match the tracker's joint set, or joints is null");
         std::array<XrPosef, kMaxSetJoints> poses;
         const XrResult r = skeleton_poses(*t, XR_NULL_HANDLE, 0, poses.data());
         if (XR_FAILED(r)) return r;

@@ -14,13 +14,12 @@ XrResult XRAPI_CALL layer_xrCreateBodyTrackerHTC(XrSession session, const XrBody
                                                  XrBodyTrackerHTC* out_tracker) {
     return guarded("xrCreateBodyTrackerHTC", [&]() -> XrResult {
         SessionState* s = find_session(session);
-        if (!s) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrCreateBodyTrackerHTC", "unknown session");
+        if (!s) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "unknown session");
         if (!info || info->type != XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerHTC",
-                        "createInfo is null or its type is not XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC");
-        if (!out_tracker) return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerHTC", "bodyTracker is null");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "createInfo is null or its type is not XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC");
+        if (!out_tracker) return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "bodyTracker is null");
         if (info->bodyJointSet != XR_BODY_JOINT_SET_FULL_HTC)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrCreateBodyTrackerHTC", "bodyJointSet is not XR_BODY_JOINT_SET_FULL_HTC");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "bodyJointSet is not XR_BODY_JOINT_SET_FULL_HTC");
         const uint64_t id = create_tracker(*s, TrackerApi::kHTC, JointSet::kHTC);
         if (!id) return XR_ERROR_LIMIT_REACHED;
         *out_tracker = as_handle<XrBodyTrackerHTC>(id);
@@ -32,7 +31,7 @@ XrResult XRAPI_CALL layer_xrCreateBodyTrackerHTC(XrSession session, const XrBody
 XrResult XRAPI_CALL layer_xrDestroyBodyTrackerHTC(XrBodyTrackerHTC tracker) {
     return guarded("xrDestroyBodyTrackerHTC", [&]() -> XrResult {
         if (!destroy_tracker(handle_id(tracker), TrackerApi::kHTC))
-            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrDestroyBodyTrackerHTC", "bodyTracker is null or already destroyed");
+            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "bodyTracker is null or already destroyed");
         return XR_SUCCESS;
     });
 }
@@ -41,19 +40,16 @@ XrResult XRAPI_CALL layer_xrLocateBodyJointsHTC(XrBodyTrackerHTC handle, const X
                                                 XrBodyJointLocationsHTC* locations) {
     return guarded("xrLocateBodyJointsHTC", [&]() -> XrResult {
         BodyTracker* t = find_tracker(handle_id(handle), TrackerApi::kHTC);
-        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrLocateBodyJointsHTC", "bodyTracker is null or destroyed");
+        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "bodyTracker is null or destroyed");
         if (!info || info->type != XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsHTC",
-                        "locateInfo is null or its type is not XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "locateInfo is null or its type is not XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC");
         if (!locations || locations->type != XR_TYPE_BODY_JOINT_LOCATIONS_HTC)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsHTC",
-                        "locations is null or its type is not XR_TYPE_BODY_JOINT_LOCATIONS_HTC");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "locations is null or its type is not XR_TYPE_BODY_JOINT_LOCATIONS_HTC");
         if (locations->jointLocationCount != XR_BODY_JOINT_COUNT_HTC || !locations->jointLocations)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrLocateBodyJointsHTC",
-                        "jointLocationCount is not XR_BODY_JOINT_COUNT_HTC (26), or jointLocations is null");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "jointLocationCount is not XR_BODY_JOINT_COUNT_HTC (26), or jointLocations is null");
         if (info->baseSpace == XR_NULL_HANDLE)
-            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrLocateBodyJointsHTC", "baseSpace is XR_NULL_HANDLE");
-        if (info->time <= 0) return IB_FAIL(XR_ERROR_TIME_INVALID, "xrLocateBodyJointsHTC", "time is not a valid XrTime");
+            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "baseSpace is XR_NULL_HANDLE");
+        if (info->time <= 0) return IB_FAIL(XR_ERROR_TIME_INVALID, "time is not a valid XrTime");
         LocatedBody body;
         const XrResult r = locate_body(*t, info->baseSpace, info->time, &body);
         if (XR_FAILED(r)) return r;
@@ -77,18 +73,15 @@ XrResult XRAPI_CALL layer_xrGetBodySkeletonHTC(XrBodyTrackerHTC handle, XrSpace 
                                                XrBodySkeletonHTC* skeleton) {
     return guarded("xrGetBodySkeletonHTC", [&]() -> XrResult {
         const BodyTracker* t = find_tracker(handle_id(handle), TrackerApi::kHTC);
-        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrGetBodySkeletonHTC", "bodyTracker is null or destroyed");
+        if (!t) return IB_FAIL(XR_ERROR_HANDLE_INVALID, "bodyTracker is null or destroyed");
         if (base_space == XR_NULL_HANDLE)
-            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "xrGetBodySkeletonHTC", "baseSpace is XR_NULL_HANDLE");
+            return IB_FAIL(XR_ERROR_HANDLE_INVALID, "baseSpace is XR_NULL_HANDLE");
         if (!skeleton || skeleton->type != XR_TYPE_BODY_SKELETON_HTC)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
-                        "skeleton is null or its type is not XR_TYPE_BODY_SKELETON_HTC");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "skeleton is null or its type is not XR_TYPE_BODY_SKELETON_HTC");
         if (skeleton->jointCount != XR_BODY_JOINT_COUNT_HTC || !skeleton->joints)
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
-                        "jointCount is not XR_BODY_JOINT_COUNT_HTC (26), or joints is null");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "jointCount is not XR_BODY_JOINT_COUNT_HTC (26), or joints is null");
         if (!generation_returned(*t, generation))
-            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "xrGetBodySkeletonHTC",
-                        "skeletonGenerationId was not returned by xrLocateBodyJointsHTC in this session");
+            return IB_FAIL(XR_ERROR_VALIDATION_FAILURE, "skeletonGenerationId was not returned by xrLocateBodyJointsHTC in this session");
         std::array<XrPosef, kMaxSetJoints> poses;
         const XrResult r = skeleton_poses(*t, base_space, generation, poses.data());
         if (XR_FAILED(r)) return r;

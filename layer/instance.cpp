@@ -97,8 +97,7 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
                                                    XrInstance* out_instance) {
     return guarded("xrCreateApiLayerInstance", [&]() -> XrResult {
         if (!check_create_info(li))
-            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrCreateApiLayerInstance",
-                        "the loader's XrApiLayerCreateInfo/XrApiLayerNextInfo is malformed or not for this layer");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "the loader's XrApiLayerCreateInfo/XrApiLayerNextInfo is malformed or not for this layer");
         if (!info || !out_instance) return XR_ERROR_VALIDATION_FAILURE;
         std::vector<std::string> messages;
         auto state = std::make_unique<InstanceState>();
@@ -289,19 +288,17 @@ INTENTBODY_EXPORT XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const X
         if (!loaderInfo || loaderInfo->structType != XR_LOADER_INTERFACE_STRUCT_LOADER_INFO ||
             loaderInfo->structVersion != XR_LOADER_INFO_STRUCT_VERSION ||
             loaderInfo->structSize != sizeof(XrNegotiateLoaderInfo))
-            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface", "malformed XrNegotiateLoaderInfo");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "malformed XrNegotiateLoaderInfo");
         if (!request || request->structType != XR_LOADER_INTERFACE_STRUCT_API_LAYER_REQUEST ||
             request->structVersion != XR_API_LAYER_INFO_STRUCT_VERSION ||
             request->structSize != sizeof(XrNegotiateApiLayerRequest))
-            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface",
-                        "malformed XrNegotiateApiLayerRequest");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "malformed XrNegotiateApiLayerRequest");
         if (!layerName || std::strcmp(layerName, kLayerName) != 0)
-            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface", "asked for another layer's name");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "asked for another layer's name");
         if (loaderInfo->minInterfaceVersion > XR_CURRENT_LOADER_API_LAYER_VERSION ||
             loaderInfo->maxInterfaceVersion < XR_CURRENT_LOADER_API_LAYER_VERSION ||
             loaderInfo->minApiVersion > XR_CURRENT_API_VERSION || loaderInfo->maxApiVersion < XR_MAKE_VERSION(1, 0, 0))
-            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "xrNegotiateLoaderApiLayerInterface",
-                        "no interface/API version in common with the loader");
+            return IB_FAIL(XR_ERROR_INITIALIZATION_FAILED, "no interface/API version in common with the loader");
         request->layerInterfaceVersion = XR_CURRENT_LOADER_API_LAYER_VERSION;
         request->layerApiVersion = XR_CURRENT_API_VERSION;
         request->getInstanceProcAddr = layer_xrGetInstanceProcAddr;
