@@ -75,9 +75,11 @@ XrResult XRAPI_CALL layer_xrSuggestInteractionProfileBindings(XrInstance instanc
         InstanceState* inst = find_instance(instance);
         if (!inst) return XR_ERROR_HANDLE_INVALID;
         auto& down = inst->next.xrSuggestInteractionProfileBindings;
+        // Verify as the runtime would before changing the call: a call the runtime must refuse
+        // (no bindings included) goes down unchanged, so the app gets the runtime's own answer.
         if (!sb || sb->type != XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING || !ensure_layer_actions(*inst) ||
-            (sb->countSuggestedBindings > 0 && !sb->suggestedBindings))
-            return down(instance, sb);  // the runtime reports the app's error
+            sb->countSuggestedBindings == 0 || !sb->suggestedBindings)
+            return down(instance, sb);
         std::vector<XrActionSuggestedBinding> merged(sb->suggestedBindings,
                                                      sb->suggestedBindings + sb->countSuggestedBindings);
         XrActionSuggestedBinding ours[2];
@@ -107,8 +109,10 @@ XrResult XRAPI_CALL layer_xrAttachSessionActionSets(XrSession session, const XrS
         InstanceState* inst = s ? s->instance : first_instance();
         if (!inst) return XR_ERROR_HANDLE_INVALID;
         auto& down = inst->next.xrAttachSessionActionSets;
+        // As for suggestions: an attach the runtime must refuse (no sets) goes down unchanged and
+        // does not count as the session's attach.
         if (!s || !info || info->type != XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO || inst->action_set == XR_NULL_HANDLE ||
-            (info->countActionSets > 0 && !info->actionSets))
+            info->countActionSets == 0 || !info->actionSets)
             return down(session, info);
         if (s->attached) {
             IB_ERROR("the app attaches action sets after the layer attached its own (the app did not attach within "

@@ -1,6 +1,6 @@
 // The layer's per-frame path (xrWaitFrame, xrSyncActions, sampling, the tracking buffer) must not
 // allocate: the layer is driven in-process through its negotiated entry points on top of a fake
-// next layer, with a counting global allocator. Also checks that NaN poses from the runtime
+// next layer, counting the app thread's allocations (tests/support/heap_counter.h). Also checks that NaN poses from the runtime
 // never reach the tracking buffer.
 #include <gtest/gtest.h>
 
@@ -26,18 +26,8 @@
 #include "xr/loader_interfaces.h"
 #include "layer/session.h"
 #include "training/random_model.h"
+#include "support/heap_counter.h"
 #include "support/process.h"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-void* operator new(std::size_t n) {
-    g_allocs.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -103,8 +93,13 @@ XrResult XRAPI_CALL f_create_action(XrActionSet, const XrActionCreateInfo*, XrAc
     *out = new_handle<XrAction>();
     return XR_SUCCESS;
 }
-XrResult XRAPI_CALL f_suggest(XrInstance, const XrInteractionProfileSuggestedBinding*) { return XR_SUCCESS; }
-XrResult XRAPI_CALL f_attach(XrSession, const XrSessionActionSetsAttachInfo*) { return XR_SUCCESS; }
+// Strict as the specification asks: no bindings, or no action sets, is a validation failure.
+XrResult XRAPI_CALL f_suggest(XrInstance, const XrInteractionProfileSuggestedBinding* sb) {
+    return sb->countSuggestedBindings == 0 || !sb->suggestedBindings ? XR_ERROR_VALIDATION_FAILURE : XR_SUCCESS;
+}
+XrResult XRAPI_CALL f_attach(XrSession, const XrSessionActionSetsAttachInfo* info) {
+    return info->countActionSets == 0 || !info->actionSets ? XR_ERROR_VALIDATION_FAILURE : XR_SUCCESS;
+}
 // What the layer passed down in its xrSyncActions calls (fixed storage: the hot path counts
 // allocations), and a runtime that refuses any call naming one given set (the layer's) when asked to.
 int g_sync_calls = 0;
@@ -236,9 +231,10 @@ TEST(LayerHotPath, FrameLoopDoesNotAllocateAndNeverRecordsNaN) {
         ASSERT_EQ(sync(session, &si), XR_SUCCESS);
     };
     for (int i = 0; i < 20; ++i) frame();  // warm-up: lazy set-up may allocate
-    const long before = g_allocs.load();
+    heap_counter::Region counting;  // the app's thread: the frame loop must not allocate
     for (int i = 0; i < 2000; ++i) frame();
-    const long allocs = g_allocs.load() - before;
+    counting.stop();
+    const long allocs = counting.allocations();
     std::printf("layer frame loop: %ld allocations over 2000 frames\n", allocs);
     EXPECT_EQ(allocs, 0);
     EXPECT_EQ(s->buffer.count(), 2020u);
@@ -452,6 +448,38 @@ TEST(LayerInProcess, NaNBaseSpaceLocationNeverReachesTheApp) {
 // xrSyncActions: the app's sets go down with the layer's set appended (the app's own array left
 // as it was) and the layer samples the tracking; if the runtime refuses that merged call, the
 // app's own call is made unchanged and its result is what the app gets.
+// The layer merges its bindings and set into the app's calls; a call the runtime must refuse
+// (conformance: countSuggestedBindings == 0, countActionSets == 0) must still be refused, and a
+// refused attach must not count as the session's (the app's later, valid attach succeeds).
+TEST(LayerInProcess, EmptySuggestionAndAttachAreRefusedAsWithoutTheLayer) {
+    InProcess l;
+    ASSERT_EQ(l.create_instance(R"({"log_level": "error"})"), XR_SUCCESS);
+    ASSERT_TRUE(l.create_session());
+    XrInteractionProfileSuggestedBinding sb{XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING};
+    sb.interactionProfile = 0x99;
+    XrActionSuggestedBinding one{reinterpret_cast<XrAction>(0x55), 0x98};
+    sb.suggestedBindings = &one;
+    sb.countSuggestedBindings = 0;
+    auto suggest = l.fn<PFN_xrSuggestInteractionProfileBindings>("xrSuggestInteractionProfileBindings");
+    EXPECT_EQ(suggest(l.inst, &sb), XR_ERROR_VALIDATION_FAILURE);
+    sb.countSuggestedBindings = 1;
+    EXPECT_EQ(suggest(l.inst, &sb), XR_SUCCESS);
+
+    intentbody::layer::SessionState* s = intentbody::layer::find_session(l.session);
+    auto attach = l.fn<PFN_xrAttachSessionActionSets>("xrAttachSessionActionSets");
+    XrActionSet app_set = reinterpret_cast<XrActionSet>(0x71);
+    XrSessionActionSetsAttachInfo ai{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
+    ai.actionSets = &app_set;
+    ai.countActionSets = 0;
+    EXPECT_EQ(attach(l.session, &ai), XR_ERROR_VALIDATION_FAILURE);
+    EXPECT_FALSE(s->attached);
+    EXPECT_FALSE(s->layer_set_attached);
+    ai.countActionSets = 1;
+    EXPECT_EQ(attach(l.session, &ai), XR_SUCCESS);
+    EXPECT_TRUE(s->attached);
+    EXPECT_TRUE(s->layer_set_attached);
+}
+
 TEST(LayerInProcess, SyncActionsAppendsTheLayerSetAndFallsBackToTheAppsOwnCall) {
     InProcess l;
     ASSERT_EQ(l.create_instance(R"({"log_level": "error"})"), XR_SUCCESS);
