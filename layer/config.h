@@ -19,7 +19,7 @@ struct Config {
     std::string model;                // model file (.safetensors); "" = none
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
     // "standing-direct": seated), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
-    // "int8": storage), "smoothing" (0 .. 1), "foot_lock"; the rest keep the estimator's defaults.
+    // "int8": storage), "smoothing" (0 .. 1), "foot_lock", "still_feet"; the rest keep the estimator's defaults.
     EstimatorOptions estimator{.user_height_m = 1.70f};
     // Body-tracking extensions the layer serves: names from layer/api.h kLayerExtensions, all by default.
     std::vector<std::string> extensions = layer_extension_names();

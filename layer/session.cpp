@@ -50,7 +50,8 @@ std::string recording_path(const std::string& path, int session_number) {
     if (session_number <= 1) return path;
     const auto dot = path.rfind('.');
     const auto slash = path.find_last_of("/\\");
-    const std::string suffix = "-" + std::to_string(session_number);
+    std::string suffix(1, '-');
+    suffix += std::to_string(session_number);  // (not "-" + ...: a GCC 12 -Wrestrict false positive)
     if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + suffix;
     return path.substr(0, dot) + suffix + path.substr(dot);
 }

@@ -3,7 +3,7 @@
 # the layer found as an implicit layer, against the mock runtime.
 
 intentbody_add_test(layer_unit_tests
-  SOURCES config_test.cpp recording_test.cpp tracking_buffer_test.cpp
+  SOURCES config_test.cpp recording_test.cpp tracking_buffer_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
           ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
           ${INTENTBODY_LAYER_SRC}/recorder.cpp
   LIBS IntentBody::estimator IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
@@ -23,7 +23,7 @@ intentbody_add_test(layer_worker_tests
 # The layer's entry points called in process with hand-built loader structs (no loader).
 file(GLOB INTENTBODY_LAYER_ALL_SOURCES CONFIGURE_DEPENDS ${INTENTBODY_LAYER_SRC}/*.cpp)
 intentbody_add_test(layer_hot_path_tests
-  SOURCES layer_hot_path_test.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
+  SOURCES layer_hot_path_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
   LIBS IntentBody::estimator IntentBody::training IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(layer_hot_path_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
 

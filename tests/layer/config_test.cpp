@@ -26,7 +26,7 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     const Config c = parse_config(R"({
         "record": "rec.csv", "log_level": "debug", "log_file": "logs/x.log", "model": "../models/m.safetensors",
         "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8", "foot_lock": false,
-        "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
+        "still_feet": false, "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
                                   "cfg.json", "/etc/ib", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
     EXPECT_EQ(c.record, "/etc/ib/rec.csv");
@@ -38,6 +38,8 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_FLOAT_EQ(c.estimator.smoothing, 0.25f);
     EXPECT_EQ(c.estimator.storage, intentbody::WeightStorage::kInt8);
     EXPECT_FALSE(c.estimator.foot_lock);
+    EXPECT_FALSE(c.estimator.still_feet);
+    EXPECT_TRUE(Config{}.estimator.still_feet);
     ASSERT_EQ(c.extensions.size(), 1u);
     EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
     EXPECT_TRUE(c.override_runtime_body_tracking);

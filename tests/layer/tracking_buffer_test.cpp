@@ -3,22 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
 #include "layer/tracking_buffer.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/heap_counter.h"
 
 using intentbody::layer::TrackingBuffer;
 using intentbody::TrackingSample;
@@ -90,11 +78,12 @@ TEST(TrackingBuffer, OverwrittenAndFutureSamplesAreRefused) {
 TEST(TrackingBuffer, PushDoesNotAllocate) {
     auto buf = std::make_unique<TrackingBuffer>();
     const TrackingSample s = sample(1);
-    const long before = g_allocations.load();
+    heap_counter::Region counting;
     for (int i = 0; i < 10000; ++i) buf->push(s);
     TrackingSample out;
     for (int i = 0; i < 100; ++i) buf->read(9999 - i, &out);
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    counting.stop();
+    EXPECT_EQ(counting.allocations(), 0);
 }
 
 }  // namespace
