@@ -15,8 +15,8 @@
 namespace intentbody {
 
 // No tracked point is this far (metres, on any axis) from the base space's origin: a position
-// beyond it is garbage from the runtime and is treated as untracked. (One finite 1e38 m headset
-// position used to overflow the standing-direct body fit and left every later frame NaN.) The
+// beyond it is garbage from the runtime and is treated as untracked (a finite 1e38 m headset
+// position would overflow the standing-direct body fit and leave every later frame NaN). The
 // estimator outputs no body beyond it either.
 inline constexpr float kMaxTrackedDistanceM = 1e4f;
 

@@ -214,9 +214,9 @@ bool finite_body(const BodyFrame& f) {
 }  // namespace
 
 TEST(Estimator, AbsurdTrackedPositionDoesNotPoisonLaterFrames) {
-    // One finite but absurd tracked position (a runtime's garbage) used to move the standing body
-    // by 3e38 m; the One-Euro filter's derivative then overflowed to NaN and stayed there, so
-    // every later frame was NaN (the layer's worker published nothing more).
+    // One finite but absurd tracked position (a runtime's garbage) must not move the standing body
+    // by 3e38 m: the One-Euro filter's derivative would overflow to NaN and stay there, so every
+    // later frame would be NaN (the layer's worker would publish nothing more).
     for (bool seated : {false, true})
         for (int part = 0; part < 3; ++part) {
             EstimatorOptions o;

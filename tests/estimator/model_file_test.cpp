@@ -261,8 +261,8 @@ TEST(ModelFileCorrupt, Skeleton) {
                  {"tensor pose.fc.weight", "expected shape [72, 8]"});
 }
 
-// A shape whose element count overflows size_t used to pass the byte-count check (the product
-// wrapped to a small number) and then sized a 2^66-element allocation: std::bad_alloc.
+// A shape whose element count overflows size_t must not pass the byte-count check (the product
+// wraps to a small number) and then size a 2^66-element allocation.
 TEST(ModelFileCorrupt, ShapeBeyondTheDataIsRefusedBeforeItOverflows) {
     expect_error(edited([](Parts& p) {
                      p.header["pose.lstm.weight_hh_l0"]["shape"] = {uint64_t(1) << 34, uint64_t(1) << 32};

@@ -599,9 +599,9 @@ TEST(LayerInProcess, RepeatedValidationErrorsAreLoggedAFewTimesOnly) {
     EXPECT_EQ(repeated, 1u) << text;
 }
 
-// The layer keeps state for 8 live instances. A 9th used to be created with no layer state, so
-// every later call on it (xrDestroyInstance too) was XR_ERROR_HANDLE_INVALID and the runtime's
-// instance leaked; now its creation is undone downstream and the app gets XR_ERROR_LIMIT_REACHED.
+// The layer keeps state for 8 live instances. A 9th without layer state would answer every later
+// call (xrDestroyInstance too) with XR_ERROR_HANDLE_INVALID and leak the runtime's instance: its
+// creation is undone downstream and the app gets XR_ERROR_LIMIT_REACHED.
 TEST(LayerInProcess, NinthLiveInstanceIsRefusedAndUndone) {
     std::vector<std::unique_ptr<InProcess>> live;
     for (int i = 0; i < 8; ++i) {
