@@ -52,6 +52,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/XrApiLayer_intentbody.json
 install(DIRECTORY ${INTENTBODY_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/intentbody/models
   FILES_MATCHING PATTERN "*.safetensors")
 file(RELATIVE_PATH INTENTBODY_INSTALLED_MODELS /prefix/${CMAKE_INSTALL_LIBDIR} /prefix/${CMAKE_INSTALL_DATADIR}/intentbody/models)
+# Where a config without "model" finds the mode's shipped model: beside the installed library
+# (relative to its folder), else in the source tree.
+target_compile_definitions(XrApiLayer_intentbody PRIVATE
+  INTENTBODY_INSTALLED_MODELS="${INTENTBODY_INSTALLED_MODELS}" INTENTBODY_SOURCE_MODELS="${INTENTBODY_SOURCE_DIR}/models")
 file(READ ${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json INTENTBODY_CONFIG_TEXT)
 string(REPLACE "\"../models/" "\"${INTENTBODY_INSTALLED_MODELS}/" INTENTBODY_CONFIG_TEXT "${INTENTBODY_CONFIG_TEXT}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/install/intentbody.json "${INTENTBODY_CONFIG_TEXT}")

@@ -9,6 +9,12 @@
 #ifndef INTENTBODY_DEFAULT_CONFIG
 #define INTENTBODY_DEFAULT_CONFIG ""
 #endif
+#ifndef INTENTBODY_INSTALLED_MODELS
+#define INTENTBODY_INSTALLED_MODELS ""
+#endif
+#ifndef INTENTBODY_SOURCE_MODELS
+#define INTENTBODY_SOURCE_MODELS ""
+#endif
 
 namespace intentbody::layer {
 namespace {
@@ -169,9 +175,33 @@ std::string find_config_path() {
     return {};
 }
 
+std::string shipped_model(bool seated, std::string* searched) {
+    const std::string file = seated ? "seated-intent.safetensors" : "standing-direct.safetensors";
+    std::vector<std::string> dirs;
+    const std::string lib = platform::this_library_path();
+    if (!lib.empty() && std::string(INTENTBODY_INSTALLED_MODELS).size())
+        dirs.push_back(platform::resolve_path(platform::directory_of(lib), INTENTBODY_INSTALLED_MODELS));
+    if (std::string(INTENTBODY_SOURCE_MODELS).size()) dirs.push_back(INTENTBODY_SOURCE_MODELS);
+    for (const std::string& d : dirs) {
+        const std::string p = platform::resolve_path(d, file);
+        if (searched) *searched += (searched->empty() ? "" : ", ") + p;
+        if (platform::file_exists(p)) return p;
+    }
+    return {};
+}
+
 Config load_layer_config(std::vector<std::string>* out_messages) {
     const std::string path = find_config_path();
     Config cfg = path.empty() ? Config{} : load_config_file(path, out_messages);
+    if (cfg.model.empty()) {  // the mode's shipped model, or a warning that says what to set
+        const char* mode = cfg.estimator.seated ? "seated-intent" : "standing-direct";
+        std::string searched;
+        cfg.model = shipped_model(cfg.estimator.seated, &searched);
+        if (out_messages && cfg.model.empty())  // found: the config line names the model used
+            out_messages->push_back(std::string("no \"model\" set and no shipped ") + mode + " model found (" +
+                                    (searched.empty() ? "no models folder known" : "looked for " + searched) +
+                                    "): bodies stay inactive; set \"model\" to a .safetensors file");
+    }
     if (auto rec = platform::get_env("INTENTBODY_RECORD"); rec && !rec->empty()) cfg.record = *rec;
     if (auto lvl = platform::get_env("INTENTBODY_LOG"); lvl && !lvl->empty()) {
         if (auto level = parse_log_level(*lvl)) cfg.log_level = *level;

@@ -8,7 +8,8 @@ intentbody_add_test(layer_unit_tests
           ${INTENTBODY_LAYER_SRC}/recorder.cpp
   LIBS IntentBody::estimator IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(layer_unit_tests PRIVATE
-  INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
+  INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json"
+  INTENTBODY_SOURCE_MODELS="${INTENTBODY_SOURCE_DIR}/models")
 
 intentbody_add_test(layer_joint_map_tests
   SOURCES joint_map_test.cpp ${INTENTBODY_LAYER_SRC}/joint_map.cpp

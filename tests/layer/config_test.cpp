@@ -143,6 +143,22 @@ TEST(LayerConfig, ShippedDefaultConfigIsClean) {
     EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
 }
 
+// A config that names no model gets the shipped model of its mode (issue 15: a standing-direct
+// config without "model" used to leave bodies inactive forever).
+TEST(LayerConfig, NoModelMeansTheModesShippedModel) {
+    const std::string dir = testing_support::make_temp_dir("config-no-model");
+    for (const char* mode : {"standing-direct", "seated-intent"}) {
+        testing_support::write_text(dir + "/c.json", std::string("{\"mode\": \"") + mode + "\"}");
+        setenv("INTENTBODY_CONFIG", (dir + "/c.json").c_str(), 1);
+        std::vector<std::string> msgs;
+        const Config c = intentbody::layer::load_layer_config(&msgs);
+        EXPECT_TRUE(msgs.empty()) << msgs.front();
+        EXPECT_EQ(std::filesystem::path(c.model).filename(), std::string(mode) + ".safetensors");
+        EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
+    }
+    unsetenv("INTENTBODY_CONFIG");
+}
+
 TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     const std::string dir = testing_support::make_temp_dir("config");
     testing_support::write_text(dir + "/c.json", R"({"record": "a.csv", "log_level": "warn"})");

@@ -456,7 +456,7 @@ TEST_F(BodyTrackingLoader, RuntimeWithTheExtensionIsPassedThroughByDefault) {
 TEST_F(BodyTrackingLoader, MissingOrCorruptModelLeavesTheBodyInactiveAndTheAppRunning) {
     const std::string corrupt = temp_dir("corrupt") + "/corrupt.safetensors";
     std::ofstream(corrupt) << "garbage, not a model";
-    for (const std::string& model : {std::string("/nonexistent/model.safetensors"), corrupt, std::string()}) {
+    for (const std::string& model : {std::string("/nonexistent/model.safetensors"), corrupt}) {
         env.layer_config = layer_config(model);
         ASSERT_TRUE(start("no-model", {kFB}));
         XrBodyTrackerFB t = create_fb(f, app);
@@ -471,6 +471,21 @@ TEST_F(BodyTrackingLoader, MissingOrCorruptModelLeavesTheBodyInactiveAndTheAppRu
         EXPECT_EQ(f.destroy_fb(t), XR_SUCCESS);
         app.destroy_instance();
     }
+}
+
+// A config without "model" drives the shipped model of its mode (issue 15, 4).
+TEST_F(BodyTrackingLoader, ConfigWithoutAModelUsesTheModesShippedModel) {
+    env.layer_config = layer_config("");
+    ASSERT_TRUE(start("no-model-key", {kFB}));
+    XrBodyTrackerFB t = create_fb(f, app);
+    int active = 0;
+    ASSERT_TRUE(app.run_frames(120, [&](XrTime time) {
+        FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, time);
+        if (f.locate_fb(t, &l.info, &l.out) == XR_SUCCESS && l.out.isActive) ++active;
+    }));
+    EXPECT_GT(active, 0);
+    EXPECT_EQ(f.destroy_fb(t), XR_SUCCESS);
+    app.destroy_instance();
 }
 
 TEST_F(BodyTrackingLoader, CoreValidationLayerReportsNoErrors) {
