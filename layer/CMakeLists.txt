@@ -12,10 +12,6 @@ else()
 endif()
 set(INTENTBODY_LAYER_FILE_NAME ${INTENTBODY_LAYER_PREFIX}XrApiLayer_intentbody${CMAKE_SHARED_MODULE_SUFFIX})
 target_include_directories(XrApiLayer_intentbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-# OpenXR idiom "XrFoo x{XR_TYPE_FOO};" zero-fills the rest on purpose.
-if(NOT MSVC)
-  target_compile_options(XrApiLayer_intentbody PRIVATE -Wno-missing-field-initializers)
-endif()
 # The estimator is the only project library the layer links (tests/layer checks the link line).
 target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::estimator IntentBody::xr Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(XrApiLayer_intentbody PRIVATE

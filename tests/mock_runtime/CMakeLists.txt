@@ -10,7 +10,6 @@ set_target_properties(intentbody_mock_runtime PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 if(NOT MSVC)
-  target_compile_options(intentbody_mock_runtime PRIVATE -Wno-missing-field-initializers)
   target_link_options(intentbody_mock_runtime PRIVATE
     -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/mock_runtime.map -Wl,-Bsymbolic -Wl,--no-undefined)
 endif()
