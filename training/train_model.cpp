@@ -358,9 +358,10 @@ std::string TrainConfig::to_json() const {
     return j.dump();
 }
 
-TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig& cfg, const std::string& checkpoint_path,
-                        const std::string& provenance_json, const std::function<void(const TrainProgress&)>& progress) {
-    const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// A model of the configuration's kind, its networks not yet made.
+Model untrained_model(const TrainConfig& cfg) {
     Model model;
     model.meta.frame_rate_hz = cfg.frame_rate_hz;
     model.meta.feature_frame = cfg.feature_frame;
@@ -369,8 +370,18 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     model.meta.mode = cfg.mode;
     model.meta.root_output = cfg.root_output;
     model.skeleton = default_skeleton();
+    return model;
+}
 
-    // Eligible clips, split by clip into training and validation (deterministic shuffle).
+// The training sequences of the configured groups' clips, split by clip into training and
+// validation (deterministic shuffle); the matrices point into `seqs`.
+struct ClipSplit {
+    std::vector<TrainingSequence> seqs;
+    std::vector<const Eigen::MatrixXf*> tr_f, tr_p, tr_r, va_f, va_p, va_r;
+};
+
+ClipSplit split_clips(const std::vector<DatasetClip>& clips, const TrainConfig& cfg, const ModelMetadata& meta,
+                      TrainResult* res) {
     std::vector<int> eligible;
     for (int i = 0; i < int(clips.size()); ++i)
         if (cfg.groups.empty() || std::find(cfg.groups.begin(), cfg.groups.end(), clips[size_t(i)].group) != cfg.groups.end())
@@ -380,20 +391,48 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     for (int i = int(eligible.size()) - 1; i > 0; --i) std::swap(eligible[size_t(i)], eligible[rng.below(uint64_t(i + 1))]);
     int n_val = int(std::lround(cfg.validation_fraction * double(eligible.size())));
     if (cfg.validation_fraction > 0 && n_val == 0 && eligible.size() >= 2) n_val = 1;
-    std::vector<TrainingSequence> seqs;
-    for (int i : eligible) seqs.push_back(make_training_sequence(model.meta, clips[size_t(i)]));
-
-    TrainResult res;
-    std::vector<const Eigen::MatrixXf*> tr_f, tr_p, tr_r, va_f, va_p, va_r;
-    for (size_t k = 0; k < seqs.size(); ++k) {
+    ClipSplit d;
+    for (int i : eligible) d.seqs.push_back(make_training_sequence(meta, clips[size_t(i)]));
+    for (size_t k = 0; k < d.seqs.size(); ++k) {
         const bool val = int(k) < n_val;
-        (val ? va_f : tr_f).push_back(&seqs[k].features);
-        (val ? va_p : tr_p).push_back(&seqs[k].pose);
-        (val ? va_r : tr_r).push_back(&seqs[k].root);
-        (val ? res.validation_frames : res.training_frames) += seqs[k].features.cols();
+        (val ? d.va_f : d.tr_f).push_back(&d.seqs[k].features);
+        (val ? d.va_p : d.tr_p).push_back(&d.seqs[k].pose);
+        (val ? d.va_r : d.tr_r).push_back(&d.seqs[k].root);
+        (val ? res->validation_frames : res->training_frames) += d.seqs[k].features.cols();
     }
-    res.training_clips = int(tr_f.size());
-    res.validation_clips = int(va_f.size());
+    res->training_clips = int(d.tr_f.size());
+    res->validation_clips = int(d.va_f.size());
+    return d;
+}
+
+// What the model file records of how it was made: the caller's provenance, the configuration,
+// the data sizes, the losses and the time.
+std::string provenance(const std::string& provenance_json, const TrainConfig& cfg, const TrainResult& res) {
+    json prov = json::object();
+    if (!provenance_json.empty()) {
+        prov = json::parse(provenance_json, nullptr, false);
+        if (!prov.is_object()) throw std::invalid_argument("train: provenance is not a JSON object");
+    }
+    prov["config"] = json::parse(cfg.to_json());
+    prov["training_clips"] = res.training_clips;
+    prov["validation_clips"] = res.validation_clips;
+    prov["training_frames"] = res.training_frames;
+    prov["validation_frames"] = res.validation_frames;
+    prov["pose_validation_loss"] = res.pose_validation_loss;
+    prov["root_validation_loss"] = res.root_validation_loss;
+    prov["train_seconds"] = std::round(res.seconds);
+    return prov.dump();
+}
+
+}  // namespace
+
+TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig& cfg, const std::string& checkpoint_path,
+                        const std::string& provenance_json, const std::function<void(const TrainProgress&)>& progress) {
+    const auto start = std::chrono::steady_clock::now();
+    Model model = untrained_model(cfg);
+    TrainResult res;
+    const ClipSplit data = split_clips(clips, cfg, model.meta, &res);
+    const auto& [seqs, tr_f, tr_p, tr_r, va_f, va_p, va_r] = data;
 
     const int fd = feature_dims(cfg.feature_set), pd = pose_dims(cfg.rotation, model.skeleton.size());
     model.pose = init_network(fd, cfg.hidden, cfg.layers, pd, cfg.seed * 2 + 1);
@@ -450,20 +489,7 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     res.root_validation_loss = rs.best_val;
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-    json prov = json::object();
-    if (!provenance_json.empty()) {
-        prov = json::parse(provenance_json, nullptr, false);
-        if (!prov.is_object()) throw std::invalid_argument("train: provenance is not a JSON object");
-    }
-    prov["config"] = json::parse(cfg.to_json());
-    prov["training_clips"] = res.training_clips;
-    prov["validation_clips"] = res.validation_clips;
-    prov["training_frames"] = res.training_frames;
-    prov["validation_frames"] = res.validation_frames;
-    prov["pose_validation_loss"] = res.pose_validation_loss;
-    prov["root_validation_loss"] = res.root_validation_loss;
-    prov["train_seconds"] = std::round(res.seconds);
-    model.meta.provenance_json = prov.dump();
+    model.meta.provenance_json = provenance(provenance_json, cfg, res);
     res.model = std::move(model);
     return res;
 }
