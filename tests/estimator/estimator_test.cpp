@@ -28,7 +28,7 @@ Model still_root_model(int hidden, uint32_t seed) {
     Model m = random_model(hidden, seed);
     m.root.fc.weight.setZero();
     m.root.fc.bias.setZero();
-    m.root.out_mean = Eigen::Vector3f(0.f, 0.95f, 0.f);
+    m.root.out_mean << 0.f, 0.95f, 0.f;
     return m;
 }
 
@@ -45,7 +45,9 @@ TEST(Estimator, StreamsAtModelRateWithFiniteBodies) {
         ++frames;
         EXPECT_TRUE(f.valid);
         EXPECT_EQ(f.joint_count, 25);
-        if (last_t >= 0) EXPECT_NEAR(f.t - last_t, 1.0 / 30, 1e-9);
+        if (last_t >= 0) {
+            EXPECT_NEAR(f.t - last_t, 1.0 / 30, 1e-9);
+        }
         last_t = f.t;
         for (int j = 0; j < 25; ++j) {
             ASSERT_TRUE(f.positions[size_t(j)].allFinite());
@@ -133,7 +135,7 @@ TEST(Estimator, SeatOffsetModelPlacesTheHipsRelativeToTheSeat) {
     // the Hips are there every frame (nothing is summed), wherever the frame started.
     Model m = still_root_model(16, 5);
     m.meta.root_output = RootOutput::kSeatOffset;
-    m.root.out_mean = Eigen::Vector3f(0.3f, 0.9f, 0.f);
+    m.root.out_mean << 0.3f, 0.9f, 0.f;
     EstimatorOptions o;
     o.smoothing = 0.f;
     Estimator est(m, o);

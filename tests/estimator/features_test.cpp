@@ -165,7 +165,9 @@ TEST(Features, SeatFeaturesShowTheOffsetFromTheSeatFollowingFrame) {
         EXPECT_NEAR(f[43], 0.f, 1e-3f);
         EXPECT_NEAR(f[44], 0.f, 1e-4f);  // same heading
         EXPECT_NEAR(f[45], 1.f, 1e-4f);
-        if (frame == FeatureFrame::kHead) EXPECT_NEAR(f[3], 0.f, 1e-4f);  // the head frame's own x hides it
+        if (frame == FeatureFrame::kHead) {
+            EXPECT_NEAR(f[3], 0.f, 1e-4f);  // the head frame's own x hides it
+        }
         else EXPECT_NEAR(f[3], f[42], 1e-5f);
         s.head.orientation = yaw_quat(0.9f);  // turning the head shows in the angle in the head frame only
         fb.push(s, f);

@@ -71,7 +71,7 @@ TEST(Resampler, DroppedHandHoldsThenDecaysWithoutNaN) {
     Resampler rs(30.0, opt);
     ResampledSample out[Resampler::kMaxOutputsPerPush];
     const double lost_at = 1.0;
-    Eigen::Vector3f last_left;
+    Eigen::Vector3f last_left = Eigen::Vector3f::Zero();
     std::vector<ResampledSample> after;
     int easing = 0;
     for (int k = 0; k <= 90 * 3; ++k) {
