@@ -77,7 +77,10 @@ TEST(HeapCounter, SeesEveryKindOfAllocationOnThisThreadOnly) {
     std::atomic<int> phase{0};
     std::thread other([&] {
         while (phase.load() != 1) std::this_thread::yield();
-        for (int i = 0; i < 100; ++i) delete[] static_cast<char* volatile>(new char[64]);
+        for (int i = 0; i < 100; ++i) {
+            char* volatile block = new char[64];  // volatile: the allocation is not optimised away
+            delete[] block;
+        }
         phase = 2;
     });
     heap_counter::Region region;
