@@ -259,8 +259,9 @@ void FootPlant::reset() {
 void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, float dt, BodyFrame* body) {
     auto& P = body->positions;
     auto& Q = body->orientations;
-    // The head's horizontal speed over the last speed_window_s (the head joint, not the headset, so
-    // nodding is not motion). Untracked: no new pins, and the pinned feet go.
+    // The head's speed over the last speed_window_s (the head joint, not the headset, so nodding
+    // is not motion; vertical motion counts: a jump or a squat is not standing still). Untracked:
+    // no new pins, and the pinned feet go.
     float speed = -1.f, head_heading = 0.f;
     Vector3f head_h = Vector3f::Zero();
     const bool head_ok = (s.flags & kHeadValid) != 0 && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite();
@@ -275,7 +276,7 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
         // standing has the feet pinned from the first body on.
         const int back = std::min(ring_n_ - 1, std::clamp(int(std::lround(opt_.speed_window_s / std::max(dt, 1e-4f))), 1, kRing - 1));
         if (back == 0) speed = 0.f;
-        else if (dt > 0.f) speed = horizontal(h - head_ring_[size_t((ring_at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
+        else if (dt > 0.f) speed = (h - head_ring_[size_t((ring_at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
     } else {
         ring_n_ = 0;
     }
@@ -314,9 +315,11 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
             continue;  // free: the network's foot
         }
         if (f.state == State::kPinned) {
-            const bool step = moving || horizontal(hips - f.hips_at_pin).norm() > opt_.step.threshold_m * scale ||
-                              std::fabs(wrap(heading - f.heading_at_pin)) > opt_.step.angle_rad ||
-                              (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
+            // While the head stays still the user stands: a pelvis that moves or turns away from
+            // the pins is the network's, not the user's, and does not lift a foot.
+            const bool pelvis_away = horizontal(hips - f.hips_at_pin).norm() > opt_.step.threshold_m * scale ||
+                                     std::fabs(wrap(heading - f.heading_at_pin)) > opt_.step.angle_rad;
+            const bool step = moving || (!still && pelvis_away) || (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
             if (!step) {
                 place_foot(j, k, f.pin, f.pin_q, bend, body);
                 continue;

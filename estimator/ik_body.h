@@ -105,14 +105,14 @@ private:
 // The standing-direct estimator's leg fix (EstimatorOptions::still_feet): while the user stands
 // still, a foot that is on the floor is pinned where it is, horizontally and vertically, whatever
 // the network's legs do; two-bone leg IK (knee in the network's bend plane) keeps the rest of the
-// leg. A pinned foot is let go only when a step is needed: the pelvis has moved (or turned) away
-// from where it was when the foot was pinned, the head moves fast (the user walks), or the hip
-// can no longer reach it; then it steps to the network's foot as the IK peer steps (FootStep), and
+// leg. A pinned foot is let go only when a step is needed: the head moves fast (the user walks or
+// jumps), the head moves at all and the pelvis has moved (or turned) away from where it was when
+// the foot was pinned, or the hip can no longer reach it; then it steps to the network's foot as the IK peer steps (FootStep), and
 // follows the network until the user stands still again.
 class FootPlant {
 public:
     struct Options {
-        float still_speed_m_s = 0.10f;  // the head's horizontal speed below which a foot may be pinned
+        float still_speed_m_s = 0.10f;  // the head's speed below which a foot may be pinned
         float move_speed_m_s = 0.35f;   // above which pinned feet step (the user walks or lunges)
         float speed_window_s = 0.2f;    // the head's speed is measured over this window
         float plant_height_m = 0.08f;   // a foot may be pinned while its ankle is this far above its rest height (x scale)
