@@ -260,8 +260,8 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
     auto& P = body->positions;
     auto& Q = body->orientations;
     // The head's speed over the last speed_window_s (the head joint, not the headset, so nodding
-    // is not motion; vertical motion counts: a jump or a squat is not standing still). Untracked:
-    // no new pins, and the pinned feet go.
+    // is not motion; vertical motion counts: a jump or a squat is not standing still). Untracked
+    // (a tracking loss, or a garbage position): no new pins, and the pinned feet stay where they are.
     float speed = -1.f, head_heading = 0.f;
     Vector3f head_h = Vector3f::Zero();
     const bool head_ok = (s.flags & kHeadValid) != 0 && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite();
@@ -281,7 +281,7 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
         ring_n_ = 0;
     }
     const bool still = speed >= 0.f && speed < opt_.still_speed_m_s;
-    const bool moving = !head_ok || speed > opt_.move_speed_m_s;
+    const bool moving = head_ok && speed > opt_.move_speed_m_s;
     const Vector3f hips = P[0];
     const float heading = heading_of_frame(Q[0]);
     for (int k = 0; k < 2; ++k) {
