@@ -1,5 +1,5 @@
 // The body-tracking side of an OpenXR client, shared by intentbody-demo and the body-tracking
-// tests (tests/body_tracking): whether the loader offers an instance extension, the extensions'
+// tests (tests/layer, through tests/support/xr_app.h): whether the loader offers an instance extension, the extensions'
 // functions looked up through the loader, and the structures of one xrLocateBodyJointsFB call.
 // Header-only so the tests need no library of the demo's.
 #pragma once
