@@ -16,7 +16,8 @@ struct Config {
     std::string record;               // CSV path for the input recording; "" = off
     LogLevel log_level = LogLevel::Info;
     std::string log_file;             // "" = stderr only
-    std::string model;                // model file (.safetensors); "" = none
+    std::string model;                // model file (.safetensors); "" = the mode's shipped model
+                                      // (load_layer_config), none if it is not found
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
     // "standing-direct": seated), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
     // "int8": storage), "smoothing" (0 .. 1), "foot_lock", "still_feet"; the rest keep the estimator's defaults.
@@ -40,7 +41,8 @@ Config load_config_file(const std::string& path, std::vector<std::string>* out_m
 // Where the layer reads its config: $INTENTBODY_CONFIG, else intentbody.json next to the layer
 // library, else the source tree's manifest/intentbody.json (build-tree runs), else "" (defaults).
 std::string find_config_path();
-// find_config_path + load + environment overrides (INTENTBODY_RECORD, INTENTBODY_LOG).
+// find_config_path + load + the mode's shipped model when no "model" is set + environment
+// overrides (INTENTBODY_RECORD, INTENTBODY_LOG).
 Config load_layer_config(std::vector<std::string>* out_messages);
 
 }  // namespace intentbody::layer
