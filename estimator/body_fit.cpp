@@ -61,22 +61,16 @@ Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool v
     return d;
 }
 
-namespace {
-
-// Two-bone IK: moves joint c (child of b, child of a) to `target`, keeping |ab|, |bc| and the plane
-// of the bend; returns the new b and c and the rotations applied to the bones ab and bc.
-struct TwoBone {
-    Vector3f b, c;
-    Quaternionf upper, lower;
-};
-bool two_bone(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, TwoBone* out) {
+bool two_bone_ik(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, const Vector3f& bend,
+                 TwoBoneResult* out) {
     const float l1 = (b - a).norm(), l2 = (c - b).norm();
     const Vector3f to_target = target - a;
     float d = to_target.norm();
-    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite()) return false;
+    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite() || !bend.allFinite()) return false;
     const Vector3f u = to_target / d;
     d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
-    Vector3f v = (b - a) - u * u.dot(b - a);  // bend direction, orthogonal to the reach line
+    Vector3f v = bend - u * u.dot(bend);
+    if (v.norm() < 1e-5f) v = (b - a) - u * u.dot(b - a);
     if (v.norm() < 1e-5f) v = u.unitOrthogonal();
     v.normalize();
     const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
@@ -86,6 +80,8 @@ bool two_bone(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vec
     out->lower = Quaternionf::FromTwoVectors(out->upper * (c - b), out->c - out->b) * out->upper;
     return true;
 }
+
+namespace {
 
 // Out of the arm's reach, the clavicle turns the shoulder joint towards the target, by the least
 // angle that brings the target within reach and at most kMaxClavicleTurnRad (people shrug and
@@ -120,8 +116,9 @@ void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, cons
     auto& P = s->positions;
     auto& Q = s->orientations;
     if (clavicle >= 0) turn_clavicle(s, clavicle, arm, forearm, hand, target);
-    TwoBone r;
-    if (!two_bone(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, &r)) return;
+    TwoBoneResult r;
+    if (!two_bone_ik(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, P[size_t(forearm)] - P[size_t(arm)], &r))
+        return;
     Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
     Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
     // `controller` is the wrist orientation its grip pose stands for (skeleton.h wrist_from_grip):
@@ -181,8 +178,9 @@ void FootLock::apply(const FitJoints& j, float scale, float dt, BodyFrame* body)
         if (!(d.squaredNorm() > 1e-10f) || !d.allFinite()) continue;
         // Thigh and shin bend so the ankle moves by d; the foot keeps its orientation and moves along.
         const int hip = j.up_leg[k], knee = j.leg[k], ankle = j.foot[k];
-        TwoBone r;
-        if (!two_bone(P[size_t(hip)], P[size_t(knee)], P[size_t(ankle)], P[size_t(ankle)] + d, &r)) continue;
+        TwoBoneResult r;
+        if (!two_bone_ik(P[size_t(hip)], P[size_t(knee)], P[size_t(ankle)], P[size_t(ankle)] + d, P[size_t(knee)] - P[size_t(hip)], &r))
+            continue;
         const Vector3f moved = r.c - P[size_t(ankle)];
         Q[size_t(hip)] = (r.upper * Q[size_t(hip)]).normalized();
         Q[size_t(knee)] = (r.lower * Q[size_t(knee)]).normalized();

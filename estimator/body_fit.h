@@ -46,6 +46,17 @@ Eigen::Vector3f wrist_target(const Pose& controller, bool left, float scale);
 Eigen::Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool vertical, const FitJoints& j,
                             BodyFrame* body);
 
+// Two-bone IK: joint c (child of b, child of a) onto `target`, keeping |ab| and |bc|; the knee or
+// elbow b bends towards `bend` (any vector; its part orthogonal to the line a-target is used; when
+// that part vanishes, the current b's). Out of reach the chain straightens towards the target.
+// Returns false (nothing written) for degenerate input.
+struct TwoBoneResult {
+    Eigen::Vector3f b, c;
+    Eigen::Quaternionf upper, lower;  // rotations applied to the bones ab and bc (world, left-multiplied)
+};
+bool two_bone_ik(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+                 const Eigen::Vector3f& target, const Eigen::Vector3f& bend, TwoBoneResult* out);
+
 // Two-bone IK on each arm with a valid controller: the wrist onto wrist_target, keeping the bone
 // lengths and the elbow in the plane the estimator chose. Out of reach, the clavicle first turns
 // the shoulder towards it (at most about 26 degrees), then the arm straightens towards it. The hand

@@ -52,26 +52,6 @@ bool finite_body(const BodyFrame& b) {
 
 }  // namespace
 
-bool two_bone_ik(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, const Vector3f& bend,
-                 TwoBoneResult* out) {
-    const float l1 = (b - a).norm(), l2 = (c - b).norm();
-    const Vector3f to_target = target - a;
-    float d = to_target.norm();
-    if (!(l1 > 1e-4f) || !(l2 > 1e-4f) || !(d > 1e-4f) || !target.allFinite() || !bend.allFinite()) return false;
-    const Vector3f u = to_target / d;
-    d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-4f);
-    Vector3f v = bend - u * u.dot(bend);
-    if (v.norm() < 1e-5f) v = (b - a) - u * u.dot(b - a);
-    if (v.norm() < 1e-5f) v = u.unitOrthogonal();
-    v.normalize();
-    const float cos_a = std::clamp((l1 * l1 + d * d - l2 * l2) / (2.f * l1 * d), -1.f, 1.f);
-    out->b = a + l1 * (cos_a * u + std::sqrt(1.f - cos_a * cos_a) * v);
-    out->c = a + d * u;
-    out->upper = Quaternionf::FromTwoVectors(b - a, out->b - a);
-    out->lower = Quaternionf::FromTwoVectors(out->upper * (c - b), out->c - out->b) * out->upper;
-    return true;
-}
-
 void place_foot(const FitJoints& j, int k, const Vector3f& ankle, const Quaternionf& foot, const Vector3f& bend,
                 BodyFrame* body) {
     const int hip = j.up_leg[k], knee = j.leg[k], an = j.foot[k], toe = j.toe[k], end = j.toe_end[k];

@@ -21,16 +21,7 @@
 
 namespace intentbody {
 
-// Two-bone IK: joint c (child of b, child of a) onto `target`, keeping |ab| and |bc|; the knee or
-// elbow b bends towards `bend` (any vector; its part orthogonal to the line a-target is used; when
-// that part vanishes, the current b's). Out of reach the chain straightens towards the target.
-// Returns false (nothing written) for degenerate input.
-struct TwoBoneResult {
-    Eigen::Vector3f b, c;
-    Eigen::Quaternionf upper, lower;  // rotations applied to the bones ab and bc (world, left-multiplied)
-};
-bool two_bone_ik(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                 const Eigen::Vector3f& target, const Eigen::Vector3f& bend, TwoBoneResult* out);
+// Two-bone IK (two_bone_ik, TwoBoneResult): body_fit.h.
 
 // Puts leg k's ankle (FitJoints foot) at `ankle` with world orientation `foot`: two-bone IK on thigh
 // and shin (knee bending towards `bend`), the toe chain carried rigidly with the foot. No-op when
