@@ -6,8 +6,8 @@
 // reference a model must beat; --baseline ik the IK peer (estimator/ik_body.h, as VR IK rigs
 // build a body), the reference a standing-direct model must beat.
 // The estimator's post-processing (EstimatorOptions, estimator/estimator.h) defaults to what the
-// layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik and
-// --no-foot-lock change it, to tune it.
+// layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik,
+// --no-foot-lock and --no-still-feet change it, to tune it.
 #include <cstdio>
 #include <stdexcept>
 
