@@ -296,10 +296,12 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
         }
         if (f.state == State::kPinned) {
             // While the head stays still the user stands: a pelvis that moves or turns away from
-            // the pins is the network's, not the user's, and does not lift a foot.
+            // the pins is the network's, not the user's, and does not lift a foot. Nor while the
+            // head is lost: an untracked head is not a head that moves.
             const bool pelvis_away = horizontal(hips - f.hips_at_pin).norm() > opt_.step.threshold_m * scale ||
                                      std::fabs(wrap(heading - f.heading_at_pin)) > opt_.step.angle_rad;
-            const bool step = moving || (!still && pelvis_away) || (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
+            const bool head_moves = head_ok && !still;
+            const bool step = moving || (head_moves && pelvis_away) || (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
             if (!step) {
                 place_foot(j, k, f.pin, f.pin_q, bend, body);
                 continue;

@@ -142,5 +142,53 @@ TEST(IkBody, FootStepLiftsMidwayAndArrives) {
     EXPECT_FALSE(st.active);
 }
 
+
+// ik_body.cpp FootPlant::apply: "Untracked (a tracking loss, or a garbage position): no new pins,
+// and the pinned feet stay where they are". A lost head is not a head that moves, so a network
+// pelvis that turns during the loss must not let the pinned feet go.
+TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
+    const Skeleton& sk = default_skeleton();
+    const FitJoints fj(sk);
+    FootPlant plant;
+    plant.configure(sk, fj);
+    const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
+    auto rest_body = [&] {
+        BodyFrame b;
+        b.valid = true;
+        b.joint_count = sk.size();
+        for (int j = 0; j < sk.size(); ++j) {
+            b.positions[size_t(j)] = rest[size_t(j)];
+            b.orientations[size_t(j)] = Eigen::Quaternionf::Identity();
+        }
+        return b;
+    };
+    TrackingSample s;
+    s.head.orientation = Eigen::Quaternionf::Identity();
+    s.head.position = rest[kHead] + hmd_offset();  // the head joint exactly where the rest body has it
+    s.flags = kHeadValid;
+    const float dt = 1.f / 30.f;
+    Eigen::Vector3f pinned_at[2];
+    for (int f = 0; f < 10; ++f) {  // standing still: both feet pinned
+        BodyFrame b = rest_body();
+        s.t = f * dt;
+        plant.apply(s, fj, 1.f, dt, &b);
+        pinned_at[0] = b.positions[kLeftFoot];
+        pinned_at[1] = b.positions[kRightFoot];
+    }
+    ASSERT_TRUE(plant.pinned(0));
+    ASSERT_TRUE(plant.pinned(1));
+    s.flags = 0;  // the head is lost; the network's pelvis turns past StepOptions::angle_rad (1 rad)
+    for (int f = 10; f < 20; ++f) {
+        BodyFrame b = rest_body();
+        b.orientations[kHips] = Eigen::Quaternionf(Eigen::AngleAxisf(1.2f, Eigen::Vector3f::UnitY()));
+        s.t = f * dt;
+        plant.apply(s, fj, 1.f, dt, &b);
+        EXPECT_TRUE(plant.pinned(0)) << "frame " << f;
+        EXPECT_TRUE(plant.pinned(1)) << "frame " << f;
+        EXPECT_NEAR((b.positions[kLeftFoot] - pinned_at[0]).norm(), 0.f, 1e-4f) << "frame " << f;
+        EXPECT_NEAR((b.positions[kRightFoot] - pinned_at[1]).norm(), 0.f, 1e-4f) << "frame " << f;
+    }
+}
+
 }  // namespace
 }  // namespace intentbody
