@@ -175,7 +175,7 @@ std::string find_config_path() {
     return {};
 }
 
-std::string shipped_model(bool seated, std::string* searched) {
+static std::string shipped_model(bool seated, std::string* searched) {
     const std::string file = seated ? "seated-intent.safetensors" : "standing-direct.safetensors";
     std::vector<std::string> dirs;
     const std::string lib = platform::this_library_path();
