@@ -145,14 +145,7 @@ DatasetSplit split_by_group(const std::vector<DatasetClip>& clips) {
 }
 
 std::vector<DatasetClip> make_builtin_dataset(const BuiltinDatasetOptions& o) {
-    std::vector<const OperatorStyle*> ops;
-    if (o.operators.empty())
-        for (const auto& s : default_operators()) ops.push_back(&s);
-    for (const auto& id : o.operators) {
-        const OperatorStyle* s = find_operator(id);
-        if (!s) throw std::invalid_argument("make_builtin_dataset: unknown operator '" + id + "'");
-        ops.push_back(s);
-    }
+    const std::vector<const OperatorStyle*> ops = operators_or_all(o.operators, "make_builtin_dataset");
     if (o.mode != "direct" && o.mode != "seated")
         throw std::invalid_argument("make_builtin_dataset: mode '" + o.mode + "', expected \"direct\" or \"seated\"");
     const OperatorMode mode = o.mode == "direct" ? OperatorMode::kDirect : OperatorMode::kSeated;

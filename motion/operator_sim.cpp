@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "estimator/rotation.h"
 
@@ -66,6 +67,18 @@ const OperatorStyle* find_operator(const std::string& id) {
     for (const auto& o : default_operators())
         if (o.id == id) return &o;
     return nullptr;
+}
+
+std::vector<const OperatorStyle*> operators_or_all(const std::vector<std::string>& ids, const std::string& who) {
+    std::vector<const OperatorStyle*> ops;
+    if (ids.empty())
+        for (const auto& s : default_operators()) ops.push_back(&s);
+    for (const auto& id : ids) {
+        const OperatorStyle* s = find_operator(id);
+        if (!s) throw std::invalid_argument(who + ": unknown operator '" + id + "'");
+        ops.push_back(s);
+    }
+    return ops;
 }
 
 const char* operator_mode_name(OperatorMode m) { return m == OperatorMode::kDirect ? "direct" : "seated"; }

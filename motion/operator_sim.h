@@ -39,6 +39,9 @@ struct OperatorStyle {
 // 3 creators (C1..C3) and 6 held-out operators (H1..H6), deterministic.
 const std::vector<OperatorStyle>& default_operators();
 const OperatorStyle* find_operator(const std::string& id);  // nullptr when unknown
+// The operators named by `ids`, or all the default ones when `ids` is empty. Throws
+// std::invalid_argument "WHO: unknown operator 'ID'" for an id that is not one of them.
+std::vector<const OperatorStyle*> operators_or_all(const std::vector<std::string>& ids, const std::string& who);
 
 enum class OperatorMode { kDirect, kSeated };
 const char* operator_mode_name(OperatorMode m);  // "direct" / "seated"

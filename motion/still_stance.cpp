@@ -73,14 +73,7 @@ const MotionClip& builtin_stance() {
 }
 
 std::vector<DatasetClip> make_still_stance_dataset(const BuiltinDatasetOptions& o) {
-    std::vector<const OperatorStyle*> ops;
-    if (o.operators.empty())
-        for (const auto& s : default_operators()) ops.push_back(&s);
-    for (const auto& id : o.operators) {
-        const OperatorStyle* s = find_operator(id);
-        if (!s) throw std::invalid_argument("make_still_stance_dataset: unknown operator '" + id + "'");
-        ops.push_back(s);
-    }
+    const std::vector<const OperatorStyle*> ops = operators_or_all(o.operators, "make_still_stance_dataset");
     std::mt19937 rng(o.seed);
     std::vector<DatasetClip> out;
     for (const OperatorStyle* op : ops)
