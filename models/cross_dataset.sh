@@ -20,14 +20,8 @@ DATA=${2:-/tmp/direct-mix}
 OUT=${3:-/tmp/intentbody-cross-dataset}
 CONFIG=${4:-$ROOT/models/standing-direct.train.json}
 read -r -a FOLDS <<< "${FOLDS:-mm,tr 8,14}"
-mkdir -p "$OUT"
-# A fold's model is trained once; an OUT made with another config or data is refused, not reused.
-STAMP="config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA")"
-if [ -f "$OUT/made-with" ] && [ "$(cat "$OUT/made-with")" != "$STAMP" ]; then
-  echo "cross_dataset.sh: $OUT was made with $(cat "$OUT/made-with"); this run is $STAMP: use another OUT_DIR" >&2
-  exit 2
-fi
-echo "$STAMP" > "$OUT/made-with"
+source "$ROOT/models/out_dir.sh"
+claim_out_dir cross_dataset.sh "$OUT" "config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA")"
 for held in "${FOLDS[@]}"; do
   dir="$OUT/fold-${held//,/-}"
   mkdir -p "$dir/heldout"

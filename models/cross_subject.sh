@@ -14,14 +14,9 @@ OUT=${3:-/tmp/intentbody-cross-subject}
 CONFIG=${4:-$ROOT/models/standing-direct.train.json}
 FRACTION=${TRAIN_FRACTION:-1}
 FOLDS=("5,13" "8,14" "2,16,124" "1,6,10,12" "3,11,64,118")
-mkdir -p "$OUT"
-# A fold's model is trained once; an OUT made with another config or data is refused, not reused.
-STAMP="config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA"), training subjects x$FRACTION"
-if [ -f "$OUT/made-with" ] && [ "$(cat "$OUT/made-with")" != "$STAMP" ]; then
-  echo "cross_subject.sh: $OUT was made with $(cat "$OUT/made-with"); this run is $STAMP: use another OUT_DIR" >&2
-  exit 2
-fi
-echo "$STAMP" > "$OUT/made-with"
+source "$ROOT/models/out_dir.sh"
+claim_out_dir cross_subject.sh "$OUT" \
+  "config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA"), training subjects x$FRACTION"
 for k in "${!FOLDS[@]}"; do
   held=${FOLDS[$k]}
   dir="$OUT/fold$k"
