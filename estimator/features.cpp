@@ -3,7 +3,6 @@
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
-#include <numbers>
 
 #include "estimator/resampler.h"
 #include "estimator/rotation.h"
@@ -11,13 +10,6 @@
 namespace intentbody {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
-
-float wrap_angle(float a) {
-    while (a > kPi) a -= 2.f * kPi;
-    while (a <= -kPi) a += 2.f * kPi;
-    return a;
-}
 
 // Writes v into out[0..3), replacing non-finite values by 0 (per-frame code never emits NaN).
 void put3(float* out, const Eigen::Vector3f& v) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "estimator/rotation.h"
+
 namespace intentbody {
 
 using Eigen::Quaternionf;
@@ -21,12 +23,6 @@ Vector3f horizontal(Vector3f v) {
     return v;
 }
 
-float wrap(float a) {
-    while (a > kPi) a -= 2.f * kPi;
-    while (a < -kPi) a += 2.f * kPi;
-    return a;
-}
-
 // The heading (radians about +Y, 0 = facing -Z) of a frame's forward (-Z) axis; when that points
 // nearly straight up or down, of its up axis (a head looking down faces where its top points).
 float heading_of_frame(const Quaternionf& q) {
@@ -38,8 +34,6 @@ float heading_of_frame(const Quaternionf& q) {
     if (!(f.norm() > 1e-6f)) return 0.f;
     return std::atan2(-f.x(), -f.z());
 }
-
-Quaternionf yaw_rotation(float heading) { return Quaternionf(Eigen::AngleAxisf(heading, Vector3f::UnitY())); }
 
 // Share of the way per frame of a first-order follow with time constant tau.
 float follow(float dt, float tau) { return tau > 0.f && dt > 0.f ? 1.f - std::exp(-dt / tau) : 1.f; }
@@ -155,9 +149,9 @@ void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
 
     // Spine and pelvis from the head.
     const float head_heading = heading_of_frame(head_q);
-    heading_ = started_ ? heading_ + wrap(head_heading - heading_) * follow(dt, opt_.heading_follow_s) : head_heading;
-    heading_ = wrap(heading_);
-    const Quaternionf body_yaw = yaw_rotation(heading_);
+    heading_ = started_ ? heading_ + wrap_angle(head_heading - heading_) * follow(dt, opt_.heading_follow_s) : head_heading;
+    heading_ = wrap_angle(heading_);
+    const Quaternionf body_yaw = yaw_quat(heading_);
     const Quaternionf tilt = (body_yaw.conjugate() * head_q).normalized();
     for (int j = 0; j < J; ++j) local_[size_t(j)] = Quaternionf::Identity();
     local_[0] = body_yaw;
@@ -200,7 +194,7 @@ void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
         float worst = 1.f;
         for (int k = 0; k < 2; ++k) {
             const float d = horizontal(feet_[k].p - rest[k]).norm() / (opt_.step.threshold_m * scale_);
-            const float a = std::fabs(wrap(heading_of_frame(feet_[k].q) - heading_)) / opt_.step.angle_rad;
+            const float a = std::fabs(wrap_angle(heading_of_frame(feet_[k].q) - heading_)) / opt_.step.angle_rad;
             const float need = std::max(d, a);
             if (need > worst) worst = need, pick = k;
         }
@@ -282,12 +276,12 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
                 f.state = State::kPinned;
                 f.first = false;
                 // At the standing ankle height, or as low as the network's hip reaches there.
-                const Vector3f under = head_h + yaw_rotation(head_heading) * ankle_from_head_[k];
+                const Vector3f under = head_h + yaw_quat(head_heading) * ankle_from_head_[k];
                 const Vector3f hp = P[size_t(hip)];
                 const float dh = horizontal(under - hp).norm(), r = std::max(0.f, reach - 0.002f * scale);
                 const float low = hp.y() - std::sqrt(std::max(0.f, r * r - dh * dh));
                 f.pin = first ? Vector3f(under.x(), std::max(ankle_rest_y_[k], low), under.z()) : ankle;
-                f.pin_q = first ? yaw_rotation(heading_of_frame(foot_q)) : foot_q.normalized();
+                f.pin_q = first ? yaw_quat(heading_of_frame(foot_q)) : foot_q.normalized();
                 f.hips_at_pin = hips;
                 f.heading_at_pin = heading;
                 if (first) place_foot(j, k, f.pin, f.pin_q, bend, body);
@@ -299,7 +293,7 @@ void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, 
             // the pins is the network's, not the user's, and does not lift a foot. Nor while the
             // head is lost: an untracked head is not a head that moves.
             const bool pelvis_away = horizontal(hips - f.hips_at_pin).norm() > opt_.step.threshold_m * scale ||
-                                     std::fabs(wrap(heading - f.heading_at_pin)) > opt_.step.angle_rad;
+                                     std::fabs(wrap_angle(heading - f.heading_at_pin)) > opt_.step.angle_rad;
             const bool head_moves = head_ok && !still;
             const bool step = moving || (head_moves && pelvis_away) || (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
             if (!step) {

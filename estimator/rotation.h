@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 namespace intentbody {
 
@@ -74,6 +75,15 @@ template <typename S>
 S heading_of(const Eigen::Quaternion<S>& q) {
     const Eigen::Matrix<S, 3, 1> fwd = q * Eigen::Matrix<S, 3, 1>(0, 0, -1);
     return std::atan2(-fwd.x(), -fwd.z());
+}
+
+// An angle wrapped into (-pi, pi].
+template <typename S>
+S wrap_angle(S a) {
+    constexpr S pi = std::numbers::pi_v<S>;
+    while (a > pi) a -= S(2) * pi;
+    while (a <= -pi) a += S(2) * pi;
+    return a;
 }
 
 template <typename S>
