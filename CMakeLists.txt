@@ -11,7 +11,16 @@ endif()
 
 option(INTENTBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(INTENTBODY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(INTENTBODY_NATIVE "Compile for this CPU (-march=native); off for portable builds" ON)
+# What the binaries may assume of the CPU (-march=): a portable baseline, since the layer loads
+# into every OpenXR app of the machine it is installed on. The LSTM kernels for AVX2 and AVX-512
+# are built whatever this says and picked at run time (estimator/cpu_kernels.h). "native" is for
+# local experiments only; "" leaves the compiler's default.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(INTENTBODY_ARCH_DEFAULT "x86-64-v2")
+else()
+  set(INTENTBODY_ARCH_DEFAULT "")
+endif()
+set(INTENTBODY_ARCH "${INTENTBODY_ARCH_DEFAULT}" CACHE STRING "-march= of every binary (x86-64-v2, native, or empty)")
 option(INTENTBODY_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 # Only the estimator library and the layer: no tools, tests or benchmarks (scripts/check-windows).
 option(INTENTBODY_LIBRARIES_ONLY "Build only the estimator library and the layer" OFF)
@@ -32,8 +41,8 @@ else()
     add_compile_options(-Werror -Wno-error=array-bounds -Wno-error=maybe-uninitialized -Wno-error=restrict
                         -Wno-error=stringop-overflow)
   endif()
-  if(INTENTBODY_NATIVE)
-    add_compile_options(-march=native)
+  if(INTENTBODY_ARCH)
+    add_compile_options(-march=${INTENTBODY_ARCH})
   endif()
 endif()
 if(INTENTBODY_SANITIZE)

@@ -1,5 +1,7 @@
 // One full estimator frame (resampler + features + pose network + root network + decode + FK)
-// at H = 64..1000, fp32, bf16 and int8 weight storage (storage:0/1/2), single thread. Counters per frame:
+// at H = 64..1000, fp32, bf16 and int8 weight storage (storage:0/1/2), on each kernel level this CPU
+// runs (kernels:1 generic, 2 avx2, 3 avx512, 4 avx512-vnni; cpu_kernels.h), single thread.
+// Counters per frame:
 //   weight_MB  bytes of weights one frame reads (both networks, as stored)
 //   memory_MB  everything the estimator holds (weights, state, scratch)
 //   GB_per_s   achieved weight bandwidth (weight bytes / frame time)
@@ -22,29 +24,12 @@
 #include "estimator/estimator.h"
 #include "training/random_model.h"
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
-
 using namespace intentbody;
 
 namespace {
 
 // Sum of a float buffer with independent accumulators: bound by memory, not by the adds.
 float stream_once(const float* p, size_t n) {
-#if defined(__AVX512F__)
-    __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
-    size_t i = 0;
-    for (; i + 64 <= n; i += 64) {
-        a0 = _mm512_add_ps(a0, _mm512_load_ps(p + i));
-        a1 = _mm512_add_ps(a1, _mm512_load_ps(p + i + 16));
-        a2 = _mm512_add_ps(a2, _mm512_load_ps(p + i + 32));
-        a3 = _mm512_add_ps(a3, _mm512_load_ps(p + i + 48));
-    }
-    float s = _mm512_reduce_add_ps(_mm512_add_ps(_mm512_add_ps(a0, a1), _mm512_add_ps(a2, a3)));
-    for (; i < n; ++i) s += p[i];
-    return s;
-#else
     float a[8] = {};
     size_t i = 0;
     for (; i + 8 <= n; i += 8)
@@ -53,7 +38,6 @@ float stream_once(const float* p, size_t n) {
     for (; i < n; ++i) s += p[i];
     for (float v : a) s += v;
     return s;
-#endif
 }
 
 // Median time (us) to stream `bytes` from a buffer read over and over, as the frame loop reads its weights.
@@ -72,9 +56,11 @@ double floor_us(size_t bytes) {
     return t[30];
 }
 
-void run_frames(benchmark::State& state, const Model& model, WeightStorage storage) {
+void run_frames(benchmark::State& state, const Model& model, WeightStorage storage,
+                KernelLevel kernels = KernelLevel::kAuto) {
     EstimatorOptions opt;
     opt.storage = storage;
+    opt.kernels = kernels;
     Estimator est(model, opt);
     const double rate = est.frame_rate_hz();
     const size_t bytes = est.weight_bytes();
@@ -102,17 +88,18 @@ void run_frames(benchmark::State& state, const Model& model, WeightStorage stora
     state.counters["floor_us"] = fl;
     state.counters["median_us"] = frame_us;
     state.counters["x_floor"] = frame_us / fl;
-    state.SetLabel(storage_name(opt.storage));
+    state.SetLabel(std::string(storage_name(opt.storage)) + " " + kernel_name(est.kernels()));
 }
 
 void BM_Frame(benchmark::State& state) {
-    run_frames(state, random_model(int(state.range(0)), 1), WeightStorage(state.range(1)));
+    run_frames(state, random_model(int(state.range(0)), 1), WeightStorage(state.range(1)), KernelLevel(state.range(2)));
 }
 
 void frame_args(benchmark::internal::Benchmark* b) {
-    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
-        for (int H : {64, 128, 256, 512, 1000}) b->Args({H, int(st)});
-    b->ArgNames({"H", "storage"})->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+    for (KernelLevel k : supported_kernel_levels())
+        for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
+            for (int H : {64, 128, 256, 512, 1000}) b->Args({H, int(st), int(k)});
+    b->ArgNames({"H", "storage", "kernels"})->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 }
 
 }  // namespace

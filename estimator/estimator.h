@@ -41,6 +41,9 @@ struct EstimatorOptions {
     // away from it (ik_body.h FootPlant). The network alone swings a leg of a still user.
     bool still_feet = true;
     WeightStorage storage = WeightStorage::kFloat32;
+    // The networks' vector kernels: kAuto = the best the CPU runs (INTENTBODY_KERNELS lowers it);
+    // a level picks that one or the CPU's best when it is lower (cpu_kernels.h).
+    KernelLevel kernels = KernelLevel::kAuto;
     ResamplerOptions resampler;
 };
 
@@ -56,6 +59,7 @@ public:
     const ModelMetadata& metadata() const { return model_.meta; }
     const Skeleton& skeleton() const { return skeleton_; }  // scaled to the user
     size_t weight_bytes() const { return pose_net_.weight_bytes() + root_net_.weight_bytes(); }
+    KernelLevel kernels() const { return pose_net_.kernels(); }  // what the networks run, never kAuto
     size_t memory_bytes() const;  // everything the estimator holds, weights included
     void reset();
     // Takes one sample at the app's time. Returns true with the newest produced model frame in

@@ -5,19 +5,25 @@
 // with the four gates of each hidden unit block interleaved, so one pass over memory computes all
 // gates (the step is memory-bandwidth bound at large H). Storage can be fp32 (exact), bf16
 // (half the bytes; weights rounded to nearest even) or int8 (a quarter; symmetric per gate-row
-// scale max|w| / 127; where AVX512-VNNI exists the step multiplies them with [x | h] quantised to
-// 14-bit integers per step, one scale for x and one for h, in exact int32 sums; at most 2048
+// scale max|w| / 127; with the AVX512-VNNI kernels the step multiplies them with [x | h] quantised
+// to 14-bit integers per step, one scale for x and one for h, in exact int32 sums; at most 2048
 // inputs / hidden units). The cell state, activations and the output Linear stay fp32 in all cases.
+// The step runs the kernels of a KernelLevel (cpu_kernels.h), chosen at construction.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
+#include "estimator/cpu_kernels.h"
 #include "estimator/model.h"
 
 namespace intentbody {
+namespace kernels {
+struct KernelSet;
+}
 
 enum class WeightStorage { kFloat32, kBFloat16, kInt8 };
 
@@ -27,8 +33,10 @@ bool parse_storage(const std::string& name, WeightStorage* out);
 
 class LstmNetwork {
 public:
-    // Throws std::invalid_argument when the weights' shapes are inconsistent.
-    explicit LstmNetwork(const NetworkWeights& weights, WeightStorage storage = WeightStorage::kFloat32);
+    // Throws std::invalid_argument when the weights' shapes are inconsistent, or when `kernels`
+    // is kAuto and INTENTBODY_KERNELS names no level (resolve_kernels).
+    explicit LstmNetwork(const NetworkWeights& weights, WeightStorage storage = WeightStorage::kFloat32,
+                         KernelLevel kernels = KernelLevel::kAuto);
     ~LstmNetwork();
     LstmNetwork(LstmNetwork&&) noexcept;
     LstmNetwork& operator=(LstmNetwork&&) noexcept;
@@ -38,6 +46,7 @@ public:
     int output_size() const { return out_; }
     int layers() const { return int(layers_.size()); }
     WeightStorage storage() const { return storage_; }
+    KernelLevel kernels() const { return kernels_; }  // the level step() runs, never kAuto
     // Bytes of weights read by one step() (what bounds its speed).
     size_t weight_bytes() const;
     // Bytes of all buffers the network owns (weights, state, scratch).
@@ -48,24 +57,48 @@ public:
     void step(const float* in, float* out);
 
 private:
-    // One LSTM layer, packed for streaming: hidden units in blocks of kUnitBlock; per block, for
-    // each input k of [x | h_prev], the 4 gates x kUnitBlock weights are contiguous.
-    static constexpr int kUnitBlock = 16;
+    // A zeroed array on 64-byte boundaries (the kernels' aligned loads); moves keep the address.
+    template <typename T>
+    class Aligned {
+    public:
+        void reset(size_t n) {
+            p_.reset(n ? static_cast<T*>(::operator new[](n * sizeof(T), std::align_val_t(64))) : nullptr);
+            n_ = n;
+            set_zero();
+        }
+        void set_zero() {
+            for (size_t i = 0; i < n_; ++i) p_[i] = T(0);
+        }
+        T* data() { return p_.get(); }
+        const T* data() const { return p_.get(); }
+        size_t size() const { return n_; }
+        T& operator[](size_t i) { return p_[i]; }
+
+    private:
+        struct Free {
+            void operator()(T* p) const { ::operator delete[](p, std::align_val_t(64)); }
+        };
+        std::unique_ptr<T[], Free> p_;
+        size_t n_ = 0;
+    };
+    // One LSTM layer, packed for streaming (lstm_kernels.h gives the layout).
     struct Layer {
-        int in = 0, hidden = 0, padded = 0;  // padded: hidden rounded up to 2 * kUnitBlock
-        Eigen::VectorXf w32;                       // fp32 panels (empty when bf16)
-        Eigen::Matrix<uint16_t, Eigen::Dynamic, 1> w16;  // bf16 panels (empty unless bf16)
-        Eigen::Matrix<int8_t, Eigen::Dynamic, 1> w8;     // int8 panels (empty unless int8)
-        Eigen::VectorXf scale;  // int8 only: per gate-row dequantisation scale, panel order [4 * padded]
-        Eigen::VectorXf bias;   // b_ih + b_hh, in panel order [4 * padded]
-        Eigen::VectorXf xh;     // [in + padded]: this step's input, then h_prev
-        Eigen::VectorXf c;      // [padded] cell state
-        Eigen::VectorXf h_new;  // [padded]
-        int in_even = 0;        // int8 with AVX512-VNNI: inputs padded to pairs, and [x | h] as int16
-        Eigen::Matrix<int16_t, Eigen::Dynamic, 1> xq;
+        int in = 0, hidden = 0, padded = 0;  // padded: hidden rounded up to whole panels
+        int in_even = 0;                     // paired int8: inputs padded to pairs; else in
+        Aligned<float> w32;                  // fp32 panels (empty unless fp32)
+        Aligned<uint16_t> w16;               // bf16 panels (empty unless bf16)
+        Aligned<int8_t> w8;                  // int8 panels (empty unless int8)
+        Aligned<float> scale;                // int8 only: per gate-row dequantisation scale [4 * padded]
+        Aligned<float> bias;                 // b_ih + b_hh, in panel order [4 * padded]
+        Aligned<float> xh;                   // [in + padded]: this step's input, then h_prev
+        Aligned<float> c;                    // [padded] cell state
+        Aligned<float> h_new;                // [padded]
+        Aligned<int16_t> xq;                 // paired int8: [x | h] quantised [in_even + padded]
     };
     int in_ = 0, hidden_ = 0, out_ = 0;
     WeightStorage storage_;
+    KernelLevel kernels_;
+    const kernels::KernelSet* kernel_set_;  // the kernels of kernels_
     std::vector<Layer> layers_;
     Eigen::VectorXf in_mean_, in_inv_std_, out_mean_, out_std_;
     MatrixRM fc_w_;  // [out, H]

@@ -90,6 +90,11 @@ const Key kKeys[] = {
              !parse_storage(v.get<std::string>(), &c->estimator.storage))
              r.bad("weights", "one of the strings \"fp32\", \"bf16\", \"int8\"", v);
      }},
+    {"kernels",
+     [](const Reader& r, const json& v, Config* c) {
+         if (!v.is_string() || !parse_kernel(v.get<std::string>(), &c->estimator.kernels))
+             r.bad("kernels", "one of the strings \"auto\", \"generic\", \"avx2\", \"avx512\", \"avx512-vnni\"", v);
+     }},
     {"smoothing", [](const Reader& r, const json& v, Config* c) { r.number("smoothing", v, 0.0, 1.0, &c->estimator.smoothing); }},
     {"foot_lock", [](const Reader& r, const json& v, Config* c) { r.boolean("foot_lock", v, &c->estimator.foot_lock); }},
     {"still_feet", [](const Reader& r, const json& v, Config* c) { r.boolean("still_feet", v, &c->estimator.still_feet); }},

@@ -173,9 +173,9 @@ void EstimatorWorker::run() {
     // body goes inactive with one log line and the thread ends; locate() keeps answering.
     try {
         if (!same_skeleton(est->skeleton(), rig().avatar)) publish_rig(est->skeleton());
-        IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights)", opt_.model_path.c_str(),
-                hidden, est->frame_rate_hz(), opt_.estimator.seated ? "seated-intent" : "standing-direct",
-                storage_name(opt_.estimator.storage));
+        IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights, %s kernels of this CPU's %s)",
+                opt_.model_path.c_str(), hidden, est->frame_rate_hz(), opt_.estimator.seated ? "seated-intent" : "standing-direct",
+                storage_name(opt_.estimator.storage), kernel_name(est->kernels()), kernel_name(cpu_kernel_level()));
         status_.store(Status::kActive, std::memory_order_release);
 
         const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));

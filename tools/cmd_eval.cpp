@@ -7,7 +7,8 @@
 // build a body), the reference a standing-direct model must beat.
 // The estimator's post-processing (EstimatorOptions, estimator/estimator.h) defaults to what the
 // layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik,
-// --no-foot-lock and --no-still-feet change it, to tune it.
+// --no-foot-lock and --no-still-feet change it, to tune it; --weights the networks' weight storage
+// (what the layer config's "weights" picks).
 #include <cstdio>
 #include <stdexcept>
 
@@ -37,6 +38,7 @@ const cli::Spec kSpec{
         cli::flag("--no-hand-ik", "the hands do not follow the controllers"),
         cli::flag("--no-foot-lock", "no foot locking"),
         cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
+        cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default fp32, as the layer's)"),
     },
     .about =
         "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
@@ -56,6 +58,7 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--no-hand-ik")) est.hands_follow_controllers = false;
     if (args.flag("--no-foot-lock")) est.foot_lock = false;
     if (args.flag("--no-still-feet")) est.still_feet = false;
+    if (!args.text("--weights").empty()) parse_storage(args.text("--weights"), &est.storage);
     const std::string baseline = args.text("--baseline");
     eo.ik_peer = baseline == "ik";
     Model model = load_model(model_path);
@@ -65,10 +68,10 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
-        std::printf("model %s%s, data %s (%zu clips); smoothing %.2f, head follow %.2f s%s%s%s%s\n\n%s",
+        std::printf("model %s%s, data %s (%zu clips); %s weights, smoothing %.2f, head follow %.2f s%s%s%s%s\n\n%s",
                     model_path.c_str(),
                     baseline == "mean" ? " (mean-pose baseline)" : eo.ik_peer ? " (IK peer instead)" : "", data.c_str(),
-                    clips.size(), est.smoothing, est.head_follow_s,
+                    clips.size(), storage_name(est.storage), est.smoothing, est.head_follow_s,
                     est.head_follow_vertical ? "" : " (horizontal only)", est.hands_follow_controllers ? "" : ", no hand IK",
                     est.foot_lock ? "" : ", no foot lock", est.still_feet ? "" : ", no still feet",
                     report_table(rep).c_str());

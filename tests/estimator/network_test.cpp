@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 
@@ -13,11 +14,12 @@ using namespace intentbody;
 
 namespace {
 
-// max |a - b| / max(|b|, 1) over a streamed run: `storage` vs the double reference run on
-// `ref_weights` (the weights as that storage should hold them).
+// max |a - b| / max(|b|, 1) over a streamed run: `storage` on the kernels of `level` vs the
+// double reference run on `ref_weights` (the weights as that storage should hold them).
 double stream_error_vs(const NetworkWeights& w, WeightStorage storage, const NetworkWeights& ref_weights, int frames,
-                       uint32_t seed) {
-    LstmNetwork net(w, storage);
+                       uint32_t seed, KernelLevel level) {
+    LstmNetwork net(w, storage, level);
+    EXPECT_EQ(net.kernels(), level);
     test::ReferenceNetwork ref(ref_weights);
     std::mt19937 rng(seed);
     std::normal_distribution<float> n;
@@ -34,8 +36,8 @@ double stream_error_vs(const NetworkWeights& w, WeightStorage storage, const Net
 }
 
 // The same against the weights themselves: C++ step vs the double reference.
-double stream_error(const NetworkWeights& w, WeightStorage storage, int frames, uint32_t seed) {
-    return stream_error_vs(w, storage, w, frames, seed);
+double stream_error(const NetworkWeights& w, WeightStorage storage, int frames, uint32_t seed, KernelLevel level) {
+    return stream_error_vs(w, storage, w, frames, seed, level);
 }
 
 // bfloat16 = the top 16 bits of a float, rounded to the nearer of its two neighbours (ties to
@@ -80,16 +82,21 @@ NetworkWeights rounded_weights(const NetworkWeights& w, WeightStorage storage) {
 // rounds the activations to 14 bits), far below the error of the rounding itself.
 TEST(LstmNetwork, ReducedStoragesRoundTheWeightsAsSpecified) {
     const Model m = random_model(64, 21);
-    const double bf16_exact = stream_error_vs(m.pose, WeightStorage::kBFloat16, rounded_weights(m.pose, WeightStorage::kBFloat16), 60, 22);
-    const double bf16_vs_fp32 = stream_error(m.pose, WeightStorage::kBFloat16, 60, 22);
-    const double int8_exact = stream_error_vs(m.pose, WeightStorage::kInt8, rounded_weights(m.pose, WeightStorage::kInt8), 60, 23);
-    const double int8_vs_fp32 = stream_error(m.pose, WeightStorage::kInt8, 60, 23);
-    std::printf("bf16: %.3g vs its rounding, %.3g vs fp32; int8: %.3g vs its rounding, %.3g vs fp32\n", bf16_exact,
-                bf16_vs_fp32, int8_exact, int8_vs_fp32);
-    EXPECT_LT(bf16_exact, 1e-4);
-    EXPECT_LT(bf16_exact, 0.1 * bf16_vs_fp32);
-    EXPECT_LT(int8_exact, 1e-3);
-    EXPECT_LT(int8_exact, 0.2 * int8_vs_fp32);
+    const NetworkWeights bf16 = rounded_weights(m.pose, WeightStorage::kBFloat16);
+    const NetworkWeights int8 = rounded_weights(m.pose, WeightStorage::kInt8);
+    for (KernelLevel k : supported_kernel_levels()) {
+        SCOPED_TRACE(kernel_name(k));
+        const double bf16_exact = stream_error_vs(m.pose, WeightStorage::kBFloat16, bf16, 60, 22, k);
+        const double bf16_vs_fp32 = stream_error(m.pose, WeightStorage::kBFloat16, 60, 22, k);
+        const double int8_exact = stream_error_vs(m.pose, WeightStorage::kInt8, int8, 60, 23, k);
+        const double int8_vs_fp32 = stream_error(m.pose, WeightStorage::kInt8, 60, 23, k);
+        std::printf("%s kernels: bf16 %.3g vs its rounding, %.3g vs fp32; int8 %.3g vs its rounding, %.3g vs fp32\n",
+                    kernel_name(k), bf16_exact, bf16_vs_fp32, int8_exact, int8_vs_fp32);
+        EXPECT_LT(bf16_exact, 1e-4);
+        EXPECT_LT(bf16_exact, 0.1 * bf16_vs_fp32);
+        EXPECT_LT(int8_exact, 1e-3);
+        EXPECT_LT(int8_exact, 0.2 * int8_vs_fp32);
+    }
 }
 
 TEST(LstmNetwork, MatchesReferenceForOddSizesAndStackedLayers) {
@@ -100,26 +107,34 @@ TEST(LstmNetwork, MatchesReferenceForOddSizesAndStackedLayers) {
             m.pose.in_std.setConstant(1.7f);
             m.pose.out_mean.setConstant(-0.2f);
             m.pose.out_std.setConstant(0.5f);
-            EXPECT_LT(stream_error(m.pose, WeightStorage::kFloat32, 60, 7), 1e-5) << "H=" << H << " layers=" << layers;
-            EXPECT_LT(stream_error(m.root, WeightStorage::kFloat32, 60, 8), 1e-5) << "H=" << H << " layers=" << layers;
+            for (KernelLevel k : supported_kernel_levels()) {
+                EXPECT_LT(stream_error(m.pose, WeightStorage::kFloat32, 60, 7, k), 1e-5)
+                    << "H=" << H << " layers=" << layers << " " << kernel_name(k);
+                EXPECT_LT(stream_error(m.root, WeightStorage::kFloat32, 60, 8, k), 1e-5)
+                    << "H=" << H << " layers=" << layers << " " << kernel_name(k);
+            }
         }
     }
 }
 
 TEST(LstmNetwork, BFloat16StorageIsCloseAndHalfTheBytes) {
     const Model m = random_model(256, 3);
-    const double err = stream_error(m.pose, WeightStorage::kBFloat16, 100, 9);
-    EXPECT_LT(err, 2e-2);   // 8-bit mantissa weights
-    EXPECT_GT(err, 1e-6);   // and really rounded
+    for (KernelLevel k : supported_kernel_levels()) {
+        const double err = stream_error(m.pose, WeightStorage::kBFloat16, 100, 9, k);
+        EXPECT_LT(err, 2e-2) << kernel_name(k);  // 8-bit mantissa weights
+        EXPECT_GT(err, 1e-6) << kernel_name(k);  // and really rounded
+    }
     const LstmNetwork a(m.pose, WeightStorage::kFloat32), b(m.pose, WeightStorage::kBFloat16);
     EXPECT_LT(double(b.weight_bytes()), 0.6 * double(a.weight_bytes()));
 }
 
 TEST(LstmNetwork, Int8StorageIsCloseAndAQuarterOfTheBytes) {
     const Model m = random_model(256, 4);
-    const double err = stream_error(m.pose, WeightStorage::kInt8, 100, 10);
-    EXPECT_LT(err, 5e-2);
-    EXPECT_GT(err, 1e-5);
+    for (KernelLevel k : supported_kernel_levels()) {
+        const double err = stream_error(m.pose, WeightStorage::kInt8, 100, 10, k);
+        EXPECT_LT(err, 5e-2) << kernel_name(k);
+        EXPECT_GT(err, 1e-5) << kernel_name(k);
+    }
     const LstmNetwork a(m.pose, WeightStorage::kFloat32), b(m.pose, WeightStorage::kInt8);
     EXPECT_LT(double(b.weight_bytes()), 0.35 * double(a.weight_bytes()));
     WeightStorage s;
@@ -166,4 +181,61 @@ TEST(LstmNetwork, RejectsInconsistentShapes) {
     w = m.pose;
     w.lstm.clear();
     EXPECT_THROW(LstmNetwork{w}, std::invalid_argument);
+}
+
+// The kernels are picked from the CPU at run time and never above what it runs; the environment
+// variable forces a lower level, and a value it does not know is an error naming it.
+TEST(LstmNetwork, KernelLevelIsTheCpusOrALowerOneAskedFor) {
+    const std::vector<KernelLevel> levels = supported_kernel_levels();
+    std::printf("this CPU runs the %s kernels; tested here:", kernel_name(cpu_kernel_level()));
+    for (KernelLevel k : levels) std::printf(" %s", kernel_name(k));
+    std::printf("\n");
+    ASSERT_FALSE(levels.empty());
+    EXPECT_EQ(levels.front(), KernelLevel::kGeneric);
+    EXPECT_EQ(levels.back(), cpu_kernel_level());
+    const Model m = random_model(16, 14);
+    ASSERT_EQ(unsetenv("INTENTBODY_KERNELS"), 0);
+    EXPECT_EQ(LstmNetwork(m.pose).kernels(), cpu_kernel_level());
+    EXPECT_EQ(LstmNetwork(m.pose, WeightStorage::kFloat32, KernelLevel::kAvx512Vnni).kernels(), cpu_kernel_level());
+    EXPECT_EQ(LstmNetwork(m.pose, WeightStorage::kFloat32, KernelLevel::kGeneric).kernels(), KernelLevel::kGeneric);
+
+    ASSERT_EQ(setenv("INTENTBODY_KERNELS", "generic", 1), 0);
+    EXPECT_EQ(LstmNetwork(m.pose).kernels(), KernelLevel::kGeneric);
+    ASSERT_EQ(setenv("INTENTBODY_KERNELS", "avx512-vnni", 1), 0);
+    EXPECT_EQ(LstmNetwork(m.pose).kernels(), cpu_kernel_level());  // never above the CPU's
+    ASSERT_EQ(setenv("INTENTBODY_KERNELS", "sse9", 1), 0);
+    try {
+        LstmNetwork net(m.pose);
+        ADD_FAILURE() << "INTENTBODY_KERNELS=sse9 accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("INTENTBODY_KERNELS"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("avx2"), std::string::npos) << e.what();
+    }
+    ASSERT_EQ(unsetenv("INTENTBODY_KERNELS"), 0);
+    KernelLevel k;
+    EXPECT_TRUE(parse_kernel("avx512-vnni", &k));
+    EXPECT_EQ(k, KernelLevel::kAvx512Vnni);
+    EXPECT_FALSE(parse_kernel("AVX2", &k));
+}
+
+// Every level computes the same step: fp32 on each level's kernels within float rounding of the
+// generic one's, frame after frame (bf16 and int8 are checked against their roundings above).
+TEST(LstmNetwork, EveryKernelLevelGivesTheGenericResult) {
+    const Model m = random_model(100, 15, 2);
+    LstmNetwork ref(m.pose, WeightStorage::kFloat32, KernelLevel::kGeneric);
+    std::vector<LstmNetwork> nets;
+    for (KernelLevel k : supported_kernel_levels()) nets.emplace_back(m.pose, WeightStorage::kFloat32, k);
+    std::mt19937 rng(16);
+    std::normal_distribution<float> n;
+    std::vector<float> in(30), want(75), got(75);
+    for (int t = 0; t < 50; ++t) {
+        for (float& v : in) v = 2.f * n(rng);
+        ref.step(in.data(), want.data());
+        for (LstmNetwork& net : nets) {
+            net.step(in.data(), got.data());
+            for (size_t i = 0; i < want.size(); ++i)
+                ASSERT_NEAR(got[i], want[i], 1e-5 * std::max(1.f, std::abs(want[i])))
+                    << kernel_name(net.kernels()) << " frame " << t << " output " << i;
+        }
+    }
 }

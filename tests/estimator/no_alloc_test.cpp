@@ -35,16 +35,17 @@ TEST(NoAllocation, CounterWorks) {
 }
 
 TEST(NoAllocation, NetworkStep) {
-    for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8}) {
-        const Model m = random_model(64, 1, 2);
-        LstmNetwork net(m.pose, st);
-        std::vector<float> in(30, 0.2f), out(75);
-        Count c;
-        for (int k = 0; k < 10; ++k) net.step(in.data(), out.data());
-        net.reset();
-        net.step(in.data(), out.data());
-        EXPECT_EQ(c.n(), 0);
-    }
+    for (KernelLevel level : supported_kernel_levels())
+        for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8}) {
+            const Model m = random_model(64, 1, 2);
+            LstmNetwork net(m.pose, st, level);
+            std::vector<float> in(30, 0.2f), out(75);
+            Count c;
+            for (int k = 0; k < 10; ++k) net.step(in.data(), out.data());
+            net.reset();
+            net.step(in.data(), out.data());
+            EXPECT_EQ(c.n(), 0) << kernel_name(level) << " " << storage_name(st);
+        }
 }
 
 TEST(NoAllocation, EstimatorPushIncludingGapsAndRestarts) {
