@@ -58,6 +58,14 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       fit_(skeleton_),
       smoother_(options.smoothing) {
     foot_plant_.configure(skeleton_, fit_);
+    if (!opt_.seated && opt_.still_body > 0.f) {
+        try {
+            still_peer_.emplace(skeleton_, scale_);
+            standing_head_y_ = rest_positions(skeleton_)[size_t(fit_.head)].y();
+        } catch (const std::invalid_argument&) {
+            // A skeleton without the IK peer's joints: no blending, the network's body as it is.
+        }
+    }
     model_.pose = NetworkWeights{};  // packed into pose_net_ / root_net_; keep one copy only
     model_.root = NetworkWeights{};
     reset();
@@ -76,6 +84,9 @@ void Estimator::restart_state() {
     smoother_.reset();
     foot_lock_.reset();
     foot_plant_.reset();
+    head_speed_.reset();
+    still_share_.share = 0.f;
+    if (still_peer_) still_peer_->reset();
     have_root_ = false;
 }
 
@@ -124,9 +135,20 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     out->joint_count = J;
     forward_kinematics(skeleton_, local_.data(), hips_, out->positions.data(), out->orientations.data());
     smoother_.apply(out, 1.f / rate);
+    const float head_speed = head_speed_.update(s, scale_, 1.f / rate);
     if (!opt_.seated) hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
+    if (still_peer_) {
+        // The peer runs every frame (its heading and feet have state); its share follows stillness.
+        still_peer_->solve(s, 1.f / rate, &peer_frame_);
+        const float height = head_speed >= 0.f ? head_joint_target(s.head, scale_).y() / standing_head_y_ : 0.f;
+        const float share = opt_.still_body * still_share_.update(head_speed, height, 1.f / rate);
+        if (share > 0.f && peer_frame_.valid) {
+            blend_toward(skeleton_, fit_, peer_frame_, share, out);
+            anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
+        }
+    }
     if (opt_.foot_lock) foot_lock_.apply(fit_, scale_, 1.f / rate, out);
-    if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, fit_, scale_, 1.f / rate, out);
+    if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, head_speed, fit_, scale_, 1.f / rate, out);
     if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
     out->t = s.t;
     out->valid = true;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +41,11 @@ struct EstimatorOptions {
     // is pinned where it is whatever the network's legs do, and steps only when the pelvis moves
     // away from it (ik_body.h FootPlant). The network alone swings a leg of a still user.
     bool still_feet = true;
+    // Standing direct only: while the head is still, the pelvis, spine and legs move toward the IK
+    // peer's (ik_body.h IkBody: the pelvis hung below the head, the feet under the hips) by up to
+    // this share (0 = off, 1 = all the way; ik_body.h StillShare and blend_toward): a network that
+    // answers an arm reaching down with a lunge leaves a still user's hips where they are.
+    float still_body = 1.f;
     WeightStorage storage = WeightStorage::kFloat32;
     // The networks' vector kernels: kAuto = the best the CPU runs (INTENTBODY_KERNELS lowers it);
     // a level picks that one or the CPU's best when it is lower (cpu_kernels.h).
@@ -95,6 +101,11 @@ private:
     BodySmoother smoother_;
     FootLock foot_lock_;
     FootPlant foot_plant_;
+    HeadSpeed head_speed_;
+    StillShare still_share_;
+    std::optional<IkBody> still_peer_;  // standing direct with still_body > 0 (and the joints IkBody needs)
+    BodyFrame peer_frame_;
+    float standing_head_y_ = 1.f;  // the Head joint's height in the skeleton's rest pose
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     bool have_root_ = false;
     Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();

@@ -214,6 +214,50 @@ void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
     if (!out->valid) reset();
 }
 
+// --- HeadSpeed, StillShare, blend_toward ---
+
+float HeadSpeed::update(const TrackingSample& s, float scale, float dt) {
+    const bool ok = (s.flags & kHeadValid) != 0 && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite();
+    if (!ok) {
+        n_ = 0;
+        return -1.f;
+    }
+    const Vector3f h = head_joint_target(s.head, scale);
+    ring_[size_t(at_)] = h;
+    at_ = (at_ + 1) % kRing;
+    n_ = std::min(n_ + 1, kRing);
+    const int back = std::min(n_ - 1, std::clamp(int(std::lround(window_s_ / std::max(dt, 1e-4f))), 1, kRing - 1));
+    if (back == 0 || !(dt > 0.f)) return 0.f;
+    return (h - ring_[size_t((at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
+}
+
+float StillShare::update(float head_speed, float head_height_ratio, float dt) {
+    if (head_speed < 0.f) return share;
+    const float target = std::clamp((move_speed_m_s - head_speed) / (move_speed_m_s - still_speed_m_s), 0.f, 1.f) *
+                         std::clamp((head_height_ratio - crouch_ratio) / (stand_ratio - crouch_ratio), 0.f, 1.f);
+    const float step = ramp_s > 0.f ? dt / ramp_s : 1.f;
+    share += std::clamp(target - share, -step, step);
+    return share;
+}
+
+void blend_toward(const Skeleton& sk, const FitJoints& j, const BodyFrame& peer, float share, BodyFrame* body) {
+    const int J = sk.size();
+    if (share <= 0.f || peer.joint_count != J || body->joint_count != J) return;
+    std::array<bool, kMaxBodyJoints> own{};  // the arms and the head keep the body's rotations
+    std::array<Quaternionf, kMaxBodyJoints> local;
+    for (int i = 0; i < J; ++i) {
+        const int p = sk.parents[size_t(i)];
+        own[size_t(i)] = i == j.head || i == j.shoulder[0] || i == j.shoulder[1] || i == j.arm[0] || i == j.arm[1] ||
+                         (p >= 0 && own[size_t(p)]);
+        const auto lo = [&](const BodyFrame& b) {
+            return p < 0 ? b.orientations[size_t(i)] : Quaternionf(b.orientations[size_t(p)].conjugate() * b.orientations[size_t(i)]);
+        };
+        local[size_t(i)] = own[size_t(i)] ? lo(*body) : lo(*body).slerp(share, lo(peer)).normalized();
+    }
+    const Vector3f hips = body->positions[0] + share * (peer.positions[0] - body->positions[0]);
+    forward_kinematics(sk, local.data(), hips, body->positions.data(), body->orientations.data());
+}
+
 // --- FootPlant ---
 
 void FootPlant::configure(const Skeleton& skeleton, const FitJoints& j) {
@@ -226,33 +270,21 @@ void FootPlant::configure(const Skeleton& skeleton, const FitJoints& j) {
 }
 
 void FootPlant::reset() {
-    ring_n_ = ring_at_ = 0;
     for (Foot& f : feet_) f = Foot{};
 }
 
-void FootPlant::apply(const TrackingSample& s, const FitJoints& j, float scale, float dt, BodyFrame* body) {
+void FootPlant::apply(const TrackingSample& s, float head_speed, const FitJoints& j, float scale, float dt, BodyFrame* body) {
     auto& P = body->positions;
     auto& Q = body->orientations;
-    // The head's speed over the last speed_window_s (the head joint, not the headset, so nodding
-    // is not motion; vertical motion counts: a jump or a squat is not standing still). Untracked
-    // (a tracking loss, or a garbage position): no new pins, and the pinned feet stay where they are.
-    float speed = -1.f, head_heading = 0.f;
+    // The first pin stands under the tracked head; a lost head makes no new pins and keeps the
+    // pinned feet where they are (speed < 0).
+    const bool head_ok = head_speed >= 0.f;
+    const float speed = head_speed;
     Vector3f head_h = Vector3f::Zero();
-    const bool head_ok = (s.flags & kHeadValid) != 0 && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite();
+    float head_heading = 0.f;
     if (head_ok) {
-        const Vector3f h = head_joint_target(s.head, scale);
-        head_h = horizontal(h);
+        head_h = horizontal(head_joint_target(s.head, scale));
         head_heading = heading_of_frame(s.head.orientation);
-        head_ring_[size_t(ring_at_)] = h;
-        ring_at_ = (ring_at_ + 1) % kRing;
-        ring_n_ = std::min(ring_n_ + 1, kRing);
-        // Over what history there is: the first frame counts as still, so a user who starts
-        // standing has the feet pinned from the first body on.
-        const int back = std::min(ring_n_ - 1, std::clamp(int(std::lround(opt_.speed_window_s / std::max(dt, 1e-4f))), 1, kRing - 1));
-        if (back == 0) speed = 0.f;
-        else if (dt > 0.f) speed = (h - head_ring_[size_t((ring_at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
-    } else {
-        ring_n_ = 0;
     }
     const bool still = speed >= 0.f && speed < opt_.still_speed_m_s;
     const bool moving = head_ok && speed > opt_.move_speed_m_s;

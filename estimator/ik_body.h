@@ -93,6 +93,43 @@ private:
     } feet_[2];
 };
 
+// The tracked head joint's speed over a short window (the head joint, not the headset, so nodding
+// is not motion; 3-D: a jump or a squat is not standing still). No allocation.
+class HeadSpeed {
+public:
+    explicit HeadSpeed(float window_s = 0.2f) : window_s_(window_s) {}
+    void reset() { n_ = at_ = 0; }
+    // This sample's speed in m/s: 0 on the first tracked sample after a reset or a loss (a user
+    // who starts standing counts as still from the first body on), -1 while the head is not
+    // tracked (or its pose is garbage).
+    float update(const TrackingSample& sample, float scale, float dt);
+
+private:
+    static constexpr int kRing = 32;
+    float window_s_;
+    std::array<Eigen::Vector3f, kRing> ring_{};
+    int n_ = 0, at_ = 0;
+};
+
+// How far a still user's body moves toward the IK peer's (EstimatorOptions::still_body): the
+// share follows the head's speed (full below still_speed_m_s, none above move_speed_m_s, linear
+// between) times the head's height (as a share of its standing height: full above stand_ratio,
+// none below crouch_ratio: a user who squats, bends or lies down does not stand), changing by at
+// most dt / ramp_s per frame; it holds while the head is not tracked (head_speed < 0).
+struct StillShare {
+    float still_speed_m_s = 0.10f, move_speed_m_s = 0.35f;
+    float stand_ratio = 0.98f, crouch_ratio = 0.92f;
+    float ramp_s = 0.3f;
+    float share = 0.f;
+    float update(float head_speed, float head_height_ratio, float dt);
+};
+
+// Moves `body`'s pelvis, spine and legs toward `peer`'s (same skeleton) by `share` in [0, 1]: their
+// local rotations slerped and the Hips position lerped, the arms (from the clavicles down) and the
+// head keeping the body's own local rotations; forward kinematics of `skeleton` after. Both bodies
+// must be valid. No allocation.
+void blend_toward(const Skeleton& skeleton, const FitJoints& j, const BodyFrame& peer, float share, BodyFrame* body);
+
 // The standing-direct estimator's leg fix (EstimatorOptions::still_feet): while the user stands
 // still, a foot that is on the floor is pinned where it is, horizontally and vertically, whatever
 // the network's legs do; two-bone leg IK (knee in the network's bend plane) keeps the rest of the
@@ -105,7 +142,6 @@ public:
     struct Options {
         float still_speed_m_s = 0.10f;  // the head's speed below which a foot may be pinned
         float move_speed_m_s = 0.35f;   // above which pinned feet step (the user walks or lunges)
-        float speed_window_s = 0.2f;    // the head's speed is measured over this window
         float plant_height_m = 0.08f;   // a foot may be pinned while its ankle is this far above its rest height (x scale)
         StepOptions step{0.15f, 1.0f, 0.25f, 0.03f};  // threshold = how far the pelvis may move; angle = how far it may turn
     };
@@ -115,8 +151,9 @@ public:
     // head. Allocates (once, not per frame).
     void configure(const Skeleton& skeleton, const FitJoints& joints);
     void reset();
-    // After the head anchoring (and the foot lock) of a standing-direct body.
-    void apply(const TrackingSample& sample, const FitJoints& j, float scale, float dt, BodyFrame* body);
+    // After the head anchoring (and the foot lock) of a standing-direct body; head_speed is
+    // HeadSpeed::update's for this sample.
+    void apply(const TrackingSample& sample, float head_speed, const FitJoints& j, float scale, float dt, BodyFrame* body);
     bool pinned(int foot) const { return feet_[foot].state == State::kPinned; }
 
 private:
@@ -124,9 +161,6 @@ private:
     Options opt_;
     float ankle_rest_y_[2] = {0.f, 0.f};
     Eigen::Vector3f ankle_from_head_[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};  // horizontal, heading 0
-    static constexpr int kRing = 32;
-    std::array<Eigen::Vector3f, kRing> head_ring_{};
-    int ring_n_ = 0, ring_at_ = 0;
     struct Foot {
         State state = State::kFree;
         Eigen::Vector3f pin = Eigen::Vector3f::Zero();

@@ -98,6 +98,7 @@ const Key kKeys[] = {
     {"smoothing", [](const Reader& r, const json& v, Config* c) { r.number("smoothing", v, 0.0, 1.0, &c->estimator.smoothing); }},
     {"foot_lock", [](const Reader& r, const json& v, Config* c) { r.boolean("foot_lock", v, &c->estimator.foot_lock); }},
     {"still_feet", [](const Reader& r, const json& v, Config* c) { r.boolean("still_feet", v, &c->estimator.still_feet); }},
+    {"still_body", [](const Reader& r, const json& v, Config* c) { r.number("still_body", v, 0.0, 1.0, &c->estimator.still_body); }},
     {"extensions",
      [](const Reader& r, const json& v, Config* c) {
          bool ok = v.is_array();

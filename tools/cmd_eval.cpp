@@ -7,7 +7,7 @@
 // build a body), the reference a standing-direct model must beat.
 // The estimator's post-processing (EstimatorOptions, estimator/estimator.h) defaults to what the
 // layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik,
-// --no-foot-lock and --no-still-feet change it, to tune it; --weights the networks' weight storage
+// --no-foot-lock, --no-still-feet and --still-body change it, to tune it; --weights the networks' weight storage
 // (what the layer config's "weights" picks).
 #include <cstdio>
 #include <stdexcept>
@@ -38,6 +38,8 @@ const cli::Spec kSpec{
         cli::flag("--no-hand-ik", "the hands do not follow the controllers"),
         cli::flag("--no-foot-lock", "no foot locking"),
         cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
+        cli::number("--still-body", "SHARE", 0, 1, "standing direct: how far a still user's pelvis and legs move toward the IK peer's")
+            .fallback(kLayerDefaults.still_body),
         cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default fp32, as the layer's)"),
     },
     .about =
@@ -58,6 +60,7 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--no-hand-ik")) est.hands_follow_controllers = false;
     if (args.flag("--no-foot-lock")) est.foot_lock = false;
     if (args.flag("--no-still-feet")) est.still_feet = false;
+    est.still_body = float(args.number("--still-body"));
     if (!args.text("--weights").empty()) parse_storage(args.text("--weights"), &est.storage);
     const std::string baseline = args.text("--baseline");
     eo.ik_peer = baseline == "ik";

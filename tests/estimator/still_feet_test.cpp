@@ -150,6 +150,7 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
     const Skeleton& sk = default_skeleton();
     const FitJoints fj(sk);
     FootPlant plant;
+    HeadSpeed speed;
     plant.configure(sk, fj);
     const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
     auto rest_body = [&] {
@@ -171,7 +172,7 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
     for (int f = 0; f < 10; ++f) {  // standing still: both feet pinned
         BodyFrame b = rest_body();
         s.t = f * dt;
-        plant.apply(s, fj, 1.f, dt, &b);
+        plant.apply(s, speed.update(s, 1.f, dt), fj, 1.f, dt, &b);
         pinned_at[0] = b.positions[kLeftFoot];
         pinned_at[1] = b.positions[kRightFoot];
     }
@@ -182,11 +183,78 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
         BodyFrame b = rest_body();
         b.orientations[kHips] = Eigen::Quaternionf(Eigen::AngleAxisf(1.2f, Eigen::Vector3f::UnitY()));
         s.t = f * dt;
-        plant.apply(s, fj, 1.f, dt, &b);
+        plant.apply(s, speed.update(s, 1.f, dt), fj, 1.f, dt, &b);
         EXPECT_TRUE(plant.pinned(0)) << "frame " << f;
         EXPECT_TRUE(plant.pinned(1)) << "frame " << f;
         EXPECT_NEAR((b.positions[kLeftFoot] - pinned_at[0]).norm(), 0.f, 1e-4f) << "frame " << f;
         EXPECT_NEAR((b.positions[kRightFoot] - pinned_at[1]).norm(), 0.f, 1e-4f) << "frame " << f;
+    }
+}
+
+
+// ik_body.h StillShare: full below the still speed, none above the moving speed, linear between,
+// times the head's height share (full when standing, none when crouched), ramped (at most
+// dt / ramp_s per frame), held while the head is lost.
+TEST(StillShare, FollowsTheHeadSpeedWithARamp) {
+    StillShare sh;  // 0.10 / 0.35 m/s, 0.3 s
+    const float dt = 1.f / 30.f;
+    EXPECT_NEAR(sh.update(0.f, 1.f, dt), dt / 0.3f, 1e-6f);  // ramps, does not jump
+    for (int i = 0; i < 20; ++i) sh.update(0.05f, 1.f, dt);
+    EXPECT_FLOAT_EQ(sh.share, 1.f);
+    EXPECT_FLOAT_EQ(sh.update(-1.f, 0.f, dt), 1.f);  // head lost: held
+    for (int i = 0; i < 20; ++i) sh.update(0.225f, 1.f, dt);
+    EXPECT_NEAR(sh.share, 0.5f, 1e-5f);  // halfway between the two speeds
+    for (int i = 0; i < 20; ++i) sh.update(0.05f, 0.95f, dt);
+    EXPECT_NEAR(sh.share, 0.5f, 1e-5f);  // still, but the head halfway down to a crouch
+    for (int i = 0; i < 20; ++i) sh.update(0.f, 0.7f, dt);
+    EXPECT_FLOAT_EQ(sh.share, 0.f);  // a still head near the floor: not standing
+    for (int i = 0; i < 20; ++i) sh.update(0.f, 1.f, dt);
+    for (int i = 0; i < 20; ++i) sh.update(1.f, 1.f, dt);
+    EXPECT_FLOAT_EQ(sh.share, 0.f);
+}
+
+// ik_body.h blend_toward: share 0 leaves the body; share 1 gives the peer's pelvis, spine and legs
+// (local rotations and the Hips position) with the body's own arms and head; the bones keep their
+// lengths at any share.
+TEST(BlendToward, MovesPelvisSpineAndLegsButNotArmsOrHead) {
+    const Skeleton& sk = default_skeleton();
+    const FitJoints fj(sk);
+    const int J = sk.size();
+    auto posed = [&](float angle, const Eigen::Vector3f& hips) {
+        std::array<Eigen::Quaternionf, kMaxBodyJoints> local;
+        for (int j = 0; j < J; ++j)
+            local[size_t(j)] = Eigen::Quaternionf(Eigen::AngleAxisf(angle * float(j % 5 + 1) / 5.f,
+                                                                    Eigen::Vector3f(1.f, float(j % 3), 0.5f).normalized()));
+        BodyFrame b;
+        b.valid = true;
+        b.joint_count = J;
+        forward_kinematics(sk, local.data(), hips, b.positions.data(), b.orientations.data());
+        return b;
+    };
+    const BodyFrame body = posed(0.6f, Eigen::Vector3f(0.1f, 0.9f, 0.2f));
+    const BodyFrame peer = posed(-0.4f, Eigen::Vector3f(-0.2f, 0.95f, 0.f));
+    auto local_of = [&](const BodyFrame& b, int j) {
+        const int p = sk.parents[size_t(j)];
+        return p < 0 ? b.orientations[size_t(j)] : Eigen::Quaternionf(b.orientations[size_t(p)].conjugate() * b.orientations[size_t(j)]);
+    };
+    BodyFrame same = body;
+    blend_toward(sk, fj, peer, 0.f, &same);
+    for (int j = 0; j < J; ++j) EXPECT_LT((same.positions[size_t(j)] - body.positions[size_t(j)]).norm(), 1e-6f);
+
+    BodyFrame full = body;
+    blend_toward(sk, fj, peer, 1.f, &full);
+    EXPECT_LT((full.positions[0] - peer.positions[0]).norm(), 1e-5f);
+    for (int j : {int(kHips), int(kSpine), int(kLeftUpLeg), int(kLeftLeg), int(kRightFoot)})
+        EXPECT_LT(local_of(full, j).angularDistance(local_of(peer, j)), 1e-3f) << sk.names[size_t(j)];
+    for (int j : {int(kHead), int(kLeftArm), int(kLeftForeArm), int(kRightHand)})
+        EXPECT_LT(local_of(full, j).angularDistance(local_of(body, j)), 1e-3f) << sk.names[size_t(j)];
+
+    BodyFrame half = body;
+    blend_toward(sk, fj, peer, 0.5f, &half);
+    for (int j = 1; j < J; ++j) {
+        const int p = sk.parents[size_t(j)];
+        EXPECT_NEAR((half.positions[size_t(j)] - half.positions[size_t(p)]).norm(), sk.offsets[size_t(j)].norm(), 1e-5f)
+            << sk.names[size_t(j)];
     }
 }
 

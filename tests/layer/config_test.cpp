@@ -26,7 +26,7 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     const Config c = parse_config(R"({
         "record": "rec.csv", "log_level": "debug", "log_file": "logs/x.log", "model": "../models/m.safetensors",
         "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8", "foot_lock": false,
-        "still_feet": false, "kernels": "generic", "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
+        "still_feet": false, "still_body": 0.5, "kernels": "generic", "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
                                   "cfg.json", "/etc/ib", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
     EXPECT_EQ(c.record, "/etc/ib/rec.csv");
@@ -41,6 +41,8 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_FALSE(c.estimator.still_feet);
     EXPECT_TRUE(Config{}.estimator.still_feet);
     EXPECT_EQ(c.estimator.kernels, intentbody::KernelLevel::kGeneric);
+    EXPECT_FLOAT_EQ(c.estimator.still_body, 0.5f);
+    EXPECT_FLOAT_EQ(Config{}.estimator.still_body, 1.f);
     EXPECT_EQ(Config{}.estimator.kernels, intentbody::KernelLevel::kAuto);
     ASSERT_EQ(c.extensions.size(), 1u);
     EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
@@ -52,9 +54,9 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     const Config d;
     const Config c = parse_config(R"({"record": 3, "log_level": "loud", "mode": "flying", "user_height_m": "tall",
         "smoothing": 2, "extensions": ["XR_FOO"], "override_runtime_body_tracking": "yes", "model": [],
-        "weights": "fp16", "foot_lock": 1, "kernels": "avx1024"})",
+        "weights": "fp16", "foot_lock": 1, "kernels": "avx1024", "still_body": -0.1})",
                                   "bad.json", "/x", &msgs);
-    EXPECT_EQ(msgs.size(), 11u);
+    EXPECT_EQ(msgs.size(), 12u);
     EXPECT_TRUE(any_contains(msgs, "bad.json: key \"record\" must be a string (found 3)"));
     EXPECT_TRUE(any_contains(msgs, "key \"log_level\" must be one of the strings"));
     EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be the string \"seated-intent\" or \"standing-direct\""));
@@ -65,6 +67,7 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_TRUE(any_contains(msgs, "key \"model\" must be a string"));
     EXPECT_TRUE(any_contains(msgs, "key \"weights\" must be one of the strings \"fp32\", \"bf16\", \"int8\""));
     EXPECT_TRUE(any_contains(msgs, "key \"foot_lock\" must be true or false"));
+    EXPECT_TRUE(any_contains(msgs, "key \"still_body\" must be a number in [0, 1]"));
     EXPECT_TRUE(any_contains(msgs, "key \"kernels\" must be one of the strings \"auto\", \"generic\", \"avx2\""));
     EXPECT_EQ(c.record, "");
     EXPECT_EQ(c.log_level, d.log_level);
@@ -77,6 +80,7 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_EQ(c.estimator.storage, d.estimator.storage);
     EXPECT_EQ(c.estimator.foot_lock, d.estimator.foot_lock);
     EXPECT_EQ(c.estimator.kernels, d.estimator.kernels);
+    EXPECT_EQ(c.estimator.still_body, d.estimator.still_body);
     EXPECT_EQ(c.override_runtime_body_tracking, d.override_runtime_body_tracking);
     EXPECT_EQ(c.model, d.model);
 }
