@@ -28,12 +28,13 @@ using namespace intentbody;
 
 namespace {
 
-// Sum of a float buffer with independent accumulators: bound by memory, not by the adds.
+// Sum of a float buffer with independent accumulators (32: eight SSE registers, enough adds in
+// flight at the portable baseline): bound by memory, not by the adds.
 float stream_once(const float* p, size_t n) {
-    float a[8] = {};
+    float a[32] = {};
     size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-        for (int k = 0; k < 8; ++k) a[k] += p[i + size_t(k)];
+    for (; i + 32 <= n; i += 32)
+        for (int k = 0; k < 32; ++k) a[k] += p[i + size_t(k)];
     float s = 0;
     for (; i < n; ++i) s += p[i];
     for (float v : a) s += v;
@@ -56,23 +57,19 @@ double floor_us(size_t bytes) {
     return t[30];
 }
 
-void run_frames(benchmark::State& state, const Model& model, WeightStorage storage,
-                KernelLevel kernels = KernelLevel::kAuto) {
-    EstimatorOptions opt;
-    opt.storage = storage;
-    opt.kernels = kernels;
+void run_frames(benchmark::State& state, const Model& model, const EstimatorOptions& opt, float head_y = 1.2f) {
     Estimator est(model, opt);
     const double rate = est.frame_rate_hz();
     const size_t bytes = est.weight_bytes();
     BodyFrame f;
     int k = 0;
-    for (int w = 0; w < 50; ++w) est.push(frame_sample(k++, rate), &f);  // warm: state, caches
+    for (int w = 0; w < 50; ++w) est.push(frame_sample(k++, rate, head_y), &f);  // warm: state, caches
     const double fl = floor_us(bytes);
     int produced = 0;
     std::vector<float> times;  // per-frame wall times: the median ignores preemption by other processes
     times.reserve(1 << 20);
     for (auto _ : state) {
-        const TrackingSample s = frame_sample(k++, rate);
+        const TrackingSample s = frame_sample(k++, rate, head_y);
         const auto a = std::chrono::steady_clock::now();
         produced += est.push(s, &f);  // exactly one model frame per sample
         benchmark::DoNotOptimize(f);
@@ -92,7 +89,10 @@ void run_frames(benchmark::State& state, const Model& model, WeightStorage stora
 }
 
 void BM_Frame(benchmark::State& state) {
-    run_frames(state, random_model(int(state.range(0)), 1), WeightStorage(state.range(1)), KernelLevel(state.range(2)));
+    EstimatorOptions opt;
+    opt.storage = WeightStorage(state.range(1));
+    opt.kernels = KernelLevel(state.range(2));
+    run_frames(state, random_model(int(state.range(0)), 1), opt);
 }
 
 void frame_args(benchmark::internal::Benchmark* b) {
@@ -106,13 +106,38 @@ void frame_args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Frame)->Apply(frame_args);
 
+// BM_ShippedFrame/<mode>/<storage>: the shipped model of each mode as the layer runs it (that
+// mode's options, the layer's defaults otherwise): standing-direct with a standing, near-still
+// head, so the still-body blend and the IK peer run in every frame.
+static const bool kShippedBenchmarks = [] {
+    for (const bool seated : {true, false}) {
+        const std::string mode = seated ? "seated-intent" : "standing-direct";
+        const auto model = std::make_shared<Model>(load_model(std::string(INTENTBODY_SOURCE_DIR) + "/models/" + mode + ".safetensors"));
+        for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
+            benchmark::RegisterBenchmark(("BM_ShippedFrame/" + mode + "/" + storage_name(st)).c_str(),
+                                         [model, st, seated](benchmark::State& s) {
+                                             EstimatorOptions opt;
+                                             opt.seated = seated;
+                                             opt.storage = st;
+                                             run_frames(s, *model, opt, seated ? 1.2f : 1.6f);
+                                         })
+                ->Unit(benchmark::kMicrosecond)
+                ->MinTime(0.5);
+    }
+    return true;
+}();
+
 // INTENTBODY_BENCH_MODEL=a.safetensors[,b.safetensors...] adds BM_ModelFile/<path>/<storage>: the
 // same frame on a model file, e.g. the weights benchmarks/peers/run_peers exports for its peers.
 static const bool kModelFileBenchmarks = [] {
     for (const auto& [path, model] : bench_model_files()) {
         for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8})
             benchmark::RegisterBenchmark(("BM_ModelFile/" + path + "/" + storage_name(st)).c_str(),
-                                         [model, st](benchmark::State& s) { run_frames(s, *model, st); })
+                                         [model, st](benchmark::State& s) {
+                                             EstimatorOptions opt;
+                                             opt.storage = st;
+                                             run_frames(s, *model, opt);
+                                         })
                 ->Unit(benchmark::kMicrosecond)
                 ->MinTime(0.5);
     }

@@ -46,7 +46,8 @@ struct EstimatorOptions {
     // this share (0 = off, 1 = all the way; ik_body.h StillShare and blend_toward): a network that
     // answers an arm reaching down with a lunge leaves a still user's hips where they are.
     float still_body = 1.f;
-    WeightStorage storage = WeightStorage::kFloat32;
+    // int8: a quarter of the bytes for <= 0.004 cm MPJPE on the shipped models (docs/performance.md).
+    WeightStorage storage = WeightStorage::kInt8;
     // The networks' vector kernels: kAuto = the best the CPU runs (INTENTBODY_KERNELS lowers it);
     // a level picks that one or the CPU's best when it is lower (cpu_kernels.h).
     KernelLevel kernels = KernelLevel::kAuto;

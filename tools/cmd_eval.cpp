@@ -40,7 +40,7 @@ const cli::Spec kSpec{
         cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
         cli::number("--still-body", "SHARE", 0, 1, "standing direct: how far a still user's pelvis and legs move toward the IK peer's")
             .fallback(kLayerDefaults.still_body),
-        cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default fp32, as the layer's)"),
+        cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default int8, as the layer's)"),
     },
     .about =
         "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"

@@ -64,7 +64,8 @@ TEST(Estimator, StreamingEqualsOfflinePipeline) {
     for (int k = 0; k <= 120; ++k) rec.push_back(seated_sample(k / 72.0 + 0.003 * (k % 3)));
     std::vector<double> times;
     const std::vector<float> feats = features_for_recording(m.meta, rec, &times);
-    LstmNetwork pose(m.pose), root(m.root);
+    const WeightStorage storage = EstimatorOptions{}.storage;  // the networks as the estimator stores them
+    LstmNetwork pose(m.pose, storage), root(m.root, storage);
     std::vector<float> p(75), r(3);
     size_t frame = 0;
     BodyFrame f;

@@ -25,7 +25,7 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     std::vector<std::string> msgs;
     const Config c = parse_config(R"({
         "record": "rec.csv", "log_level": "debug", "log_file": "logs/x.log", "model": "../models/m.safetensors",
-        "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "int8", "foot_lock": false,
+        "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "bf16", "foot_lock": false,
         "still_feet": false, "still_body": 0.5, "kernels": "generic", "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
                                   "cfg.json", "/etc/ib", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
@@ -36,7 +36,8 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_FALSE(c.estimator.seated);
     EXPECT_FLOAT_EQ(c.estimator.user_height_m, 1.82f);
     EXPECT_FLOAT_EQ(c.estimator.smoothing, 0.25f);
-    EXPECT_EQ(c.estimator.storage, intentbody::WeightStorage::kInt8);
+    EXPECT_EQ(c.estimator.storage, intentbody::WeightStorage::kBFloat16);
+    EXPECT_EQ(Config{}.estimator.storage, intentbody::WeightStorage::kInt8);
     EXPECT_FALSE(c.estimator.foot_lock);
     EXPECT_FALSE(c.estimator.still_feet);
     EXPECT_TRUE(Config{}.estimator.still_feet);
