@@ -62,7 +62,8 @@ EstimatorWorker::EstimatorWorker(const TrackingBuffer& input, WorkerOptions opti
 }
 
 EstimatorWorker::~EstimatorWorker() {
-    stop_.store(true, std::memory_order_release);
+    stop_.store(true);
+    input_.wake_readers();  // after stop_: a worker that read the signal before this wakes, one after it sees stop_
     if (thread_.joinable()) thread_.join();
 }
 
@@ -178,15 +179,16 @@ void EstimatorWorker::run() {
                 storage_name(opt_.estimator.storage), kernel_name(est->kernels()), kernel_name(cpu_kernel_level()));
         status_.store(Status::kActive, std::memory_order_release);
 
-        const auto poll = std::chrono::microseconds(int(std::min(4000.0, 0.25e6 / est->frame_rate_hz())));
         LogLimiter skip_log(3);
         uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
         BodyFrame frame;
         Snapshot snap;
-        while (!stop_.load(std::memory_order_acquire)) {
+        for (;;) {
+            const uint32_t seen = input_.signal();  // before stop_ and count(): see ~EstimatorWorker
+            if (stop_.load()) break;
             const uint64_t n = input_.count();
             if (cursor >= n) {
-                std::this_thread::sleep_for(poll);
+                input_.wait(seen);  // until the next sample (or the stop)
                 continue;
             }
             // Behind (the machine was busy) or overwritten: jump to the newest input instead of queueing.

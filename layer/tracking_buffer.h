@@ -2,6 +2,8 @@
 // any number of reader threads (the estimator worker, the recorder) read by sample index without
 // locks. Each slot is a Seqlock (seqlock.h) whose version is the sample index: a reader that raced
 // the producer, or fell more than kCapacity samples behind, gets `false` instead of a torn sample.
+// A reader with nothing to read sleeps in wait() until the next push (a futex on Linux: the push
+// costs an atomic add, and a wake-up only while a reader sleeps).
 #pragma once
 #include <array>
 #include <atomic>
@@ -23,6 +25,17 @@ public:
         const uint64_t i = count_.load(std::memory_order_relaxed);
         slots_[i % kCapacity].write(pack(s), i);
         count_.store(i + 1, std::memory_order_release);
+        wake_readers();
+    }
+
+    // Readers: take signal() before checking count(); wait(seen) returns at once when a push (or
+    // wake_readers()) came since, else at the next one. No allocation.
+    uint32_t signal() const { return signal_.load(); }
+    void wait(uint32_t seen) const { signal_.wait(seen); }
+    // Any thread: wakes the sleeping readers without a sample (a reader that is told to stop).
+    void wake_readers() const {
+        signal_.fetch_add(1);
+        signal_.notify_all();
     }
 
     // Number of samples pushed so far; sample indices are 0 .. count()-1.
@@ -78,6 +91,7 @@ private:
         return s;
     }
     std::array<Seqlock<Packed>, kCapacity> slots_{};
+    mutable std::atomic<uint32_t> signal_{0};
     std::atomic<uint64_t> count_{0};
 };
 
