@@ -115,11 +115,24 @@ bool EstimatorWorker::locate(double t, AvatarPose* out) const {
         represented = a.t + alpha * span;
         if (alpha > 1.0) confidence = 1.f - 0.5f * float((alpha - 1.0) / (max_alpha - 1.0));
     }
-    const float al = float(alpha);
+    // Rigid in between and beyond: orientations slerped, the root's position lerped, every other
+    // joint placed from its parent by the bone as the frames hold it in the parent's frame (so a
+    // bone keeps its length; lerping each joint apart shortens a bone that turns and stretches it
+    // past the newest frame). Exactly the frames at alpha 0 and 1.
+    const float al = float(alpha), al01 = std::clamp(al, 0.f, 1.f);
+    const std::vector<int>& parents = rig().avatar.parents;
     for (int j = 0; j < kNumAvatarJoints; ++j) {
         const Vector3f pa(a.p[j][0], a.p[j][1], a.p[j][2]), pb(b.p[j][0], b.p[j][1], b.p[j][2]);
-        out->p[j] = pa + al * (pb - pa);
-        out->q[j] = slerp_ext(quat_of(a.q[j]), quat_of(b.q[j]), al);
+        const Quaternionf qa = quat_of(a.q[j]), qb = quat_of(b.q[j]);
+        out->q[j] = slerp_ext(qa, qb, al);
+        const int pj = j < int(parents.size()) ? parents[size_t(j)] : -1;
+        if (pj < 0 || pj >= j) {
+            out->p[j] = pa + al * (pb - pa);
+            continue;
+        }
+        const Vector3f ppa(a.p[pj][0], a.p[pj][1], a.p[pj][2]), ppb(b.p[pj][0], b.p[pj][1], b.p[pj][2]);
+        const Vector3f la = quat_of(a.q[pj]).conjugate() * (pa - ppa), lb = quat_of(b.q[pj]).conjugate() * (pb - ppb);
+        out->p[j] = out->p[pj] + out->q[pj] * (la + al01 * (lb - la));
     }
     const uint32_t flags = out->input_flags;
     const double last_input = last_input_t_.load(std::memory_order_relaxed);

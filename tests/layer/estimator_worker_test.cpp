@@ -86,8 +86,11 @@ TEST(EstimatorWorker, PublishesFramesAndInterpolatesBetweenThem) {
     EXPECT_TRUE(finite_pose(at_b));
     ASSERT_TRUE(w.locate(0.5 * (ta + tb), &mid));
     EXPECT_NEAR(mid.time, 0.5 * (ta + tb), 1e-9);
+    // Halfway: the root halfway, the other joints placed rigidly from it (BonesKeepTheirLengths...),
+    // which is within a millimetre of halfway for this slow motion.
+    EXPECT_LT((mid.p[0] - 0.5f * (at_a.p[0] + at_b.p[0])).norm(), 1e-5f);
     for (int j = 0; j < kNumAvatarJoints; ++j)
-        EXPECT_LT((mid.p[j] - 0.5f * (at_a.p[j] + at_b.p[j])).norm(), 1e-4f) << j;
+        EXPECT_LT((mid.p[j] - 0.5f * (at_a.p[j] + at_b.p[j])).norm(), 1e-3f) << j;
     EXPECT_FLOAT_EQ(mid.confidence, 1.f);
 }
 
@@ -303,4 +306,46 @@ TEST(EstimatorWorker, StandingDirectPutsTheHandsOnTheControllers) {
         EXPECT_NEAR((p.p[hand] - p.p[fore]).norm(), s.offsets[hand].norm(), 1e-3f);
     }
     (void)reached;  // with a random model the scripted controllers may be out of reach
+}
+
+// Issue 20, "rubber arms": whatever time an app asks for (between the two published frames, or
+// extrapolated up to 50 ms past the newest), every bone of the located body keeps its length.
+// Lerping each joint's position apart shortens a bone that turns between two frames and, past
+// the newest frame, stretches it; the controllers here sweep fast (a 1.5 Hz circle of 30 cm).
+TEST(EstimatorWorker, BonesKeepTheirLengthsAtAnyLocateTime) {
+    TrackingBuffer buf;
+    WorkerOptions o = random_model_options();
+    o.estimator.seated = false;
+    EstimatorWorker w(buf, o);
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    const Skeleton& s = w.rig().avatar;
+    float worst = 0.f;
+    int located = 0;
+    for (int k = 0; k < 90; ++k) {
+        const double t = k / 90.0;
+        const float a = float(2.0 * std::numbers::pi * 1.5 * t);
+        TrackingSample smp;
+        smp.t = t;
+        smp.head.position = Vector3f(0.f, 1.6f, 0.f);
+        smp.head.orientation = Quaternionf::Identity();
+        smp.left.position = Vector3f(-0.3f + 0.3f * std::cos(a), 1.2f + 0.3f * std::sin(a), -0.35f);
+        smp.right.position = Vector3f(0.3f - 0.3f * std::cos(a), 1.2f - 0.3f * std::sin(a), -0.35f);
+        smp.left.orientation = smp.right.orientation = Quaternionf(Eigen::AngleAxisf(a, Vector3f::UnitZ()));
+        smp.flags = kAllValid;
+        buf.push(smp);
+        if (k % 3 != 2) continue;
+        ASSERT_TRUE(w.wait_until_idle(10.0));
+        AvatarPose newest;
+        if (!w.locate(0.0, &newest)) continue;
+        for (double dt = -0.04; dt <= 0.05; dt += 0.005) {
+            AvatarPose p;
+            ASSERT_TRUE(w.locate(newest.frame_time + dt, &p));
+            ++located;
+            for (int j = 1; j < s.size(); ++j)
+                worst = std::max(worst, std::fabs((p.p[j] - p.p[s.parents[j]]).norm() - s.offsets[j].norm()));
+        }
+    }
+    std::printf("located %d times; largest bone length change %.4f cm\n", located, 100.f * worst);
+    EXPECT_GT(located, 300);
+    EXPECT_LT(worst, 0.001f);
 }
