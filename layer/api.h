@@ -66,6 +66,7 @@ inline std::vector<std::string> layer_extension_names() {
     _(xrAttachSessionActionSets, nullptr)                                 \
     _(xrSyncActions, nullptr)                                             \
     _(xrWaitFrame, nullptr)                                               \
+    _(xrLocateSpace, nullptr)                                             \
     _(xrCreateBodyTrackerFB, XR_FB_BODY_TRACKING_EXTENSION_NAME)          \
     _(xrDestroyBodyTrackerFB, XR_FB_BODY_TRACKING_EXTENSION_NAME)         \
     _(xrLocateBodyJointsFB, XR_FB_BODY_TRACKING_EXTENSION_NAME)           \

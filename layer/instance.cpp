@@ -270,6 +270,18 @@ InstanceState* first_instance() {
     return found;
 }
 
+SessionState* only_session() {
+    SessionState* found = nullptr;
+    int n = 0;
+    g_instances.for_each([&](InstanceState* inst) {
+        inst->sessions.for_each([&](SessionState* s) {
+            found = s;
+            ++n;
+        });
+    });
+    return n == 1 ? found : nullptr;
+}
+
 SessionState* find_session(XrSession session) {
     SessionState* found = nullptr;
     g_instances.for_each([&](InstanceState* inst) {

@@ -52,5 +52,9 @@ InstanceState* find_instance(XrInstance instance);
 InstanceState* first_instance();
 // Session lookup across instances; nullptr for sessions the layer has no state for.
 SessionState* find_session(XrSession session);
+// The one live session of the process, or nullptr when there are none or several: a space an app
+// locates belongs to some session, and only with one session is it known to be that one (with
+// several, another thread may be destroying the others).
+SessionState* only_session();
 
 }  // namespace intentbody::layer

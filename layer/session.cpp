@@ -140,6 +140,7 @@ void create_session_state(InstanceState& inst, XrSession session) {
         return;
     }
     s.release();
+    note_session_without_frame_clock(+1);
     create_session_body(*raw);
     IB_INFO("session started: base space %s", raw->base_type == XR_REFERENCE_SPACE_TYPE_STAGE ? "STAGE" : "LOCAL");
 }
@@ -147,6 +148,7 @@ void create_session_state(InstanceState& inst, XrSession session) {
 void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_spaces) {
     SessionState* s = inst.sessions.erase(session);
     if (!s) return;
+    if (!s->frame_clock.load()) note_session_without_frame_clock(-1);
     destroy_session_body(*s);
     if (s->recorder) s->recorder->stop();
     if (destroy_spaces) {

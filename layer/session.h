@@ -36,6 +36,10 @@ struct SessionState {
     std::atomic<bool> app_ever_synced{false};
     std::atomic<XrTime> predicted_time{0};  // from the latest xrWaitFrame (apps may sync on another thread)
     XrTime last_sample_time = 0;       // time of the latest pushed sample; only under `sampling`
+    // The session's clock: false until an xrWaitFrame gives a display time (frame.cpp); until
+    // then head and hands are sampled at the times of the app's own xrLocateSpace calls.
+    std::atomic<bool> frame_clock{false};
+    std::atomic<bool> said_locate_clock{false};  // the log line saying so, once
 
     std::atomic<bool> sampling{false};  // guards the single-producer side of `buffer`
     TrackingSample last_good;          // poses kept when a locate comes back invalid
@@ -61,5 +65,11 @@ bool usable_pose(const XrPosef& p);
 // Locates head and hands at `time` and pushes one sample (at most one per distinct time).
 // App thread only; no allocation.
 void sample_tracking(SessionState& s, XrTime time);
+
+// Frame clocks (frame.cpp): xrWaitFrame gave `s` a display time; and the live sessions without one
+// (cheap: one atomic load, for every xrLocateSpace of every app).
+void note_frame_clock(SessionState& s);
+int sessions_without_frame_clock();
+void note_session_without_frame_clock(int change);  // +1: a session was created; -1: destroyed without a clock
 
 }  // namespace intentbody::layer

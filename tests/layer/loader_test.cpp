@@ -527,3 +527,49 @@ TEST_F(BodyTrackingLoader, CoreValidationLayerReportsNoErrors) {
     EXPECT_EQ(errors, 0) << text.substr(0, 4000);
 }
 
+
+namespace {
+
+// An app on its own clock (headless tools and recorders: times from XR_KHR_convert_timespec_time,
+// not from xrWaitFrame) syncing its actions and locating its VIEW and grip spaces each frame;
+// `wait_frames`: it also calls xrWaitFrame, which reports no display time (as headless Monado
+// does). True when the layer serves an active body at the app's time.
+bool clock_free_app_gets_a_body(XrApp& app, BodyFns& f, bool wait_frames) {
+    if (!app.attach_grip_actions()) return false;
+    const XrSpace grips[2] = {app.create_grip_space(0), app.create_grip_space(1)};
+    XrBodyTrackerFB t = create_fb(f, app);
+    XrTime now = 2'000'000'000;  // the app's clock
+    bool active = false;
+    for (int frame = 0; frame < 150 && !active; ++frame, now += 11'111'111) {
+        if (wait_frames) {
+            XrFrameState fs{XR_TYPE_FRAME_STATE};
+            XrFrameWaitInfo wi{XR_TYPE_FRAME_WAIT_INFO};
+            EXPECT_EQ(xrWaitFrame(app.session, &wi, &fs), XR_SUCCESS);
+            EXPECT_EQ(fs.predictedDisplayTime, 0);
+        }
+        EXPECT_EQ(xrSyncActions(app.session, &app.sync_info), XR_SUCCESS);
+        for (XrSpace sp : {app.view, grips[0], grips[1]}) {
+            XrSpaceLocation loc{XR_TYPE_SPACE_LOCATION};
+            EXPECT_EQ(xrLocateSpace(sp, app.stage, now, &loc), XR_SUCCESS);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the worker keeps up
+        FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, now);
+        active = f.locate_fb(t, &l.info, &l.out) == XR_SUCCESS && l.out.isActive;
+    }
+    EXPECT_EQ(f.destroy_fb(t), XR_SUCCESS);
+    return active;
+}
+
+}  // namespace
+
+// Issue 15: with no frame clock the layer takes the time from the app's own xrLocateSpace calls.
+TEST_F(BodyTrackingLoader, AppWithoutAFrameClockGetsABody) {
+    ASSERT_TRUE(start("clock-free", {kFB}));
+    EXPECT_TRUE(clock_free_app_gets_a_body(app, f, false));
+}
+
+TEST_F(BodyTrackingLoader, RuntimeWithoutDisplayTimesGetsABody) {
+    env.mock_config = R"({"paced": false, "display_time": false})";
+    ASSERT_TRUE(start("no-display-time", {kFB}));
+    EXPECT_TRUE(clock_free_app_gets_a_body(app, f, true));
+}

@@ -45,6 +45,9 @@ Config load_config(std::vector<std::string>* out_errors) {
         } else if (k == "paced") {
             if (!v.is_boolean()) bad("paced", "true or false");
             else cfg.paced = v.get<bool>();
+        } else if (k == "display_time") {
+            if (!v.is_boolean()) bad("display_time", "true or false");
+            else cfg.display_time = v.get<bool>();
         } else if (k == "loop") {
             if (!v.is_boolean()) bad("loop", "true or false");
             else cfg.loop = v.get<bool>();

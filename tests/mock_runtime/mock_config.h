@@ -2,6 +2,8 @@
 //   script             recording CSV to replay (relative to the config file); "" = procedural motion
 //   rate_hz            display rate (default 90)
 //   paced              sleep in xrWaitFrame to keep the rate (default true; false = as fast as asked)
+//   display_time       xrWaitFrame reports predicted display times (default true; false = 0, as
+//                      headless Monado does)
 //   loop               loop the script at its end (default true; false = hold the last sample)
 //   exit_after_frames  request exit (STOPPING) after this many frames; 0 = never
 //   extensions         extra extension names to advertise (e.g. "XR_FB_body_tracking")
@@ -19,6 +21,7 @@ struct Config {
     std::string script;
     double rate_hz = 90.0;
     bool paced = true;
+    bool display_time = true;
     bool loop = true;
     long exit_after_frames = 0;
     std::vector<std::string> extensions;

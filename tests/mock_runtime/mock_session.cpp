@@ -178,7 +178,7 @@ XrResult XRAPI_CALL mock_xrWaitFrame(XrSession session, const XrFrameWaitInfo* i
         s->last_predicted = display;
         s->frame_waited = true;
         ++s->frames_waited;
-        state->predictedDisplayTime = display;
+        state->predictedDisplayTime = s->instance->config.display_time ? display : 0;
         state->predictedDisplayPeriod = s->frame_period_ns;
         state->shouldRender = (s->state == XR_SESSION_STATE_VISIBLE || s->state == XR_SESSION_STATE_FOCUSED) ? XR_TRUE : XR_FALSE;
         const long exit_after = s->instance->config.exit_after_frames;
