@@ -1,10 +1,15 @@
 // The LSTM step with AVX2 + FMA (lstm_kernels.h): panels of 16 units, their four gates in 8
 // registers of 8 lanes (of 16; a 32-unit panel's accumulators would spill), each panel's weights
-// one contiguous stream.
+// one contiguous stream. int8 weights in pair layout multiply [x | h] quantised to 14-bit
+// integers per step (as the VNNI kernel does) with vpmaddwd: 16 multiply-adds per instruction in
+// exact int32 sums, no per-weight float conversion.
 #include "estimator/lstm_kernels.h"
 
 #if INTENTBODY_X86
 #include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
 
 #define IB_AVX2 IB_TARGET("avx2,fma")
 
@@ -49,6 +54,16 @@ IB_AVX2 inline __m256 load_weights(const uint16_t* w) {
     return _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_cvtepu16_epi32(raw), 16));
 }
 
+// c = f c + i g; h_new = o tanh(c) for one panel: registers 2g, 2g + 1 hold gate g (i, f, g, o).
+IB_AVX2 inline void cell(const __m256* a, float* c, float* h) {
+    for (int j = 0; j < 2; ++j) {
+        const __m256 cn = _mm256_fmadd_ps(sigmoid256(a[2 + j]), _mm256_load_ps(c + 8 * j),
+                                          _mm256_mul_ps(sigmoid256(a[j]), tanh256(a[4 + j])));
+        _mm256_store_ps(c + 8 * j, cn);
+        _mm256_store_ps(h + 8 * j, _mm256_mul_ps(sigmoid256(a[6 + j]), tanh256(cn)));
+    }
+}
+
 template <typename W>
 IB_AVX2 void step(const LayerStep& s) {
     const int K = s.in + s.padded;
@@ -68,22 +83,61 @@ IB_AVX2 void step(const LayerStep& s) {
 #pragma GCC unroll 8
             for (int r = 0; r < 8; ++r) a[r] = _mm256_fmadd_ps(a[r], _mm256_load_ps(sc + 8 * r), _mm256_load_ps(b + 8 * r));
         }
-        // Registers 2g, 2g + 1 hold gate g (i, f, g, o) of the panel's 16 units.
-        float* c = s.c + p * kBlock;
-        float* hn = s.h_new + p * kBlock;
-        for (int j = 0; j < 2; ++j) {
-            const __m256 cn = _mm256_fmadd_ps(sigmoid256(a[2 + j]), _mm256_load_ps(c + 8 * j),
-                                              _mm256_mul_ps(sigmoid256(a[j]), tanh256(a[4 + j])));
-            _mm256_store_ps(c + 8 * j, cn);
-            _mm256_store_ps(hn + 8 * j, _mm256_mul_ps(sigmoid256(a[6 + j]), tanh256(cn)));
+        cell(a, s.c + p * kBlock, s.h_new + p * kBlock);
+    }
+}
+
+// Quantises v[0..n) to int16 (zero-padded to n_even) with one scale, returned.
+float quantise(const float* v, int n, int16_t* out, int n_even) {
+    float mx = 0.f;
+    for (int i = 0; i < n; ++i) mx = std::max(mx, std::abs(v[i]));
+    const float sc = mx > 0.f ? mx / float(kQMax) : 1.f, inv = 1.f / sc;
+    for (int i = 0; i < n; ++i) out[i] = int16_t(std::lrint(v[i] * inv));
+    for (int i = n; i < n_even; ++i) out[i] = 0;
+    return sc;
+}
+
+// Sums int8 pair-layout weights over `pairs` int16 pairs into 8 accumulators of 8 rows each.
+IB_AVX2 inline void dot_pairs(const int8_t*& w, const int32_t* q, int pairs, __m256i* acc) {
+#pragma GCC unroll 8
+    for (int r = 0; r < 8; ++r) acc[r] = _mm256_setzero_si256();
+    for (int k = 0; k < pairs; ++k, w += 2 * kRows) {
+        const __m256i x = _mm256_set1_epi32(q[k]);
+#pragma GCC unroll 8
+        for (int r = 0; r < 8; ++r)
+            acc[r] = _mm256_add_epi32(
+                acc[r], _mm256_madd_epi16(_mm256_cvtepi8_epi16(_mm_load_si128(reinterpret_cast<const __m128i*>(w + 16 * r))), x));
+    }
+}
+
+// gate = scale * (sx Wq xq + sh Wq hq) + b.
+IB_AVX2 void step_int8_paired(const LayerStep& s) {
+    const float sx = quantise(s.xh, s.in, s.xq, s.in_even);
+    const float sh = quantise(s.xh + s.in, s.padded, s.xq + s.in_even, s.padded);
+    const int in_pairs = s.in_even / 2, h_pairs = s.padded / 2;
+    const int32_t* q = reinterpret_cast<const int32_t*>(s.xq);
+    const __m256 vsx = _mm256_set1_ps(sx), vsh = _mm256_set1_ps(sh);
+    for (int p = 0; p < s.padded / kBlock; ++p) {
+        const int8_t* w = static_cast<const int8_t*>(s.weights) + size_t(p) * size_t(in_pairs + h_pairs) * (2 * kRows);
+        __m256i ax[8], ah[8];
+        dot_pairs(w, q, in_pairs, ax);
+        dot_pairs(w, q + in_pairs, h_pairs, ah);
+        const float* b = s.bias + p * kRows;
+        const float* sc = s.scale + p * kRows;
+        __m256 a[8];
+#pragma GCC unroll 8
+        for (int r = 0; r < 8; ++r) {
+            const __m256 dot = _mm256_fmadd_ps(_mm256_cvtepi32_ps(ax[r]), vsx, _mm256_mul_ps(_mm256_cvtepi32_ps(ah[r]), vsh));
+            a[r] = _mm256_fmadd_ps(dot, _mm256_load_ps(sc + 8 * r), _mm256_load_ps(b + 8 * r));
         }
+        cell(a, s.c + p * kBlock, s.h_new + p * kBlock);
     }
 }
 
 }  // namespace
 
 const KernelSet& avx2_kernels() {
-    static const KernelSet k{step<float>, step<uint16_t>, step<int8_t>, kBlock, false};
+    static const KernelSet k{step<float>, step<uint16_t>, step_int8_paired, kBlock, true};
     return k;
 }
 
