@@ -14,8 +14,8 @@ set(INTENTBODY_LAYER_FILE_NAME ${INTENTBODY_LAYER_PREFIX}XrApiLayer_intentbody${
 target_include_directories(XrApiLayer_intentbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # The estimator is the only project library the layer links (tests/layer checks the link line).
 target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::estimator IntentBody::xr Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(XrApiLayer_intentbody PRIVATE
-  INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
+set(INTENTBODY_LAYER_CONFIG_DEFINITIONS INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
+target_compile_definitions(XrApiLayer_intentbody PRIVATE ${INTENTBODY_LAYER_CONFIG_DEFINITIONS})
 set_target_properties(XrApiLayer_intentbody PROPERTIES
   PREFIX "${INTENTBODY_LAYER_PREFIX}"
   OUTPUT_NAME XrApiLayer_intentbody
@@ -50,8 +50,15 @@ install(DIRECTORY ${INTENTBODY_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_D
 file(RELATIVE_PATH INTENTBODY_INSTALLED_MODELS /prefix/${CMAKE_INSTALL_LIBDIR} /prefix/${CMAKE_INSTALL_DATADIR}/intentbody/models)
 # Where a config without "model" finds the mode's shipped model: beside the installed library
 # (relative to its folder), else in the source tree.
+list(APPEND INTENTBODY_LAYER_CONFIG_DEFINITIONS
+  INTENTBODY_INSTALLED_MODELS="${INTENTBODY_INSTALLED_MODELS}" INTENTBODY_SOURCE_MODELS="${INTENTBODY_SOURCE_DIR}/models")
 target_compile_definitions(XrApiLayer_intentbody PRIVATE
   INTENTBODY_INSTALLED_MODELS="${INTENTBODY_INSTALLED_MODELS}" INTENTBODY_SOURCE_MODELS="${INTENTBODY_SOURCE_DIR}/models")
+# The layer's config reading as `intentbody doctor` runs it: the same sources and definitions.
+add_library(intentbody_layer_config STATIC config.cpp log.cpp platform.cpp)
+target_include_directories(intentbody_layer_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(intentbody_layer_config PRIVATE ${INTENTBODY_LAYER_CONFIG_DEFINITIONS})
+target_link_libraries(intentbody_layer_config PUBLIC IntentBody::estimator IntentBody::xr ${CMAKE_DL_LIBS})
 file(READ ${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json INTENTBODY_CONFIG_TEXT)
 string(REPLACE "\"../models/" "\"${INTENTBODY_INSTALLED_MODELS}/" INTENTBODY_CONFIG_TEXT "${INTENTBODY_CONFIG_TEXT}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/install/intentbody.json "${INTENTBODY_CONFIG_TEXT}")

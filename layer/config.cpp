@@ -61,44 +61,61 @@ struct Reader {
     }
 };
 
-// Every config key: its name and how it is read into the config (range checks and messages in
-// Reader). Read in this order; a new option is one field (Config or EstimatorOptions) and one row.
+// Every config key: its name, how it is read into the config (range checks and messages in
+// Reader) and how its value is shown (intentbody doctor). Read in this order; a new option is one
+// field (Config or EstimatorOptions) and one row.
+std::string num(double x) { return Reader::trim(x); }
+std::string yes(bool b) { return b ? "true" : "false"; }
+std::string or_none(const std::string& s, const char* none) { return s.empty() ? none : s; }
 struct Key {
     const char* name;
     void (*read)(const Reader& r, const json& v, Config* cfg);
+    std::string (*show)(const Config& c);
 };
 const Key kKeys[] = {
-    {"record", [](const Reader& r, const json& v, Config* c) { r.string("record", v, &c->record); }},
+    {"record", [](const Reader& r, const json& v, Config* c) { r.string("record", v, &c->record); },
+     [](const Config& c) { return or_none(c.record, "(off)"); }},
     {"log_level",
      [](const Reader& r, const json& v, Config* c) {
          const auto level = v.is_string() ? parse_log_level(v.get<std::string>()) : std::nullopt;
          if (level) c->log_level = *level;
          else r.bad("log_level", "one of the strings \"error\", \"warn\", \"info\", \"debug\"", v);
-     }},
-    {"log_file", [](const Reader& r, const json& v, Config* c) { r.string("log_file", v, &c->log_file); }},
-    {"model", [](const Reader& r, const json& v, Config* c) { r.string("model", v, &c->model); }},
+     },
+     [](const Config& c) { return std::string(log_level_name(c.log_level)); }},
+    {"log_file", [](const Reader& r, const json& v, Config* c) { r.string("log_file", v, &c->log_file); },
+     [](const Config& c) { return or_none(c.log_file, "(stderr only)"); }},
+    {"model", [](const Reader& r, const json& v, Config* c) { r.string("model", v, &c->model); },
+     [](const Config& c) { return or_none(c.model, "(none)"); }},
     {"mode",
      [](const Reader& r, const json& v, Config* c) {
          if (v.is_string() && (v == "seated-intent" || v == "standing-direct")) c->estimator.seated = v == "seated-intent";
          else r.bad("mode", "the string \"seated-intent\" or \"standing-direct\"", v);
-     }},
+     },
+     [](const Config& c) { return std::string(c.estimator.seated ? "seated-intent" : "standing-direct"); }},
     {"user_height_m",
-     [](const Reader& r, const json& v, Config* c) { r.number("user_height_m", v, 0.5, 3.0, &c->estimator.user_height_m); }},
+     [](const Reader& r, const json& v, Config* c) { r.number("user_height_m", v, 0.5, 3.0, &c->estimator.user_height_m); },
+     [](const Config& c) { return num(c.estimator.user_height_m); }},
     {"weights",
      [](const Reader& r, const json& v, Config* c) {
          if (!v.is_string() || !(v == "fp32" || v == "bf16" || v == "int8") ||
              !parse_storage(v.get<std::string>(), &c->estimator.storage))
              r.bad("weights", "one of the strings \"fp32\", \"bf16\", \"int8\"", v);
-     }},
+     },
+     [](const Config& c) { return std::string(storage_name(c.estimator.storage)); }},
     {"kernels",
      [](const Reader& r, const json& v, Config* c) {
          if (!v.is_string() || !parse_kernel(v.get<std::string>(), &c->estimator.kernels))
              r.bad("kernels", "one of the strings \"auto\", \"generic\", \"avx2\", \"avx512\", \"avx512-vnni\"", v);
-     }},
-    {"smoothing", [](const Reader& r, const json& v, Config* c) { r.number("smoothing", v, 0.0, 1.0, &c->estimator.smoothing); }},
-    {"foot_lock", [](const Reader& r, const json& v, Config* c) { r.boolean("foot_lock", v, &c->estimator.foot_lock); }},
-    {"still_feet", [](const Reader& r, const json& v, Config* c) { r.boolean("still_feet", v, &c->estimator.still_feet); }},
-    {"still_body", [](const Reader& r, const json& v, Config* c) { r.number("still_body", v, 0.0, 1.0, &c->estimator.still_body); }},
+     },
+     [](const Config& c) { return std::string(kernel_name(c.estimator.kernels)); }},
+    {"smoothing", [](const Reader& r, const json& v, Config* c) { r.number("smoothing", v, 0.0, 1.0, &c->estimator.smoothing); },
+     [](const Config& c) { return num(c.estimator.smoothing); }},
+    {"foot_lock", [](const Reader& r, const json& v, Config* c) { r.boolean("foot_lock", v, &c->estimator.foot_lock); },
+     [](const Config& c) { return yes(c.estimator.foot_lock); }},
+    {"still_feet", [](const Reader& r, const json& v, Config* c) { r.boolean("still_feet", v, &c->estimator.still_feet); },
+     [](const Config& c) { return yes(c.estimator.still_feet); }},
+    {"still_body", [](const Reader& r, const json& v, Config* c) { r.number("still_body", v, 0.0, 1.0, &c->estimator.still_body); },
+     [](const Config& c) { return num(c.estimator.still_body); }},
     {"extensions",
      [](const Reader& r, const json& v, Config* c) {
          bool ok = v.is_array();
@@ -112,11 +129,17 @@ const Key kKeys[] = {
          }
          if (ok) c->extensions = names;
          else r.bad("extensions", "an array of extension names from " + known_extension_list(), v);
+     },
+     [](const Config& c) {
+         std::string list;
+         for (const std::string& e : c.extensions) list += (list.empty() ? "" : ", ") + e;
+         return or_none(list, "(none)");
      }},
     {"override_runtime_body_tracking",
      [](const Reader& r, const json& v, Config* c) {
          r.boolean("override_runtime_body_tracking", v, &c->override_runtime_body_tracking);
-     }},
+     },
+     [](const Config& c) { return yes(c.override_runtime_body_tracking); }},
 };
 
 }  // namespace
@@ -169,9 +192,8 @@ Config load_config_file(const std::string& path, std::vector<std::string>* out_m
     return parse_config(ss.str(), path, platform::directory_of(path), out_messages);
 }
 
-std::string find_config_path() {
+std::string find_config_path(const std::string& lib) {
     if (auto env = platform::get_env("INTENTBODY_CONFIG"); env && !env->empty()) return *env;
-    const std::string lib = platform::this_library_path();
     if (!lib.empty()) {
         const std::string beside = platform::resolve_path(platform::directory_of(lib), "intentbody.json");
         if (platform::file_exists(beside)) return beside;
@@ -181,10 +203,9 @@ std::string find_config_path() {
     return {};
 }
 
-static std::string shipped_model(bool seated, std::string* searched) {
+static std::string shipped_model(const std::string& lib, bool seated, std::string* searched) {
     const std::string file = seated ? "seated-intent.safetensors" : "standing-direct.safetensors";
     std::vector<std::string> dirs;
-    const std::string lib = platform::this_library_path();
     if (!lib.empty() && std::string(INTENTBODY_INSTALLED_MODELS).size())
         dirs.push_back(platform::resolve_path(platform::directory_of(lib), INTENTBODY_INSTALLED_MODELS));
     if (std::string(INTENTBODY_SOURCE_MODELS).size()) dirs.push_back(INTENTBODY_SOURCE_MODELS);
@@ -196,13 +217,13 @@ static std::string shipped_model(bool seated, std::string* searched) {
     return {};
 }
 
-Config load_layer_config(std::vector<std::string>* out_messages) {
-    const std::string path = find_config_path();
+Config load_layer_config(const std::string& layer_library, std::vector<std::string>* out_messages) {
+    const std::string path = find_config_path(layer_library);
     Config cfg = path.empty() ? Config{} : load_config_file(path, out_messages);
     if (cfg.model.empty()) {  // the mode's shipped model, or a warning that says what to set
         const char* mode = cfg.estimator.seated ? "seated-intent" : "standing-direct";
         std::string searched;
-        cfg.model = shipped_model(cfg.estimator.seated, &searched);
+        cfg.model = shipped_model(layer_library, cfg.estimator.seated, &searched);
         if (out_messages && cfg.model.empty())  // found: the config line names the model used
             out_messages->push_back(std::string("no \"model\" set and no shipped ") + mode + " model found (" +
                                     (searched.empty() ? "no models folder known" : "looked for " + searched) +
@@ -215,6 +236,12 @@ Config load_layer_config(std::vector<std::string>* out_messages) {
             out_messages->push_back("INTENTBODY_LOG is \"" + *lvl + "\", expected error, warn, info or debug; ignored");
     }
     return cfg;
+}
+
+std::vector<std::pair<std::string, std::string>> describe_config(const Config& cfg) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const Key& k : kKeys) out.emplace_back(k.name, k.show(cfg));
+    return out;
 }
 
 }  // namespace intentbody::layer

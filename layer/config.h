@@ -4,6 +4,7 @@
 // stops the app. Relative paths resolve against the config file's folder.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimator/estimator.h"
@@ -38,11 +39,15 @@ Config parse_config(const std::string& text, const std::string& name, const std:
 // Reads and parses `path`; a missing/unreadable file gives the defaults plus a message.
 Config load_config_file(const std::string& path, std::vector<std::string>* out_messages);
 
-// Where the layer reads its config: $INTENTBODY_CONFIG, else intentbody.json next to the layer
-// library, else the source tree's manifest/intentbody.json (build-tree runs), else "" (defaults).
-std::string find_config_path();
-// find_config_path + load + the mode's shipped model when no "model" is set + environment
-// overrides (INTENTBODY_RECORD, INTENTBODY_LOG).
-Config load_layer_config(std::vector<std::string>* out_messages);
+// Where the layer at `layer_library` (its file; "" = unknown) reads its config: $INTENTBODY_CONFIG,
+// else intentbody.json next to the library, else the source tree's manifest/intentbody.json
+// (build-tree runs), else "" (defaults).
+std::string find_config_path(const std::string& layer_library);
+// find_config_path + load + the mode's shipped model (found from the library's folder) when no
+// "model" is set + environment overrides (INTENTBODY_RECORD, INTENTBODY_LOG). The layer passes
+// platform::this_library_path(); `intentbody doctor` the library its manifest names.
+Config load_layer_config(const std::string& layer_library, std::vector<std::string>* out_messages);
+// Every key with its value in `cfg`, in the order of the key table (what `intentbody doctor` shows).
+std::vector<std::pair<std::string, std::string>> describe_config(const Config& cfg);
 
 }  // namespace intentbody::layer

@@ -102,7 +102,7 @@ XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* i
         std::vector<std::string> messages;
         auto state = std::make_unique<InstanceState>();
         try {
-            state->config = load_layer_config(&messages);
+            state->config = load_layer_config(platform::this_library_path(), &messages);
         } catch (const std::exception& e) {  // a bad config never fails the app's xrCreateInstance
             state->config = Config{};
             messages.push_back(std::string("cannot read the config (") + e.what() + "); using all defaults");

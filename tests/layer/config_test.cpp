@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <tuple>
 
 #include "layer/config.h"
@@ -160,7 +161,7 @@ TEST(LayerConfig, NoModelMeansTheModesShippedModel) {
         testing_support::write_text(dir + "/c.json", std::string("{\"mode\": \"") + mode + "\"}");
         setenv("INTENTBODY_CONFIG", (dir + "/c.json").c_str(), 1);
         std::vector<std::string> msgs;
-        const Config c = intentbody::layer::load_layer_config(&msgs);
+        const Config c = intentbody::layer::load_layer_config("", &msgs);
         EXPECT_TRUE(msgs.empty()) << msgs.front();
         EXPECT_EQ(std::filesystem::path(c.model).filename(), std::string(mode) + ".safetensors");
         EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
@@ -175,7 +176,7 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     setenv("INTENTBODY_RECORD", "/tmp/override.csv", 1);
     setenv("INTENTBODY_LOG", "debug", 1);
     std::vector<std::string> msgs;
-    Config c = intentbody::layer::load_layer_config(&msgs);
+    Config c = intentbody::layer::load_layer_config("", &msgs);
     EXPECT_TRUE(msgs.empty());
     EXPECT_EQ(c.source, dir + "/c.json");
     EXPECT_EQ(c.record, "/tmp/override.csv");
@@ -183,7 +184,7 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     // A log level the layer does not know is reported and the file's level kept.
     setenv("INTENTBODY_LOG", "verbose", 1);
     msgs.clear();
-    c = intentbody::layer::load_layer_config(&msgs);
+    c = intentbody::layer::load_layer_config("", &msgs);
     ASSERT_EQ(msgs.size(), 1u);
     EXPECT_NE(msgs[0].find("INTENTBODY_LOG is \"verbose\""), std::string::npos) << msgs[0];
     EXPECT_EQ(c.log_level, LogLevel::Warn);
@@ -191,7 +192,7 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     unsetenv("INTENTBODY_LOG");
     setenv("INTENTBODY_CONFIG", (dir + "/missing.json").c_str(), 1);
     msgs.clear();
-    c = intentbody::layer::load_layer_config(&msgs);
+    c = intentbody::layer::load_layer_config("", &msgs);
     ASSERT_EQ(msgs.size(), 1u);
     EXPECT_NE(msgs[0].find("missing.json: cannot open"), std::string::npos);
     EXPECT_EQ(c.record, "");
@@ -199,3 +200,25 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
 }
 
 }  // namespace
+
+// describe_config (what `intentbody doctor` prints): every key of the table once, with the value
+// the config holds.
+TEST(LayerConfig, DescribeShowsEveryKeyWithItsValue) {
+    std::vector<std::string> msgs;
+    const Config c = parse_config(R"({"mode": "standing-direct", "weights": "bf16", "still_body": 0.25,
+        "extensions": ["XR_HTC_body_tracking"]})", "d.json", "/x", &msgs);
+    ASSERT_TRUE(msgs.empty()) << msgs.front();
+    const auto rows = intentbody::layer::describe_config(c);
+    std::map<std::string, std::string> by_key(rows.begin(), rows.end());
+    EXPECT_EQ(by_key.size(), rows.size());  // each key once
+    for (const char* key : {"record", "log_level", "log_file", "model", "mode", "user_height_m", "weights", "kernels",
+                            "smoothing", "foot_lock", "still_feet", "still_body", "extensions",
+                            "override_runtime_body_tracking"})
+        EXPECT_EQ(by_key.count(key), 1u) << key;
+    EXPECT_EQ(by_key["mode"], "standing-direct");
+    EXPECT_EQ(by_key["weights"], "bf16");
+    EXPECT_EQ(by_key["still_body"], "0.25");
+    EXPECT_EQ(by_key["extensions"], "XR_HTC_body_tracking");
+    EXPECT_EQ(by_key["kernels"], "auto");
+    EXPECT_EQ(by_key["record"], "(off)");
+}
