@@ -76,6 +76,22 @@ add_subdirectory(motion)
 add_subdirectory(training)
 add_subdirectory(evaluation)
 add_subdirectory(tools)
+
+# A Debian package (`cpack -G DEB` in the build folder): the layer in /usr/lib, its implicit
+# manifest in the system's /usr/share/openxr/1/api_layers/implicit.d, the default config beside
+# the layer, the models in /usr/share/intentbody/models and the `intentbody` command. No
+# maintainer scripts: removing the package removes every file it installed (tests/package).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME intentbody)
+set(CPACK_PACKAGE_VENDOR "IntentBody")
+set(CPACK_PACKAGE_CONTACT "IntentBody engineers <intentbody@example.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "OpenXR API layer: a full-body avatar from a headset and two controllers")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION libs)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # dpkg-shlibdeps: libc6, libstdc++6, libopenxr-loader1 (intentbody doctor)
+include(CPack)
+
 if(INTENTBODY_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -16,12 +16,6 @@ namespace {
 
 constexpr int kExitAfterFrames = 320;
 
-std::string lavapipe_icd() {
-    for (const char* p : {"/usr/share/vulkan/icd.d/lvp_icd.x86_64.json", "/usr/share/vulkan/icd.d/lvp_icd.json"})
-        if (std::filesystem::exists(p)) return p;
-    return "";
-}
-
 struct Trace {
     long long first_display_time = 0;
     std::vector<long long> frame_times;  // endframe display times

@@ -8,6 +8,12 @@ namespace testing_support {
 std::string build_dir() { return INTENTBODY_BINARY_DIR; }
 std::string source_dir() { return INTENTBODY_SOURCE_DIR; }
 
+std::string lavapipe_icd() {
+    for (const char* p : {"/usr/share/vulkan/icd.d/lvp_icd.x86_64.json", "/usr/share/vulkan/icd.d/lvp_icd.json"})
+        if (exists(p)) return p;
+    return "";
+}
+
 AppResult run_app(const AppRun& run, const std::string& tag, const std::vector<std::string>& argv) {
     AppResult res;
     res.dir = make_temp_dir(tag);

@@ -30,6 +30,8 @@ struct AppResult {
 
 std::string build_dir();
 std::string source_dir();
+// Mesa's software Vulkan driver (hello_xr's graphics here): its ICD file, "" when not installed.
+std::string lavapipe_icd();
 // Runs `argv0` (default: the test app) once; `tag` names the temp dir.
 AppResult run_app(const AppRun& run, const std::string& tag, const std::vector<std::string>& argv = {});
 
