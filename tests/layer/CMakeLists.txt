@@ -55,9 +55,11 @@ if(benchmark_FOUND)
   layer_through_loader(body_tracking_bench)
 endif()
 
-# The layer library holds AVX instructions only in the kernels picked at run time (a portable
-# INTENTBODY_ARCH; a "native" build may use anything anywhere).
+# What is installed (the layer library, the intentbody command) holds AVX instructions only in the
+# kernels picked at run time (a portable INTENTBODY_ARCH; a "native" build may use anything anywhere).
 if(CMAKE_OBJDUMP AND NOT INTENTBODY_ARCH STREQUAL "native" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   add_test(NAME layer_portable_binary
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_portable_binary.sh ${CMAKE_OBJDUMP} $<TARGET_FILE:XrApiLayer_intentbody>)
+  add_test(NAME tools_portable_binary
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_portable_binary.sh ${CMAKE_OBJDUMP} $<TARGET_FILE:intentbody>)
 endif()
