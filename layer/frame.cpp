@@ -56,6 +56,8 @@ XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* 
 
 XrResult XRAPI_CALL layer_xrLocateSpace(XrSpace space, XrSpace base, XrTime time, XrSpaceLocation* location) {
     return guarded("xrLocateSpace", [&]() -> XrResult {
+        // A space does not name its instance; the layer's instances share one runtime, whose
+        // xrLocateSpace the first one's dispatch reaches (as xrDestroySession does without state).
         InstanceState* inst = first_instance();
         if (!inst) return XR_ERROR_HANDLE_INVALID;
         const XrResult res = inst->next.xrLocateSpace(space, base, time, location);  // the app's answer, unchanged
