@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -572,4 +573,45 @@ TEST_F(BodyTrackingLoader, RuntimeWithoutDisplayTimesGetsABody) {
     env.mock_config = R"({"paced": false, "display_time": false})";
     ASSERT_TRUE(start("no-display-time", {kFB}));
     EXPECT_TRUE(clock_free_app_gets_a_body(app, f, true));
+}
+
+namespace {
+
+long resident_kb() {
+    std::ifstream f("/proc/self/statm");
+    long size = 0, resident = 0;
+    f >> size >> resident;
+    return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+int thread_count() {
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) n += e.is_directory();
+    return n;
+}
+
+}  // namespace
+
+// Issue 17, churn: instance, session and tracker created and destroyed again and again in one
+// process (each tracker starts an estimator worker that loads its model and runs): no thread is
+// left behind and resident memory stays flat after the warm-up.
+TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
+    constexpr int kCycles = 1000, kWarmup = 50;
+    const int threads_before = thread_count();
+    long rss_warm = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int cycle = 0; cycle < kCycles; ++cycle) {
+        ASSERT_TRUE(start("churn", {kFB})) << "cycle " << cycle;
+        XrBodyTrackerFB t = create_fb(f, app);
+        ASSERT_TRUE(app.run_frames(3, {}, 0)) << "cycle " << cycle;
+        ASSERT_EQ(f.destroy_fb(t), XR_SUCCESS) << "cycle " << cycle;
+        app.destroy_instance();
+        if (cycle + 1 == kWarmup) rss_warm = resident_kb();
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const long rss_end = resident_kb();
+    std::printf("%d cycles in %.1f s; resident %ld kB after %d cycles, %ld kB at the end; threads %d before, %d after\n",
+                kCycles, s, rss_warm, kWarmup, rss_end, threads_before, thread_count());
+    EXPECT_EQ(thread_count(), threads_before);
+    EXPECT_LT(rss_end - rss_warm, 4 * 1024) << "resident memory grew by " << (rss_end - rss_warm) << " kB";
 }
