@@ -594,7 +594,9 @@ int thread_count() {
 
 // Issue 17, churn: instance, session and tracker created and destroyed again and again in one
 // process (each tracker starts an estimator worker that loads its model and runs): no thread is
-// left behind and resident memory stays flat after the warm-up.
+// left behind and resident memory stays within 4 MB of what it was after the warm-up. Measured
+// (2026-12-17, 950 cycles after the warm-up): +1.4 MB with the layer and its trackers, +1.4 MB
+// with the layer and no tracker, +0.8 MB for the loader and the mock runtime without the layer.
 TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
     constexpr int kCycles = 1000, kWarmup = 50;
     const int threads_before = thread_count();
