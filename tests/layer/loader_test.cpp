@@ -597,6 +597,10 @@ int thread_count() {
 // left behind and resident memory stays within 4 MB of what it was after the warm-up. Measured
 // (2026-12-17, 950 cycles after the warm-up): +1.4 MB with the layer and its trackers, +1.4 MB
 // with the layer and no tracker, +0.8 MB for the loader and the mock runtime without the layer.
+// That growth is the Khronos loader's (1.0.20): LeakSanitizer finds 1.69 MB leaked in 11000
+// allocations over 1000 cycles, every one allocated inside libopenxr_loader.so.1 during
+// xrCreateInstance, none by the layer or the mock runtime. Under AddressSanitizer (its quarantine
+// keeps freed memory resident) only the threads are checked.
 TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
     constexpr int kCycles = 1000, kWarmup = 50;
     const int threads_before = thread_count();
@@ -615,5 +619,7 @@ TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
     std::printf("%d cycles in %.1f s; resident %ld kB after %d cycles, %ld kB at the end; threads %d before, %d after\n",
                 kCycles, s, rss_warm, kWarmup, rss_end, threads_before, thread_count());
     EXPECT_EQ(thread_count(), threads_before);
+#if !defined(__SANITIZE_ADDRESS__)
     EXPECT_LT(rss_end - rss_warm, 4 * 1024) << "resident memory grew by " << (rss_end - rss_warm) << " kB";
+#endif
 }
