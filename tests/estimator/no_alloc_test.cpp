@@ -28,6 +28,7 @@ TrackingSample sample(double t, uint32_t flags = kAllValid) {
 }  // namespace
 
 TEST(NoAllocation, CounterWorks) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     Count c;
     auto* v = new std::vector<int>(100);
     delete v;
@@ -35,6 +36,7 @@ TEST(NoAllocation, CounterWorks) {
 }
 
 TEST(NoAllocation, NetworkStep) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     for (KernelLevel level : supported_kernel_levels())
         for (WeightStorage st : {WeightStorage::kFloat32, WeightStorage::kBFloat16, WeightStorage::kInt8}) {
             const Model m = random_model(64, 1, 2);
@@ -49,6 +51,7 @@ TEST(NoAllocation, NetworkStep) {
 }
 
 TEST(NoAllocation, EstimatorPushIncludingGapsAndRestarts) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     for (RotationRep rep : {RotationRep::kAxisAngle, RotationRep::kSixD}) {
         EstimatorOptions opt;
         opt.seated = rep == RotationRep::kAxisAngle;
@@ -69,6 +72,7 @@ TEST(NoAllocation, EstimatorPushIncludingGapsAndRestarts) {
 }
 
 TEST(NoAllocation, EstimatorPushAllOtherFramesAndRootOutputs) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     // The variants the test above does not reach: the 46-D features in the head-following and room
     // frames, a seat_offset root, a standing body following the head with a time constant, and
     // push_all's several frames per sample (a 0.5 s hitch).

@@ -113,6 +113,7 @@ TEST(EstimatorWorker, ExtrapolatesAtMost50ms) {
 }
 
 TEST(EstimatorWorker, LocateDoesNotAllocate) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     TrackingBuffer buf;
     EstimatorWorker w(buf, random_model_options());
     feed(buf, 0.0, 0.5);

@@ -170,6 +170,7 @@ F lookup(PFN_xrGetInstanceProcAddr gipa, XrInstance inst, const char* name) {
 }
 
 TEST(LayerHotPath, FrameLoopDoesNotAllocateAndNeverRecordsNaN) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     const std::string dir = testing_support::make_temp_dir("hotpath");
     testing_support::write_text(dir + "/layer.json", R"({"log_level": "warn"})");
     setenv("INTENTBODY_CONFIG", (dir + "/layer.json").c_str(), 1);

@@ -72,6 +72,7 @@ class BodyTrackingHotPath : public LoaderTest {};
 }  // namespace
 
 TEST(HeapCounter, SeesEveryKindOfAllocationOnThisThreadOnly) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     ASSERT_TRUE(heap_counter::installed()) << "the C allocator replacement is not the process's malloc";
     // Another thread allocating while this one counts is not counted.
     std::atomic<int> phase{0};
@@ -114,6 +115,7 @@ TEST(HeapCounter, SeesEveryKindOfAllocationOnThisThreadOnly) {
 }
 
 TEST_F(BodyTrackingHotPath, PerFrameCallsDoNotAllocateOnTheAppThread) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     ASSERT_TRUE(heap_counter::installed());
     ASSERT_TRUE(start("no-alloc", {XR_FB_BODY_TRACKING_EXTENSION_NAME, XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME,
                                    XR_HTC_BODY_TRACKING_EXTENSION_NAME}));

@@ -76,6 +76,7 @@ TEST(TrackingBuffer, OverwrittenAndFutureSamplesAreRefused) {
 }
 
 TEST(TrackingBuffer, PushDoesNotAllocate) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     auto buf = std::make_unique<TrackingBuffer>();
     const TrackingSample s = sample(1);
     heap_counter::Region counting;

@@ -97,6 +97,10 @@ struct Prime {
 
 }  // namespace
 
+// Under AddressSanitizer or ThreadSanitizer the sanitizer is the process's allocator: replacing
+// malloc as well crashes at start-up, so the replacement is left out and nothing is counted
+// (heap_counter::sanitized(); the allocation tests skip).
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 extern "C" {
 void* malloc(size_t n) {
     note(n);
@@ -144,6 +148,7 @@ void* pvalloc(size_t n) {
     return __libc_pvalloc(n);
 }
 }
+#endif
 
 namespace heap_counter {
 
@@ -194,6 +199,14 @@ std::string Region::sites() const {
         }
     }
     return text;
+}
+
+bool sanitized() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    return true;
+#else
+    return false;
+#endif
 }
 
 bool installed() {

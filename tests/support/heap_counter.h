@@ -45,5 +45,13 @@ private:
 // True when this replacement is the malloc the process uses (it was linked into the executable
 // and the dynamic linker bound malloc to it).
 bool installed();
+// True in a sanitizer build (INTENTBODY_SANITIZE): the sanitizer replaces the C allocator itself,
+// so this one is not compiled in and nothing is counted.
+bool sanitized();
+
+// First line of every test that counts allocations.
+#define HEAP_COUNTER_SKIP_UNDER_SANITIZERS() \
+    if (heap_counter::sanitized()) GTEST_SKIP() << "allocation counting is off in a sanitizer build (the sanitizer is the allocator)"
+
 
 }  // namespace heap_counter
