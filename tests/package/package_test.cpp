@@ -56,6 +56,16 @@ TEST(Package, DebianPackageInstallsTheLayerWhereTheLoaderFindsIt) {
 
     const std::string root = out + "/root";
     ASSERT_EQ(run_process({"/usr/bin/dpkg-deb", "-x", deb, root}, {}, out).exit_code, 0);
+    // The installed command's doctor finds the installed layer, its config and the shipped model.
+    const std::string empty = make_temp_dir("package-empty");
+    const ProcessResult doctor = run_process(
+        {root + "/usr/bin/intentbody", "doctor"},
+        {{"HOME", empty}, {"XDG_CONFIG_HOME", empty}, {"XDG_CONFIG_DIRS", empty}, {"XDG_DATA_HOME", empty},
+         {"XDG_DATA_DIRS", root + "/usr/share"}, {"XR_RUNTIME_JSON", build_dir() + "/tests/mock_runtime/mock_runtime.json"}},
+        out);
+    EXPECT_EQ(doctor.exit_code, 0) << doctor.out << doctor.err;
+    EXPECT_TRUE(has(doctor.out, "config    ok       " + root + "/usr/lib/intentbody.json")) << doctor.out;
+    EXPECT_TRUE(has(doctor.out, "/share/intentbody/models/seated-intent.safetensors")) << doctor.out;
     if (!exists("/usr/bin/hello_xr")) GTEST_SKIP() << "hello_xr not installed (Debian libopenxr-utils): the package was checked, not run";
     const std::string icd = lavapipe_icd();
     if (icd.empty()) GTEST_SKIP() << "Mesa's lavapipe Vulkan driver is not installed (Debian mesa-vulkan-drivers)";
