@@ -46,7 +46,9 @@ bool parse_storage(const std::string& name, WeightStorage* out) {
 }
 
 LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage, KernelLevel kernels)
-    : storage_(storage), kernels_(resolve_kernels(kernels)), kernel_set_(&kernels::kernel_set(kernels_)) {
+    : storage_(storage), kernels_(resolve_kernels(kernels)) {
+    const kernels::KernelSet& ks = kernels::kernel_set(kernels_);
+    step_ = storage == WeightStorage::kFloat32 ? ks.f32 : storage == WeightStorage::kBFloat16 ? ks.bf16 : ks.int8;
     if (nw.lstm.empty()) throw std::invalid_argument("lstm: expected at least one layer, found 0");
     in_ = nw.input_size();
     int layer_in = in_;
@@ -66,18 +68,25 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage, Kernel
         L.padded = (H + kPanelUnits - 1) / kPanelUnits * kPanelUnits;
         const int K = L.in + L.padded;
         // Paired int8 layout: the input part is padded to an even count (pairs of inputs).
-        const bool paired = storage == WeightStorage::kInt8 && kernel_set_->paired_int8;
+        const bool paired = storage == WeightStorage::kInt8 && ks.paired_int8;
         const int in_even = paired ? (L.in + 1) / 2 * 2 : L.in;
         if (paired && (in_even > 2048 || L.padded > 2048))
             shape_error(name + " size for int8 storage", "at most 2048 inputs and hidden units", std::max(L.in, H));
         const int Kp = in_even + L.padded;  // packed columns
         const size_t n = size_t(L.padded) * 4 * size_t(Kp);
-        if (storage == WeightStorage::kFloat32) L.w32.reset(n);
-        else if (storage == WeightStorage::kBFloat16) L.w16.reset(n);
-        else L.w8.reset(n);
+        if (storage == WeightStorage::kFloat32) {
+            L.w32.reset(n);
+            L.packed = L.w32.data();
+        } else if (storage == WeightStorage::kBFloat16) {
+            L.w16.reset(n);
+            L.packed = L.w16.data();
+        } else {
+            L.w8.reset(n);
+            L.packed = L.w8.data();
+        }
         L.bias.reset(4 * size_t(L.padded));
         if (storage == WeightStorage::kInt8) L.scale.reset(4 * size_t(L.padded));
-        const int units = kernel_set_->panel_units, rows = 4 * units;  // per panel
+        const int units = ks.panel_units, rows = 4 * units;  // per panel
         for (int p = 0; p < L.padded / units; ++p) {
             for (int h = 0; h < units / kBlock; ++h)
                 for (int g = 0; g < 4; ++g)
@@ -170,16 +179,8 @@ void LstmNetwork::step(const float* in, float* out) {
     }
     for (size_t l = 0; l < layers_.size(); ++l) {
         Layer& L = layers_[l];
-        const kernels::LayerStep st{storage_ == WeightStorage::kFloat32    ? static_cast<const void*>(L.w32.data())
-                                    : storage_ == WeightStorage::kBFloat16 ? static_cast<const void*>(L.w16.data())
-                                                                           : static_cast<const void*>(L.w8.data()),
-                                    L.scale.data(), L.bias.data(), L.xh.data(), L.in, L.in_even, L.padded, L.xq.data(),
-                                    L.c.data(), L.h_new.data()};
-        switch (storage_) {
-            case WeightStorage::kFloat32: kernel_set_->f32(st); break;
-            case WeightStorage::kBFloat16: kernel_set_->bf16(st); break;
-            case WeightStorage::kInt8: kernel_set_->int8(st); break;
-        }
+        step_({L.packed, L.scale.data(), L.bias.data(), L.xh.data(), L.in, L.in_even, L.padded, L.xq.data(), L.c.data(),
+               L.h_new.data()});
         std::memcpy(L.xh.data() + L.in, L.h_new.data(), sizeof(float) * size_t(L.padded));
         if (l + 1 < layers_.size()) std::memcpy(layers_[l + 1].xh.data(), L.h_new.data(), sizeof(float) * size_t(L.hidden));
     }

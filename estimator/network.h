@@ -22,7 +22,7 @@
 
 namespace intentbody {
 namespace kernels {
-struct KernelSet;
+struct LayerStep;
 }
 
 enum class WeightStorage { kFloat32, kBFloat16, kInt8 };
@@ -88,6 +88,7 @@ private:
         Aligned<float> w32;                  // fp32 panels (empty unless fp32)
         Aligned<uint16_t> w16;               // bf16 panels (empty unless bf16)
         Aligned<int8_t> w8;                  // int8 panels (empty unless int8)
+        const void* packed = nullptr;        // whichever of w32, w16, w8 the storage uses
         Aligned<float> scale;                // int8 only: per gate-row dequantisation scale [4 * padded]
         Aligned<float> bias;                 // b_ih + b_hh, in panel order [4 * padded]
         Aligned<float> xh;                   // [in + padded]: this step's input, then h_prev
@@ -98,7 +99,7 @@ private:
     int in_ = 0, hidden_ = 0, out_ = 0;
     WeightStorage storage_;
     KernelLevel kernels_;
-    const kernels::KernelSet* kernel_set_;  // the kernels of kernels_
+    void (*step_)(const kernels::LayerStep&) = nullptr;  // the kernel of kernels_ for storage_
     std::vector<Layer> layers_;
     Eigen::VectorXf in_mean_, in_inv_std_, out_mean_, out_std_;
     MatrixRM fc_w_;  // [out, H]
