@@ -86,11 +86,9 @@ void apply_logging(const Config& cfg, const std::vector<std::string>& messages) 
     log_set_level(cfg.log_level);
     if (!cfg.log_file.empty()) log_set_file(cfg.log_file);
     for (const auto& m : messages) IB_WARN("config: %s", m.c_str());
-    IB_INFO("config %s: record=%s model=%s mode=%s user_height_m=%.2f weights=%s smoothing=%.2f foot_lock=%s",
-            cfg.source.empty() ? "(built-in defaults)" : cfg.source.c_str(), cfg.record.empty() ? "(off)" : cfg.record.c_str(),
-            cfg.model.empty() ? "(none)" : cfg.model.c_str(), cfg.estimator.seated ? "seated-intent" : "standing-direct",
-            cfg.estimator.user_height_m, storage_name(cfg.estimator.storage), cfg.estimator.smoothing,
-            cfg.estimator.foot_lock ? "on" : "off");
+    std::string keys;  // every key with its value, as intentbody doctor shows them
+    for (const auto& [key, value] : describe_config(cfg)) keys += " " + key + "=" + value;
+    IB_INFO("config %s:%s", cfg.source.empty() ? "(built-in defaults)" : cfg.source.c_str(), keys.c_str());
 }
 
 XrResult XRAPI_CALL layer_xrCreateApiLayerInstance(const XrInstanceCreateInfo* info, const XrApiLayerCreateInfo* li,
