@@ -135,12 +135,12 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     out->joint_count = J;
     forward_kinematics(skeleton_, local_.data(), hips_, out->positions.data(), out->orientations.data());
     smoother_.apply(out, 1.f / rate);
-    const float head_speed = head_speed_.update(s, scale_, 1.f / rate);
+    const float head_speed = head_speed_.update(s, scale_, 1.f / rate);  // -1: the head is not tracked
     if (!opt_.seated) hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
     if (still_peer_) {
         // The peer runs every frame (its heading and feet have state); its share follows stillness.
         still_peer_->solve(s, 1.f / rate, &peer_frame_);
-        const float height = head_speed >= 0.f ? head_joint_target(s.head, scale_).y() / standing_head_y_ : 0.f;
+        const float height = head_speed_.head().y() / standing_head_y_;  // held while the head is lost
         const float share = opt_.still_body * still_share_.update(head_speed, height, 1.f / rate);
         if (share > 0.f && peer_frame_.valid) {
             blend_toward(skeleton_, fit_, peer_frame_, share, out);
@@ -148,7 +148,7 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
         }
     }
     if (opt_.foot_lock) foot_lock_.apply(fit_, scale_, 1.f / rate, out);
-    if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, head_speed, fit_, scale_, 1.f / rate, out);
+    if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, head_speed_, fit_, scale_, 1.f / rate, out);
     if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
     out->t = s.t;
     out->valid = true;

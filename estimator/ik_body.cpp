@@ -220,15 +220,15 @@ float HeadSpeed::update(const TrackingSample& s, float scale, float dt) {
     const bool ok = (s.flags & kHeadValid) != 0 && s.head.position.allFinite() && s.head.orientation.coeffs().allFinite();
     if (!ok) {
         n_ = 0;
-        return -1.f;
+        return speed_ = -1.f;
     }
-    const Vector3f h = head_joint_target(s.head, scale);
-    ring_[size_t(at_)] = h;
+    head_ = head_joint_target(s.head, scale);
+    ring_[size_t(at_)] = head_;
     at_ = (at_ + 1) % kRing;
     n_ = std::min(n_ + 1, kRing);
     const int back = std::min(n_ - 1, std::clamp(int(std::lround(window_s_ / std::max(dt, 1e-4f))), 1, kRing - 1));
-    if (back == 0 || !(dt > 0.f)) return 0.f;
-    return (h - ring_[size_t((at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
+    if (back == 0 || !(dt > 0.f)) return speed_ = 0.f;
+    return speed_ = (head_ - ring_[size_t((at_ - 1 - back + 2 * kRing) % kRing)]).norm() / (float(back) * dt);
 }
 
 float StillShare::update(float head_speed, float head_height_ratio, float dt) {
@@ -273,19 +273,15 @@ void FootPlant::reset() {
     for (Foot& f : feet_) f = Foot{};
 }
 
-void FootPlant::apply(const TrackingSample& s, float head_speed, const FitJoints& j, float scale, float dt, BodyFrame* body) {
+void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body) {
     auto& P = body->positions;
     auto& Q = body->orientations;
     // The first pin stands under the tracked head; a lost head makes no new pins and keeps the
     // pinned feet where they are (speed < 0).
-    const bool head_ok = head_speed >= 0.f;
-    const float speed = head_speed;
-    Vector3f head_h = Vector3f::Zero();
-    float head_heading = 0.f;
-    if (head_ok) {
-        head_h = horizontal(head_joint_target(s.head, scale));
-        head_heading = heading_of_frame(s.head.orientation);
-    }
+    const float speed = head.speed();
+    const bool head_ok = speed >= 0.f;
+    const Vector3f head_h = horizontal(head.head());
+    const float head_heading = head_ok ? heading_of_frame(s.head.orientation) : 0.f;
     const bool still = speed >= 0.f && speed < opt_.still_speed_m_s;
     const bool moving = head_ok && speed > opt_.move_speed_m_s;
     const Vector3f hips = P[0];

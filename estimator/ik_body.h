@@ -98,15 +98,22 @@ private:
 class HeadSpeed {
 public:
     explicit HeadSpeed(float window_s = 0.2f) : window_s_(window_s) {}
-    void reset() { n_ = at_ = 0; }
+    void reset() {
+        n_ = at_ = 0;
+        speed_ = -1.f;
+    }
     // This sample's speed in m/s: 0 on the first tracked sample after a reset or a loss (a user
     // who starts standing counts as still from the first body on), -1 while the head is not
     // tracked (or its pose is garbage).
     float update(const TrackingSample& sample, float scale, float dt);
+    float speed() const { return speed_; }                  // update's last result
+    const Eigen::Vector3f& head() const { return head_; }  // the head joint of the last tracked sample
 
 private:
     static constexpr int kRing = 32;
     float window_s_;
+    float speed_ = -1.f;
+    Eigen::Vector3f head_ = Eigen::Vector3f::Zero();
     std::array<Eigen::Vector3f, kRing> ring_{};
     int n_ = 0, at_ = 0;
 };
@@ -151,9 +158,9 @@ public:
     // head. Allocates (once, not per frame).
     void configure(const Skeleton& skeleton, const FitJoints& joints);
     void reset();
-    // After the head anchoring (and the foot lock) of a standing-direct body; head_speed is
-    // HeadSpeed::update's for this sample.
-    void apply(const TrackingSample& sample, float head_speed, const FitJoints& j, float scale, float dt, BodyFrame* body);
+    // After the head anchoring (and the foot lock) of a standing-direct body; `head` has been
+    // updated with this sample.
+    void apply(const TrackingSample& sample, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body);
     bool pinned(int foot) const { return feet_[foot].state == State::kPinned; }
 
 private:

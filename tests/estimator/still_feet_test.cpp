@@ -172,7 +172,8 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
     for (int f = 0; f < 10; ++f) {  // standing still: both feet pinned
         BodyFrame b = rest_body();
         s.t = f * dt;
-        plant.apply(s, speed.update(s, 1.f, dt), fj, 1.f, dt, &b);
+        speed.update(s, 1.f, dt);
+        plant.apply(s, speed, fj, 1.f, dt, &b);
         pinned_at[0] = b.positions[kLeftFoot];
         pinned_at[1] = b.positions[kRightFoot];
     }
@@ -183,7 +184,8 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
         BodyFrame b = rest_body();
         b.orientations[kHips] = Eigen::Quaternionf(Eigen::AngleAxisf(1.2f, Eigen::Vector3f::UnitY()));
         s.t = f * dt;
-        plant.apply(s, speed.update(s, 1.f, dt), fj, 1.f, dt, &b);
+        speed.update(s, 1.f, dt);
+        plant.apply(s, speed, fj, 1.f, dt, &b);
         EXPECT_TRUE(plant.pinned(0)) << "frame " << f;
         EXPECT_TRUE(plant.pinned(1)) << "frame " << f;
         EXPECT_NEAR((b.positions[kLeftFoot] - pinned_at[0]).norm(), 0.f, 1e-4f) << "frame " << f;
