@@ -21,6 +21,7 @@
 
 #include "bench_models.h"
 #include "bench_motion.h"
+#include "bench_stats.h"
 #include "estimator/estimator.h"
 #include "training/random_model.h"
 
@@ -53,8 +54,7 @@ double floor_us(size_t bytes) {
         t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
     }
     benchmark::DoNotOptimize(sink);
-    std::nth_element(t.begin(), t.begin() + 30, t.end());
-    return t[30];
+    return quantile(t, 0.5);
 }
 
 void run_frames(benchmark::State& state, const Model& model, const EstimatorOptions& opt, float head_y = 1.2f) {
@@ -76,8 +76,7 @@ void run_frames(benchmark::State& state, const Model& model, const EstimatorOpti
         if (times.size() < times.capacity())
             times.push_back(std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - a).count());
     }
-    std::nth_element(times.begin(), times.begin() + std::ptrdiff_t(times.size() / 2), times.end());
-    const double frame_us = times.empty() ? 0.0 : times[times.size() / 2];
+    const double frame_us = quantile(times, 0.5);
     if (produced != int(state.iterations())) state.SkipWithError("expected one frame per push");
     state.counters["weight_MB"] = double(bytes) / 1e6;
     state.counters["memory_MB"] = double(est.memory_bytes()) / 1e6;

@@ -20,9 +20,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.h"
 #include "xr/body_tracking_ext.h"
 
 namespace {
+
+using intentbody::quantile;
 
 using Clock = std::chrono::steady_clock;
 
@@ -179,12 +182,6 @@ bool run_app(int warmup, int frames, bool body, Timings* out) {
     B_CHECK(xrDestroySession(session));
     B_CHECK(xrDestroyInstance(instance));
     return true;
-}
-
-double quantile(std::vector<double> v, double q) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
 }
 
 void setup_environment() {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_motion.h"
+#include "bench_stats.h"
 #include "estimator/estimator.h"
 #include "estimator/model_file.h"
 #include "layer/estimator_worker.h"
@@ -27,13 +28,6 @@ namespace {
 
 using namespace intentbody;
 using Clock = std::chrono::steady_clock;
-
-double percentile(std::vector<double> v, double q) {
-    if (v.empty()) return 0.0;
-    const size_t k = std::min(v.size() - 1, size_t(q * double(v.size())));
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
-    return v[k];
-}
 
 void BM_WorkerLatency(benchmark::State& state) {
     const Model model = load_model(std::string(INTENTBODY_SOURCE_DIR) + "/models/seated-intent.safetensors");
@@ -51,7 +45,7 @@ void BM_WorkerLatency(benchmark::State& state) {
             est.push(frame_sample(k, rate), &f);
             if (k >= 50) t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
         }
-        frame_us = percentile(t, 0.5);
+        frame_us = quantile(t, 0.5);
     }
     std::vector<double> latency;
     double first_active_ms = -1.0;
@@ -78,8 +72,8 @@ void BM_WorkerLatency(benchmark::State& state) {
             if (first_active_ms < 0.0 && worker.locate(s.t, &pose) && pose.active) first_active_ms = 1000.0 * s.t;
         }
     }
-    const double p99 = percentile(latency, 0.99);
-    state.counters["p50_us"] = percentile(latency, 0.5);
+    const double p99 = quantile(latency, 0.99);
+    state.counters["p50_us"] = quantile(latency, 0.5);
     state.counters["p99_us"] = p99;
     state.counters["frame_us"] = frame_us;
     state.counters["beyond_p99_us"] = p99 - frame_us;
