@@ -9,9 +9,13 @@ are arm swaps (`synth --arm-swaps`: one take's body with another's arms) unless 
 training subjects, so no held-out subject's motion reaches training. Rewrites DIR/dataset.json in
 place. With --train-fraction F only that fraction of the training subjects is kept (the first of
 them in a fixed shuffled order, so a smaller fraction is a subset of a larger one); the others'
-clips are dropped: the learning curve of docs/results.md, section 2.
+clips are dropped: the learning curve of docs/results.md, section 2. With --operators (a seated
+dataset made with several operators) a clip is also kept only when its operator fits its side:
+creators (C1..C3) express the training subjects' motions and the built-in ones, every other
+operator (H, W, S) the held-out subjects' motions, so neither the person nor the operator of a
+held-out clip is seen in training.
 
-usage: models/split_by_subject.py DIR [--heldout 5,13] [--train-fraction 0.5]
+usage: models/split_by_subject.py DIR [--heldout 5,13] [--train-fraction 0.5] [--operators]
 """
 import argparse
 import collections
@@ -52,6 +56,7 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--heldout", default="5,13")
     ap.add_argument("--train-fraction", type=float, default=1.0)
+    ap.add_argument("--operators", action="store_true")
     a = ap.parse_args()
     if not 0 < a.train_fraction <= 1:
         ap.error("--train-fraction is %g, expected a number in (0, 1]" % a.train_fraction)
@@ -75,6 +80,8 @@ def main():
         if "armswap_" in e["name"]:
             if (held | dropped) & subjects(e["name"]):
                 continue
+            if a.operators and not e["operator"].startswith("C"):
+                continue
             e["group"] = "creator"
             count["creator (arm swaps)"] += 1
             kept.append(e)
@@ -83,6 +90,8 @@ def main():
         if s in dropped:
             continue
         e["group"] = "heldout" if s in held else "creator"
+        if a.operators and (e["group"] == "creator") != e["operator"].startswith("C"):
+            continue
         count[e["group"]] += 1
         kept.append(e)
     d["clips"] = kept

@@ -14,6 +14,9 @@ namespace {
 using Vec = Eigen::Vector3f;
 using Quat = Eigen::Quaternionf;
 
+// "C1", "W3": built as prefix += number ("W" + std::to_string(i) trips GCC 12's -Wrestrict).
+std::string operator_id(char prefix, int i) { return std::string(1, prefix) += std::to_string(i); }
+
 OperatorStyle make_style(const std::string& id, const std::string& group, unsigned seed) {
     std::mt19937 rng(seed);
     auto u = [&](float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); };
@@ -39,6 +42,41 @@ OperatorStyle make_style(const std::string& id, const std::string& group, unsign
     return s;
 }
 
+// An operator unlike the creators: each parameter drawn beyond make_style's range, within what a
+// person and a chair allow. The side alternates over parameters and over operators (operator i,
+// parameter k: below when i + k is even), so every parameter is below its range for half of the
+// wide operators and above it for the other half; a side that does not exist (lo == hi) is skipped.
+OperatorStyle make_wide_style(const std::string& id, int index, unsigned seed) {
+    std::mt19937 rng(seed);
+    auto u = [&](float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); };
+    int k = 0;
+    auto out = [&](float blo, float bhi, float alo, float ahi) {
+        const bool below = blo < bhi && (alo >= ahi || (index + k) % 2 == 0);
+        ++k;
+        return below ? u(blo, bhi) : u(alo, ahi);
+    };
+    OperatorStyle s;
+    s.id = id;
+    s.group = "heldout";
+    s.height_m = out(1.45f, 1.55f, 1.90f, 2.00f);
+    s.seat_height_m = out(0.34f, 0.40f, 0.50f, 0.58f);
+    s.torso_gain = out(0.1f, 0.3f, 0.9f, 1.2f);
+    s.torso_limit_rad = out(0.12f, 0.25f, 0.6f, 0.8f);
+    s.head_gain = out(0.2f, 0.5f, 1.0f, 1.2f);
+    s.head_travel_m = out(0.04f, 0.10f, 0.30f, 0.40f);
+    s.arm_gain = out(0.4f, 0.6f, 1.1f, 1.3f);
+    s.hands_follow_body = out(0.f, 0.f, 0.8f, 1.2f);  // below 0 the hands would move against the body
+    s.lean_follow_body = out(0.05f, 0.2f, 1.2f, 1.8f);
+    s.reaction_delay_s = out(0.05f, 0.15f, 0.5f, 0.8f);
+    s.tempo = out(0.8f, 0.9f, 1.1f, 1.2f);
+    s.smoothing_s = out(0.02f, 0.04f, 0.15f, 0.25f);
+    s.tremor_m = out(0.0003f, 0.001f, 0.004f, 0.007f);
+    s.noise_m = out(0.0002f, 0.0005f, 0.002f, 0.004f);
+    s.noise_rad = out(0.001f, 0.002f, 0.006f, 0.01f);
+    s.latency_s = out(0.005f, 0.01f, 0.03f, 0.05f);
+    return s;
+}
+
 // Splits a rotation into its yaw about +Y and the remaining tilt (as a rotation vector).
 void yaw_and_tilt(const Quat& q, float* yaw, Vec* tilt) {
     *yaw = heading_of(q);
@@ -54,19 +92,69 @@ Vec clamp_norm(const Vec& v, float limit) {
 
 const std::vector<OperatorStyle>& default_operators() {
     static const std::vector<OperatorStyle> ops = [] {
-        auto id = [](char prefix, int i) { return std::string(1, prefix) += std::to_string(i); };
         std::vector<OperatorStyle> v;
-        for (int i = 1; i <= 3; ++i) v.push_back(make_style(id('C', i), "creator", 1000u + i));
-        for (int i = 1; i <= 6; ++i) v.push_back(make_style(id('H', i), "heldout", 2000u + i));
+        for (int i = 1; i <= 3; ++i) v.push_back(make_style(operator_id('C', i), "creator", 1000u + i));
+        for (int i = 1; i <= 6; ++i) v.push_back(make_style(operator_id('H', i), "heldout", 2000u + i));
+        return v;
+    }();
+    return ops;
+}
+
+const std::vector<OperatorStyle>& unseen_operators() {
+    static const std::vector<OperatorStyle> ops = [] {
+        std::vector<OperatorStyle> v;
+        for (int i = 1; i <= 6; ++i) v.push_back(make_wide_style(operator_id('W', i), i, 3000u + i));
+        // Strategies, on mid-range styles of their own (seeds 4000+i): hands that do not follow
+        // the body, a head that barely moves, and both.
+        for (int i = 1; i <= 3; ++i) {
+            OperatorStyle s = make_style(operator_id('S', i), "heldout", 4000u + i);
+            if (i != 2) s.hands_follow_body = 0.f, s.hands_ride_torso = 0.f;
+            if (i != 1) {
+                s.torso_gain = 0.08f;
+                s.lean_follow_body = 0.05f;
+                s.head_travel_m = 0.03f;
+                s.head_gain = 0.3f;
+            }
+            if (i == 2) s.hands_follow_body = 1.0f;
+            v.push_back(s);
+        }
         return v;
     }();
     return ops;
 }
 
 const OperatorStyle* find_operator(const std::string& id) {
-    for (const auto& o : default_operators())
-        if (o.id == id) return &o;
+    for (const auto* list : {&default_operators(), &unseen_operators()})
+        for (const auto& o : *list)
+            if (o.id == id) return &o;
     return nullptr;
+}
+
+std::vector<const OperatorStyle*> operators_named(const std::string& spec, const std::string& who) {
+    std::vector<const OperatorStyle*> out;
+    auto take = [&](const std::vector<OperatorStyle>& list, char prefix) {
+        for (const auto& o : list)
+            if (prefix == 0 || o.id[0] == prefix) out.push_back(&o);
+    };
+    if (spec == "all") take(default_operators(), 0);
+    else if (spec == "creator") take(default_operators(), 'C');
+    else if (spec == "heldout") take(default_operators(), 'H');
+    else if (spec == "wide") take(unseen_operators(), 'W');
+    else if (spec == "strategy") take(unseen_operators(), 'S');
+    else if (spec == "unseen") take(unseen_operators(), 0);
+    if (!out.empty()) return out;
+    size_t start = 0;
+    while (start <= spec.size()) {
+        const size_t end = std::min(spec.find(',', start), spec.size());
+        const std::string id = spec.substr(start, end - start);
+        const OperatorStyle* o = find_operator(id);
+        if (!o)
+            throw std::invalid_argument(who + ": unknown operator '" + id +
+                                        "' (known: C1-C3, H1-H6, W1-W6, S1-S3, all, creator, heldout, wide, strategy, unseen)");
+        out.push_back(o);
+        start = end + 1;
+    }
+    return out;
 }
 
 std::vector<const OperatorStyle*> operators_or_all(const std::vector<std::string>& ids, const std::string& who) {
@@ -160,12 +248,14 @@ struct SeatedOperator {
         p[0].orientation = head_q;
         p[0].position = head + head_q * (hmd_offset() * os);
         const int wrist[2] = {kLeftHand, kRightHand}, shoulder[2] = {kLeftArm, kRightArm};
+        // The frame the arms gesture in: the torso's, or (hands_ride_torso < 1) partly upright.
+        const Quat arms = st.hands_ride_torso == 1.f ? torso : Quat::Identity().slerp(st.hands_ride_torso, torso);
         for (int s = 0; s < 2; ++s) {
             const Vec v = world[kSpine2].conjugate() * (pos[wrist[s]] - pos[shoulder[s]]);
-            const Vec sh = seat_hips + torso * shoulder_rel[s];
-            Vec hand = torso * (v * (st.arm_gain * o_arm / t_arm)) + Vec(d.x(), d.y(), d.z()) * st.hands_follow_body;
+            const Vec sh = seat_hips + arms * shoulder_rel[s];
+            Vec hand = arms * (v * (st.arm_gain * o_arm / t_arm)) + Vec(d.x(), d.y(), d.z()) * st.hands_follow_body;
             hand = sh + clamp_norm(hand, o_arm);
-            const Quat hq = (torso * (world[kSpine2].conjugate() * world[wrist[s]])).normalized();
+            const Quat hq = (arms * (world[kSpine2].conjugate() * world[wrist[s]])).normalized();
             p[1 + s].orientation = grip_from_wrist(hq, s == 0);
             p[1 + s].position = hand + hq * (grip_offset(s == 0) * os);
         }

@@ -18,7 +18,7 @@ namespace intentbody {
 
 struct OperatorStyle {
     std::string id;     // e.g. "C1" (creator) or "H4" (held out)
-    std::string group;  // "creator" or "heldout"
+    std::string group;  // "creator" or "heldout" (the unseen operators below are held out)
     float height_m = 1.70f;        // body size: the avatar scaled to this height
     float seat_height_m = 0.45f;   // 0.40 .. 0.50
     float torso_gain = 0.6f;       // share of the target's torso lean/twist copied
@@ -34,11 +34,23 @@ struct OperatorStyle {
     float tremor_m = 0.002f;       // hand/head tremor amplitude, 8-12 Hz
     float noise_m = 0.001f, noise_rad = 0.003f;  // tracking noise (standard deviations)
     float latency_s = 0.02f;       // tracking latency
+    float hands_ride_torso = 1.0f;  // share of the operator's torso lean and twist the arms ride
+                                    // (0: they gesture as if the torso stayed upright)
 };
 
 // 3 creators (C1..C3) and 6 held-out operators (H1..H6), deterministic.
 const std::vector<OperatorStyle>& default_operators();
-const OperatorStyle* find_operator(const std::string& id);  // nullptr when unknown
+// Operators unlike the creators, for evaluation only (group "heldout"), deterministic:
+// W1..W6 ("wide") draw every parameter beyond the default ranges, below or above them where that
+// is physically possible; S1..S3 ("strategy") express differently: S1's hands do not follow the
+// body (they neither ride the torso nor move with the target's hips), S2's head barely moves
+// (the hands carry the lower body), S3 both.
+const std::vector<OperatorStyle>& unseen_operators();
+const OperatorStyle* find_operator(const std::string& id);  // either list; nullptr when unknown
+// The operators a name stands for: "all" (the 9 default ones), "creator", "heldout" (H1..H6),
+// "wide" (W1..W6), "strategy" (S1..S3), "unseen" (W and S), or ids "C1,H2,W3". Throws
+// std::invalid_argument "WHO: unknown operator 'ID' (known: ...)".
+std::vector<const OperatorStyle*> operators_named(const std::string& spec, const std::string& who);
 // The operators named by `ids`, or all the default ones when `ids` is empty. Throws
 // std::invalid_argument "WHO: unknown operator 'ID'" for an id that is not one of them.
 std::vector<const OperatorStyle*> operators_or_all(const std::vector<std::string>& ids, const std::string& who);

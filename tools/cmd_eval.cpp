@@ -1,4 +1,4 @@
-// intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED]] [--json] [--baseline mean|ik]
+// intentbody eval --model MODEL.safetensors --data DIR|builtin:MODE[:N[:SEED[:OPS]]] [--json] [--baseline mean|ik]
 // Runs every clip through the streaming estimator exactly as the layer does and prints MPJPE for
 // the creator group vs the others, per motion class and per operator, MPJRE, jitter and foot
 // sliding, still-stance foot drift and lift (evaluation/eval.h). --baseline mean evaluates the
@@ -27,7 +27,7 @@ const cli::Spec kSpec{
     .name = "eval",
     .options = {
         cli::text("--model", "MODEL.safetensors", "the model").needed(),
-        cli::text("--data", "DIR|builtin:MODE[:N[:SEED]]", "a dataset folder, or the built-in generator").needed(),
+        cli::text("--data", "DIR|builtin:MODE[:N[:SEED[:OPS]]]", "a dataset folder, or the built-in generator").needed(),
         cli::flag("--json", "print the report as JSON"),
         cli::choice("--baseline", {"mean", "ik"},
                     "mean: the mean pose (the networks' outputs zeroed) with the same head and hand fitting; ik: the IK peer"),
@@ -45,8 +45,9 @@ const cli::Spec kSpec{
     .about =
         "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
         "  held-out operators, per class and operator), MPJRE, jitter and foot sliding (docs/metrics.md).\n"
-        "  builtin:MODE[:N[:SEED]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
-        "  seated, direct or still (the still-stance set); still:SPEC = SPEC's arms over a still stance\n"
+        "  builtin:MODE[:N[:SEED[:OPS]]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
+        "  seated, direct or still (the still-stance set), OPS the operators (default all: C1-C3, H1-H6; wide,\n"
+        "  strategy, unseen: operators unlike the creators, docs/operator-model.md); still:SPEC = SPEC's arms over a still stance\n"
         "  (docs/training.md). The post-processing options default to what the layer runs.\n",
 };
 

@@ -29,7 +29,9 @@ const cli::Spec kSpec{
         cli::choice("--classes", {"paper", "all"}, "the 11 classes of the paper, or all (adds step_left/step_right)")
             .fallback("paper"),
         cli::choice("--mode", {"direct", "seated", "both"}, "operator mode").fallback("both"),
-        cli::text("--operators", "LIST", "all, creator, heldout, or ids: C1,C2,H1").fallback("all"),
+        cli::text("--operators", "LIST",
+                  "all (C1-C3, H1-H6), creator, heldout, wide (W1-W6), strategy (S1-S3), unseen (W, S), or ids: C1,H2,W3")
+            .fallback("all"),
         cli::number("--fps", "F", 1, 1000, "target frame rate").fallback(kDefaults.fps),
         cli::number("--rate", "HZ", 1, 2000, "tracking rate").fallback(kDefaults.rate_hz),
         cli::number("--segment", "S", 0.1, 1e5, "cut mocap clips into pieces of at most S seconds").fallback(kDefaults.segment_s),
@@ -48,31 +50,15 @@ const cli::Spec kSpec{
     .forms = {"synth --out DIR [options]", "synth --list-operators"},
 };
 
-std::vector<const OperatorStyle*> pick_operators(const std::string& spec) {
-    std::vector<const OperatorStyle*> out;
-    for (const auto& o : default_operators())
-        if (spec == "all" || spec == o.group) out.push_back(&o);
-    if (!out.empty()) return out;
-    size_t start = 0;
-    while (start <= spec.size()) {
-        const size_t end = std::min(spec.find(',', start), spec.size());
-        const std::string id = spec.substr(start, end - start);
-        const OperatorStyle* o = find_operator(id);
-        if (!o) throw std::runtime_error("--operators: unknown operator '" + id + "' (known: C1-C3, H1-H6, all, creator, heldout)");
-        out.push_back(o);
-        start = end + 1;
-    }
-    return out;
-}
-
 void print_operators() {
-    std::printf("%-4s %-8s %6s %5s %6s %6s %5s %6s %5s %6s %6s %6s %5s %6s\n", "id", "group", "height", "seat", "torso",
-                "limit", "head", "travel", "arm", "hands", "lean", "delay", "tempo", "lat ms");
-    for (const auto& o : default_operators())
-        std::printf("%-4s %-8s %6.2f %5.2f %6.2f %6.1f %5.2f %6.2f %5.2f %6.2f %6.2f %6.2f %5.2f %6.1f\n", o.id.c_str(),
-                    o.group.c_str(), o.height_m, o.seat_height_m, o.torso_gain, o.torso_limit_rad * 57.2958f, o.head_gain,
-                    o.head_travel_m, o.arm_gain, o.hands_follow_body, o.lean_follow_body, o.reaction_delay_s, o.tempo,
-                    o.latency_s * 1000.f);
+    std::printf("%-4s %-8s %6s %5s %6s %6s %5s %6s %5s %6s %6s %6s %5s %6s %5s\n", "id", "group", "height", "seat",
+                "torso", "limit", "head", "travel", "arm", "hands", "lean", "delay", "tempo", "lat ms", "ride");
+    for (const auto* list : {&default_operators(), &unseen_operators()})
+        for (const auto& o : *list)
+            std::printf("%-4s %-8s %6.2f %5.2f %6.2f %6.1f %5.2f %6.2f %5.2f %6.2f %6.2f %6.2f %5.2f %6.1f %5.2f\n",
+                        o.id.c_str(), o.group.c_str(), o.height_m, o.seat_height_m, o.torso_gain,
+                        o.torso_limit_rad * 57.2958f, o.head_gain, o.head_travel_m, o.arm_gain, o.hands_follow_body,
+                        o.lean_follow_body, o.reaction_delay_s, o.tempo, o.latency_s * 1000.f, o.hands_ride_torso);
 }
 
 int run_synth(const cli::Parsed& args) {
@@ -88,7 +74,7 @@ int run_synth(const cli::Parsed& args) {
     if (mode == "direct" || mode == "both") opt.modes.push_back(OperatorMode::kDirect);
     if (mode == "seated" || mode == "both") opt.modes.push_back(OperatorMode::kSeated);
     opt.operators.clear();
-    for (const OperatorStyle* o : pick_operators(args.text("--operators"))) opt.operators.push_back(*o);
+    for (const OperatorStyle* o : operators_named(args.text("--operators"), "--operators")) opt.operators.push_back(*o);
     if (args.given("--latency-ms"))
         for (OperatorStyle& o : opt.operators) o.latency_s = float(args.number("--latency-ms") / 1000.0);
     opt.fps = args.number("--fps");

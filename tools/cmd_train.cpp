@@ -1,4 +1,4 @@
-// intentbody train --data DIR|builtin:MODE[:N[:SEED]] [--config train.json] --out MODEL.safetensors
+// intentbody train --data DIR|builtin:MODE[:N[:SEED[:OPS]]] [--config train.json] --out MODEL.safetensors
 //                  [--checkpoint FILE | --no-checkpoint] [--quiet]
 // Trains the pose network (operator features -> target joint rotations) and the root network
 // (target rotations -> target root steps), see training/train_model.h and docs/training.md.
@@ -22,7 +22,7 @@ using namespace intentbody;
 const cli::Spec kSpec{
     .name = "train",
     .options = {
-        cli::text("--data", "DIR|builtin:MODE[:N[:SEED]]", "a dataset folder, or the built-in generator").needed(),
+        cli::text("--data", "DIR|builtin:MODE[:N[:SEED[:OPS]]]", "a dataset folder, or the built-in generator").needed(),
         cli::text("--out", "MODEL.safetensors", "the trained model").needed(),
         cli::text("--config", "train.json", "the training settings").otherwise("every field's default"),
         cli::text("--checkpoint", "FILE", "resumable state; a matching one is resumed").otherwise("MODEL.safetensors.ckpt"),

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <stdexcept>
 
+#include "motion/operator_sim.h"
 #include "motion/still_stance.h"
 
 namespace intentbody {
@@ -39,12 +40,14 @@ std::vector<DatasetClip> load_clips(const std::string& spec) {
         return !s.empty() && ec == std::errc() && p == s.data() + s.size() && *out <= hi;
     };
     unsigned long long n = o.clips_per_class, seed = o.seed;
-    if (parts.size() > 3 || (parts.size() > 1 && (!whole(parts[1], kMaxBuiltinClipsPerClass, &n) || n < 1)) ||
+    if (parts.size() > 4 || (parts.size() > 1 && (!whole(parts[1], kMaxBuiltinClipsPerClass, &n) || n < 1)) ||
         (parts.size() > 2 && !whole(parts[2], 4294967295ull, &seed)))
-        throw std::invalid_argument("--data " + spec + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED]], CLIPS_PER_CLASS 1 to " +
+        throw std::invalid_argument("--data " + spec + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED[:OPERATORS]]], CLIPS_PER_CLASS 1 to " +
                                     std::to_string(kMaxBuiltinClipsPerClass) + ", SEED 0 to 4294967295");
     o.clips_per_class = int(n);
     o.seed = unsigned(seed);
+    if (parts.size() > 3)  // all, creator, heldout, wide, strategy, unseen or ids (operator_sim.h)
+        for (const OperatorStyle* op : operators_named(parts[3], "--data " + spec)) o.operators.push_back(op->id);
     return o.mode == "still" ? make_still_stance_dataset(o) : make_builtin_dataset(o);
 }
 

@@ -11,6 +11,7 @@
 #include "evaluation/eval.h"
 #include "estimator/features.h"
 #include "estimator/model_file.h"
+#include "motion/motion_library.h"
 #include "training/train_clips.h"
 #include "training/train_lstm.h"
 #include "training/train_model.h"
@@ -164,9 +165,30 @@ TEST(TrainClips, BuiltinSpecNumbersAreWholeAndInRange) {
         return std::string("no error");
     };
     for (const char* bad : {"builtin:seated:1x", "builtin:seated:1:-1", "builtin:seated:0", "builtin:seated:100000",
-                            "builtin:seated:1:2:3", "builtin:seated:"})
-        EXPECT_NE(message(bad).find(std::string("--data ") + bad + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED]]"),
+                            "builtin:seated:1:2:C1:4", "builtin:seated:"})
+        EXPECT_NE(message(bad).find(std::string("--data ") + bad + ": expected builtin:MODE[:CLIPS_PER_CLASS[:SEED[:OPERATORS]]]"),
                   std::string::npos) << bad << ": " << message(bad);
+}
+
+// The fourth part names the operators: a group or ids (operator_sim.h operators_named).
+TEST(TrainClips, BuiltinSpecNamesItsOperators) {
+    const auto wide = load_clips("builtin:seated:1:1:wide");
+    ASSERT_EQ(wide.size(), 6u * paper_motion_classes().size());
+    for (const auto& c : wide) {
+        EXPECT_EQ(c.operator_id[0], 'W');
+        EXPECT_EQ(c.group, "heldout");
+    }
+    const auto two = load_clips("builtin:seated:1:1:C1,S2");
+    ASSERT_EQ(two.size(), 2u * paper_motion_classes().size());
+    EXPECT_EQ(two.front().operator_id, "C1");
+    EXPECT_EQ(two.back().operator_id, "S2");
+    try {
+        load_clips("builtin:seated:1:1:nobody");
+        ADD_FAILURE() << "an unknown operator was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("--data builtin:seated:1:1:nobody: unknown operator 'nobody'"), std::string::npos)
+            << e.what();
+    }
 }
 
 // An empty dataset trained and evaluated nothing and said so only by a table of zeros.

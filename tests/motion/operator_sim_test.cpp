@@ -71,3 +71,56 @@ TEST(OperatorSim, DeterministicForASeed) {
     ASSERT_EQ(a.samples.size(), b.samples.size());
     for (size_t i = 0; i < a.samples.size(); ++i) EXPECT_EQ(a.samples[i].head.position, b.samples[i].head.position);
 }
+
+// The unseen operators (evaluation only): W1..W6 beyond every default range, S1..S3 strategies.
+TEST(OperatorSim, WideOperatorsLieBeyondTheDefaultRanges) {
+    ASSERT_EQ(operators_named("wide", "test").size(), 6u);
+    ASSERT_EQ(operators_named("strategy", "test").size(), 3u);
+    ASSERT_EQ(operators_named("unseen", "test").size(), 9u);
+    ASSERT_EQ(operators_named("all", "test").size(), 9u);  // the default set is unchanged
+    auto outside = [](float v, float lo, float hi) { return v < lo || v > hi; };
+    int below = 0, above = 0, short_ones = 0;
+    for (const OperatorStyle* o : operators_named("wide", "test")) {
+        EXPECT_EQ(o->group, "heldout");
+        EXPECT_EQ(find_operator(o->id), o);
+        EXPECT_TRUE(outside(o->height_m, 1.55f, 1.90f)) << o->id;
+        EXPECT_TRUE(outside(o->torso_gain, 0.3f, 0.9f)) << o->id;
+        EXPECT_TRUE(outside(o->head_travel_m, 0.10f, 0.30f)) << o->id;
+        EXPECT_TRUE(outside(o->arm_gain, 0.6f, 1.1f)) << o->id;
+        EXPECT_TRUE(outside(o->lean_follow_body, 0.2f, 1.2f)) << o->id;
+        EXPECT_TRUE(outside(o->reaction_delay_s, 0.15f, 0.5f)) << o->id;
+        EXPECT_GE(o->hands_follow_body, 0.8f) << o->id;  // cannot go below 0: only above
+        below += o->torso_gain < 0.3f;
+        above += o->torso_gain > 0.9f;
+        short_ones += o->height_m < 1.55f;
+    }
+    EXPECT_EQ(below, 3);  // each side for half of them
+    EXPECT_EQ(above, 3);
+    EXPECT_EQ(short_ones, 3);
+    try {
+        operators_named("C1,Z9", "--operators");
+        ADD_FAILURE() << "Z9 accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("--operators: unknown operator 'Z9'"), std::string::npos);
+    }
+}
+
+// S1's hands do not follow the body: a lean does not carry them along, as it carries H-style hands.
+// S2's head barely moves.
+TEST(OperatorSim, StrategyOperatorsExpressDifferently) {
+    const MotionClip lunge = generate_motion(MotionClass::kDeepLungeLeft, {});
+    auto travel = [&](const OperatorStyle& op, bool head) {
+        const Recording r = simulate_operator(lunge, op, OperatorMode::kSeated, {});
+        const Eigen::Vector3f p0 = head ? r.samples.front().head.position : r.samples.front().left.position;
+        float most = 0;
+        for (const auto& s : r.samples) most = std::max(most, ((head ? s.head.position : s.left.position) - p0).norm());
+        return most;
+    };
+    const OperatorStyle& s1 = *find_operator("S1");
+    OperatorStyle riding = s1;  // the same operator with hands that ride the torso and follow the hips
+    riding.hands_ride_torso = 1.f;
+    riding.hands_follow_body = 0.8f;
+    EXPECT_LT(travel(s1, false) + 0.05f, travel(riding, false));
+    EXPECT_LT(travel(*find_operator("S2"), true), 0.05f);
+    EXPECT_GT(travel(*find_operator("H2"), true), 0.08f);
+}
