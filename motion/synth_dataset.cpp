@@ -76,6 +76,10 @@ std::vector<Target> mocap_pieces(const SynthOptions& opt, SynthReport* rep) {
             t.clip = heading_rotated(t.clip, -heading_of(t.clip.frame_rotations(0)[0]));
             const Eigen::Vector3f shift(-t.clip.root[0].x(), 0.f, -t.clip.root[0].z());
             for (auto& r : t.clip.root) r += shift;
+            if (opt.in_place_m > 0 && !is_in_place(t.clip, opt.in_place_m)) {
+                ++rep->not_in_place;
+                continue;
+            }
             pieces.push_back(std::move(t));
         }
     }
@@ -167,6 +171,13 @@ void write_dataset(const std::string& out_dir, const std::vector<Target>& target
 }
 
 }  // namespace
+
+bool is_in_place(const MotionClip& clip, double radius_m) {
+    const float lowest = kInPlaceLowestHips * rest_positions(default_skeleton())[kHips].y();
+    for (const auto& r : clip.root)
+        if (std::hypot(r.x() - clip.root[0].x(), r.z() - clip.root[0].z()) > radius_m || r.y() < lowest) return false;
+    return true;
+}
 
 SynthReport make_synth_dataset(const std::string& out_dir, const SynthOptions& opt) {
     SynthReport rep;

@@ -14,6 +14,8 @@
 
 namespace intentbody {
 
+inline constexpr float kInPlaceLowestHips = 0.35f;
+
 struct SynthOptions {
     std::string mocap_dir;  // BVH folder, searched recursively; "" = no mocap targets
     int builtin = 3;        // built-in clips per motion class (each performed by every operator and mode)
@@ -26,6 +28,10 @@ struct SynthOptions {
     int augment = 1;        // augmented variants per mocap piece: mirror, tempo, body size, heading
     int splices = 4;        // extra targets spliced from two random pieces
     int arm_swaps = 0;      // extra targets per piece: its body with the arms of another random piece
+    // > 0: only in-place pieces, whose hips stay within this horizontal distance (m) of where they
+    // start and above kInPlaceLowestHips of the avatar's standing hips height (no walking away,
+    // lying down or crawling; squats, kicks, lunges and reaching stay).
+    double in_place_m = 0;
     unsigned seed = 1;
     // Told each mocap file that is skipped ("FILE: no built-in rig fits"); may be empty.
     std::function<void(const std::string&)> note;
@@ -34,6 +40,7 @@ struct SynthOptions {
 // What was written, for the command's summary.
 struct SynthReport {
     int mocap_files = 0, duplicate_takes = 0;  // BVH files used, and skipped as a take seen in another folder
+    int not_in_place = 0;                      // pieces left out by in_place_m
     double mocap_seconds = 0;                  // of the used files, at the target frame rate
     size_t mocap_targets = 0;                  // pieces with their augmented and spliced variants
     size_t arm_swap_targets = 0, builtin_targets = 0;
@@ -43,6 +50,10 @@ struct SynthReport {
     std::map<std::string, int> clips_per_mode;  // by operator_mode_name
     double input_seconds = 0;
 };
+
+// The clip's hips (its root, on the avatar) stay within `radius_m` of where they start,
+// horizontally, and above kInPlaceLowestHips of the avatar's standing hips height.
+bool is_in_place(const MotionClip& clip, double radius_m);
 
 // Writes OUT_DIR/targets/*.bvh, OUT_DIR/inputs/*.csv and OUT_DIR/dataset.json. The same options
 // give the same bytes. Throws naming the folder when `mocap_dir` is not one, and when there is no

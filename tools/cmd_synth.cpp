@@ -40,6 +40,9 @@ const cli::Spec kSpec{
         cli::integer("--splices", "N", 0, 100000, "extra targets spliced from two random pieces").fallback(kDefaults.splices),
         cli::integer("--arm-swaps", "N", 0, 100, "extra targets per mocap piece: its body with the arms of another\n"
                                                  "random piece (named armswap_BODY+ARMS_K)").fallback(kDefaults.arm_swaps),
+        cli::number("--in-place", "M", 0, 100, "only mocap pieces whose hips stay within M m of their start and\n"
+                                               "above 35% of standing hips height (no walking, lying, crawling); 0: all")
+            .fallback(kDefaults.in_place_m),
         cli::number("--latency-ms", "MS", 0, 1000, "every operator's tracking latency; 0 = poses as an OpenXR runtime\n"
                                                    "predicts them for the requested time")
             .otherwise("each its own, 10-30 ms"),
@@ -83,6 +86,7 @@ int run_synth(const cli::Parsed& args) {
     opt.augment = int(args.integer("--augment"));
     opt.splices = int(args.integer("--splices"));
     opt.arm_swaps = int(args.integer("--arm-swaps"));
+    opt.in_place_m = args.number("--in-place");
     opt.seed = unsigned(args.integer("--seed"));
     opt.note = [](const std::string& note) { std::fprintf(stderr, "synth: skip %s\n", note.c_str()); };
     if (!opt.mocap_dir.empty() && !fs::is_directory(opt.mocap_dir))
@@ -98,6 +102,7 @@ int run_synth(const cli::Parsed& args) {
     std::printf("synth: %s\n", out.c_str());
     std::printf("  mocap: %d files (%d duplicate takes skipped), %.1f min -> %zu targets incl. augmented and spliced\n",
                 r.mocap_files, r.duplicate_takes, r.mocap_seconds / 60, r.mocap_targets);
+    if (r.not_in_place) std::printf("  not in place: %d pieces left out (--in-place %g)\n", r.not_in_place, opt.in_place_m);
     if (r.arm_swap_targets) std::printf("  arm swaps: %zu targets\n", r.arm_swap_targets);
     std::printf("  built-in: %zu targets (%zu classes x %d)\n", r.builtin_targets, opt.classes.size(), opt.builtin);
     std::printf("  targets: %zu, %.1f min; clips: %zu (", r.targets, r.target_seconds / 60, r.clips);

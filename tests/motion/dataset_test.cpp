@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "motion/dataset.h"
+#include "motion/synth_dataset.h"
 
 using namespace intentbody;
 namespace fs = std::filesystem;
@@ -136,4 +137,20 @@ TEST(DatasetErrors, MalformedTargetNamesTheLine) {
 TEST(DatasetErrors, MissingDatasetJson) {
     const fs::path d = fresh_dir("empty");
     EXPECT_THROW(load_dataset(d.string()), std::runtime_error);
+}
+
+// synth --in-place keeps motions done on the spot (squats, steps within the radius) and leaves out
+// those that walk away or go down to the floor.
+TEST(Dataset, InPlaceKeepsOnTheSpotMotions) {
+    const MotionClip squat = generate_motion(MotionClass::kSquat, {});
+    EXPECT_TRUE(is_in_place(squat, 0.5));
+    const MotionClip step = generate_motion(MotionClass::kStepLeft, {});
+    EXPECT_TRUE(is_in_place(step, 0.5));
+    EXPECT_FALSE(is_in_place(step, 0.05));  // the step moves the hips more than 5 cm
+    MotionClip walk = squat;
+    for (int f = 0; f < walk.num_frames(); ++f) walk.root[size_t(f)].z() -= 0.02f * float(f);  // 2 cm a frame
+    EXPECT_FALSE(is_in_place(walk, 0.5));
+    MotionClip lying = squat;
+    lying.root.back().y() = 0.15f;  // the hips on the floor at the end
+    EXPECT_FALSE(is_in_place(lying, 0.5));
 }
