@@ -108,14 +108,18 @@ const std::vector<OperatorStyle>& unseen_operators() {
         // the body, a head that barely moves, and both.
         for (int i = 1; i <= 3; ++i) {
             OperatorStyle s = make_style(operator_id('S', i), "heldout", 4000u + i);
-            if (i != 2) s.hands_follow_body = 0.f, s.hands_ride_torso = 0.f;
-            if (i != 1) {
+            const bool own_hands = i != 2, still_head = i != 1;
+            if (own_hands) {
+                s.hands_follow_body = 0.f;
+                s.hands_ride_torso = 0.f;
+            }
+            if (still_head) {
                 s.torso_gain = 0.08f;
                 s.lean_follow_body = 0.05f;
                 s.head_travel_m = 0.03f;
                 s.head_gain = 0.3f;
             }
-            if (i == 2) s.hands_follow_body = 1.0f;
+            if (!own_hands) s.hands_follow_body = 1.0f;  // S2: the hands carry the lower body
             v.push_back(s);
         }
         return v;
