@@ -17,63 +17,58 @@ using Quat = Eigen::Quaternionf;
 // "C1", "W3": built as prefix += number ("W" + std::to_string(i) trips GCC 12's -Wrestrict).
 std::string operator_id(char prefix, int i) { return std::string(1, prefix) += std::to_string(i); }
 
+// Each drawn parameter of a style: the range the default operators are drawn from (lo..hi, the
+// table of docs/operator-model.md) and how far beyond it the wide operators go (wide_lo..lo below,
+// hi..wide_hi above, within what a person and a chair allow). Drawn in this order.
+struct ParamRange {
+    float OperatorStyle::*field;
+    float wide_lo, lo, hi, wide_hi;
+};
+constexpr ParamRange kParamRanges[] = {
+    {&OperatorStyle::height_m, 1.45f, 1.55f, 1.90f, 2.00f},
+    {&OperatorStyle::seat_height_m, 0.34f, 0.40f, 0.50f, 0.58f},
+    {&OperatorStyle::torso_gain, 0.1f, 0.3f, 0.9f, 1.2f},
+    {&OperatorStyle::torso_limit_rad, 0.12f, 0.25f, 0.6f, 0.8f},
+    {&OperatorStyle::head_gain, 0.2f, 0.5f, 1.0f, 1.2f},
+    {&OperatorStyle::head_travel_m, 0.04f, 0.10f, 0.30f, 0.40f},
+    {&OperatorStyle::arm_gain, 0.4f, 0.6f, 1.1f, 1.3f},
+    {&OperatorStyle::hands_follow_body, 0.0f, 0.0f, 0.8f, 1.2f},  // below 0 the hands would move against the body
+    {&OperatorStyle::lean_follow_body, 0.05f, 0.2f, 1.2f, 1.8f},
+    {&OperatorStyle::reaction_delay_s, 0.05f, 0.15f, 0.5f, 0.8f},
+    {&OperatorStyle::tempo, 0.8f, 0.9f, 1.1f, 1.2f},
+    {&OperatorStyle::smoothing_s, 0.02f, 0.04f, 0.15f, 0.25f},
+    {&OperatorStyle::tremor_m, 0.0003f, 0.001f, 0.004f, 0.007f},
+    {&OperatorStyle::noise_m, 0.0002f, 0.0005f, 0.002f, 0.004f},
+    {&OperatorStyle::noise_rad, 0.001f, 0.002f, 0.006f, 0.01f},
+    {&OperatorStyle::latency_s, 0.005f, 0.01f, 0.03f, 0.05f},
+};
+
+float uniform(std::mt19937& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
+
 OperatorStyle make_style(const std::string& id, const std::string& group, unsigned seed) {
     std::mt19937 rng(seed);
-    auto u = [&](float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); };
     OperatorStyle s;
     s.id = id;
     s.group = group;
-    s.height_m = u(1.55f, 1.90f);
-    s.seat_height_m = u(0.40f, 0.50f);
-    s.torso_gain = u(0.3f, 0.9f);
-    s.torso_limit_rad = u(0.25f, 0.6f);
-    s.head_gain = u(0.5f, 1.0f);
-    s.head_travel_m = u(0.10f, 0.30f);
-    s.arm_gain = u(0.6f, 1.1f);
-    s.hands_follow_body = u(0.0f, 0.8f);
-    s.lean_follow_body = u(0.2f, 1.2f);
-    s.reaction_delay_s = u(0.15f, 0.5f);
-    s.tempo = u(0.9f, 1.1f);
-    s.smoothing_s = u(0.04f, 0.15f);
-    s.tremor_m = u(0.001f, 0.004f);
-    s.noise_m = u(0.0005f, 0.002f);
-    s.noise_rad = u(0.002f, 0.006f);
-    s.latency_s = u(0.01f, 0.03f);
+    for (const ParamRange& r : kParamRanges) s.*r.field = uniform(rng, r.lo, r.hi);
     return s;
 }
 
-// An operator unlike the creators: each parameter drawn beyond make_style's range, within what a
-// person and a chair allow. The side alternates over parameters and over operators (operator i,
-// parameter k: below when i + k is even), so every parameter is below its range for half of the
-// wide operators and above it for the other half; a side that does not exist (lo == hi) is skipped.
+// An operator unlike the creators: each parameter drawn beyond its default range. The side
+// alternates over parameters and over operators (operator i, parameter k: below when i + k is
+// even), so every parameter is below its range for half of the wide operators and above it for
+// the other half; a side that does not exist (wide_lo == lo) is skipped.
 OperatorStyle make_wide_style(const std::string& id, int index, unsigned seed) {
     std::mt19937 rng(seed);
-    auto u = [&](float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); };
-    int k = 0;
-    auto out = [&](float blo, float bhi, float alo, float ahi) {
-        const bool below = blo < bhi && (alo >= ahi || (index + k) % 2 == 0);
-        ++k;
-        return below ? u(blo, bhi) : u(alo, ahi);
-    };
     OperatorStyle s;
     s.id = id;
     s.group = "heldout";
-    s.height_m = out(1.45f, 1.55f, 1.90f, 2.00f);
-    s.seat_height_m = out(0.34f, 0.40f, 0.50f, 0.58f);
-    s.torso_gain = out(0.1f, 0.3f, 0.9f, 1.2f);
-    s.torso_limit_rad = out(0.12f, 0.25f, 0.6f, 0.8f);
-    s.head_gain = out(0.2f, 0.5f, 1.0f, 1.2f);
-    s.head_travel_m = out(0.04f, 0.10f, 0.30f, 0.40f);
-    s.arm_gain = out(0.4f, 0.6f, 1.1f, 1.3f);
-    s.hands_follow_body = out(0.f, 0.f, 0.8f, 1.2f);  // below 0 the hands would move against the body
-    s.lean_follow_body = out(0.05f, 0.2f, 1.2f, 1.8f);
-    s.reaction_delay_s = out(0.05f, 0.15f, 0.5f, 0.8f);
-    s.tempo = out(0.8f, 0.9f, 1.1f, 1.2f);
-    s.smoothing_s = out(0.02f, 0.04f, 0.15f, 0.25f);
-    s.tremor_m = out(0.0003f, 0.001f, 0.004f, 0.007f);
-    s.noise_m = out(0.0002f, 0.0005f, 0.002f, 0.004f);
-    s.noise_rad = out(0.001f, 0.002f, 0.006f, 0.01f);
-    s.latency_s = out(0.005f, 0.01f, 0.03f, 0.05f);
+    int k = 0;
+    for (const ParamRange& r : kParamRanges) {
+        const bool below = r.wide_lo < r.lo && (r.hi >= r.wide_hi || (index + k) % 2 == 0);
+        ++k;
+        s.*r.field = below ? uniform(rng, r.wide_lo, r.lo) : uniform(rng, r.hi, r.wide_hi);
+    }
     return s;
 }
 
