@@ -24,19 +24,7 @@ source "$ROOT/models/out_dir.sh"
 claim_out_dir cross_dataset.sh "$OUT" "config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA")"
 for held in "${FOLDS[@]}"; do
   dir="$OUT/fold-${held//,/-}"
-  mkdir -p "$dir/heldout"
-  for d in "$dir" "$dir/heldout"; do
-    ln -sfn "$(realpath "$DATA/inputs")" "$d/inputs"
-    ln -sfn "$(realpath "$DATA/targets")" "$d/targets"
-  done
-  cp "$DATA/dataset.json" "$dir/dataset.json"
-  /usr/bin/python3 "$ROOT/models/split_by_subject.py" "$dir" --heldout "$held"
-  /usr/bin/python3 - "$dir" <<'PY'
-import json, sys
-d = json.load(open(sys.argv[1] + "/dataset.json"))
-d["clips"] = [e for e in d["clips"] if e["group"] == "heldout"]
-json.dump(d, open(sys.argv[1] + "/heldout/dataset.json", "w"), indent=1)
-PY
+  held_out_fold "$dir" "$DATA" "$held"
   [ -f "$dir/model.safetensors" ] ||
     "$BIN" train --data "$dir" --config "$CONFIG" --out "$dir/model.safetensors" --no-checkpoint --quiet | tail -1
   run() {  # run OUTPUT.json DATA [eval options]
