@@ -95,6 +95,13 @@ void Estimator::reset() {
     restart_state();
 }
 
+void Estimator::set_readouts(const LinearWeights& pose, const LinearWeights& root) {
+    pose_net_.check_readout(pose);  // either both change or neither
+    root_net_.check_readout(root);
+    pose_net_.set_readout(pose);
+    root_net_.set_readout(root);
+}
+
 int Estimator::push_frames(const TrackingSample& s, BodyFrame* out, bool every_frame) {
     const int n = resampler_.push(s, resampled_.data());
     for (int i = 0; i < n; ++i) {

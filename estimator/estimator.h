@@ -69,6 +69,10 @@ public:
     KernelLevel kernels() const { return pose_net_.kernels(); }  // what the networks run, never kAuto
     size_t memory_bytes() const;  // everything the estimator holds, weights included
     void reset();
+    // A user's adaptation (model_file.h): the two networks read out through these Linear weights
+    // from the next frame on, the recurrent state kept (no restart, no jump). Throws
+    // std::invalid_argument for shapes other than the model's (nothing changed then).
+    void set_readouts(const LinearWeights& pose, const LinearWeights& root);
     // Takes one sample at the app's time. Returns true with the newest produced model frame in
     // *out whenever at least one model frame was produced (check its `valid`: see
     // step_model_frame). No allocation; never throws.

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <type_traits>
@@ -67,7 +69,11 @@ float half_to_float(uint16_t h) {
 
 class Reader {
 public:
-    Reader(const std::string& bytes, std::string name) : bytes_(bytes), name_(std::move(name)) { parse_header(); }
+    // `meta_key`: the __metadata__ entry holding the description ("intentbody" for a model).
+    Reader(const std::string& bytes, std::string name, std::string meta_key = "intentbody")
+        : bytes_(bytes), name_(std::move(name)), key_(std::move(meta_key)) {
+        parse_header();
+    }
 
     const json& description() const { return desc_; }
 
@@ -137,12 +143,12 @@ private:
         for (auto it = h.begin(); it != h.end(); ++it) {
             if (it.key() == "__metadata__") {
                 const json& m = it.value();
-                if (!m.is_object() || !m.contains("intentbody") || !m["intentbody"].is_string())
-                    fail(name_, "__metadata__.intentbody", "a string holding the model description JSON", "none");
+                if (!m.is_object() || !m.contains(key_) || !m[key_].is_string())
+                    fail(name_, "__metadata__." + key_, "a string holding the description JSON", "none");
                 try {
-                    desc_ = json::parse(m["intentbody"].get<std::string>());
+                    desc_ = json::parse(m[key_].get<std::string>());
                 } catch (const json::exception& e) {
-                    fail(name_, "__metadata__.intentbody", "JSON", std::string("invalid JSON (") + e.what() + ")");
+                    fail(name_, "__metadata__." + key_, "JSON", std::string("invalid JSON (") + e.what() + ")");
                 }
                 continue;
             }
@@ -186,11 +192,11 @@ private:
             if (ranges[i].first < ranges[i - 1].second)
                 fail(name_, "data_offsets", "non-overlapping tensors",
                      "overlap at byte " + std::to_string(ranges[i].first));
-        if (desc_.is_null()) fail(name_, "__metadata__.intentbody", "the model description JSON", "none");
+        if (desc_.is_null()) fail(name_, "__metadata__." + key_, "the description JSON", "none");
     }
 
     const std::string& bytes_;
-    std::string name_;
+    std::string name_, key_;
     json desc_;
     std::map<std::string, TensorView> tensors_;
     std::vector<std::string> used_;
@@ -351,6 +357,26 @@ void add_net(std::vector<Blob>& out, const std::string& p, const NetworkWeights&
     add(p + ".out_std", {w.out_std.size()}, w.out_std.data(), w.out_std.size());
 }
 
+// The safetensors bytes of `blobs` (all F32) with `metadata` as __metadata__.
+std::string write_safetensors(const std::vector<Blob>& blobs, const json& metadata) {
+    json h;
+    h["__metadata__"] = metadata;
+    size_t off = 0;
+    for (const Blob& b : blobs) {
+        h[b.name] = {{"dtype", "F32"}, {"shape", b.shape}, {"data_offsets", {off, off + 4 * b.count}}};
+        off += 4 * b.count;
+    }
+    std::string header = h.dump();
+    header.append((8 - (8 + header.size()) % 8) % 8, ' ');  // data starts 8-byte aligned
+    std::string out;
+    out.reserve(8 + header.size() + off);
+    const uint64_t n = header.size();
+    out.append(reinterpret_cast<const char*>(&n), 8);
+    out += header;
+    for (const Blob& b : blobs) out.append(reinterpret_cast<const char*>(b.data), 4 * b.count);
+    return out;
+}
+
 // Streams kCheckFrames deterministic inputs (spread over each input's normalisation range)
 // through both networks, fp32, as the estimator does: root fed the pose output.
 void compute_check(const Model& m, std::vector<float>& x, std::vector<float>& pose, std::vector<float>& root) {
@@ -428,26 +454,13 @@ std::string serialize_model(const Model& m) {
     blobs.push_back({"check.input", {kCheckFrames, in}, cx.data(), cx.size()});
     blobs.push_back({"check.pose_output", {kCheckFrames, pd}, cp.data(), cp.size()});
     blobs.push_back({"check.root_output", {kCheckFrames, kRootDims}, cr.data(), cr.size()});
-    json h;
+    json meta;
     try {
-        h["__metadata__"] = {{"intentbody", describe(m).dump()}};
+        meta = {{"intentbody", describe(m).dump()}};
     } catch (const json::exception& e) {
         throw ModelError(std::string("model: provenance: expected a JSON object, found invalid JSON (") + e.what() + ")");
     }
-    size_t off = 0;
-    for (const Blob& b : blobs) {
-        h[b.name] = {{"dtype", "F32"}, {"shape", b.shape}, {"data_offsets", {off, off + 4 * b.count}}};
-        off += 4 * b.count;
-    }
-    std::string header = h.dump();
-    header.append((8 - (8 + header.size()) % 8) % 8, ' ');  // data starts 8-byte aligned
-    std::string out;
-    out.reserve(8 + header.size() + off);
-    const uint64_t n = header.size();
-    out.append(reinterpret_cast<const char*>(&n), 8);
-    out += header;
-    for (const Blob& b : blobs) out.append(reinterpret_cast<const char*>(b.data), 4 * b.count);
-    return out;
+    return write_safetensors(blobs, meta);
 }
 
 Model load_model(const std::string& path) {
@@ -469,6 +482,109 @@ void save_model(const std::string& path, const Model& m) {
     if (!f) throw ModelError(path + ": file: expected a writable path, found it cannot be created");
     f.write(bytes.data(), std::streamsize(bytes.size()));
     if (!f) throw ModelError(path + ": file: expected to write " + std::to_string(bytes.size()) + " bytes, found a write error");
+}
+
+// --- adaptation ----------------------------------------------------------------------------------
+
+namespace {
+
+constexpr const char* kAdaptationKey = "intentbody_adaptation";
+
+void fnv1a(uint64_t& h, const float* p, Eigen::Index n) {
+    const auto* b = reinterpret_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < size_t(n) * sizeof(float); ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+}
+
+void fingerprint_net(uint64_t& h, const NetworkWeights& w) {
+    for (const LstmLayerWeights& L : w.lstm)
+        for (const auto* m : {&L.w_ih, &L.w_hh}) fnv1a(h, m->data(), m->size());
+    for (const Eigen::VectorXf* v : {&w.lstm.front().b_ih, &w.lstm.front().b_hh, &w.fc.bias, &w.in_mean, &w.in_std,
+                                     &w.out_mean, &w.out_std})
+        fnv1a(h, v->data(), v->size());
+    fnv1a(h, w.fc.weight.data(), w.fc.weight.size());
+}
+
+void read_readout(Reader& r, const std::string& prefix, const LinearWeights& like, LinearWeights* out) {
+    out->weight.resize(like.weight.rows(), like.weight.cols());
+    out->bias.resize(like.bias.size());
+    r.read(prefix + ".fc.weight", {like.weight.rows(), like.weight.cols()}, out->weight.data());
+    r.read(prefix + ".fc.bias", {like.bias.size()}, out->bias.data());
+}
+
+}  // namespace
+
+std::string model_fingerprint(const Model& m) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    if (!m.pose.lstm.empty()) fingerprint_net(h, m.pose);
+    if (!m.root.lstm.empty()) fingerprint_net(h, m.root);
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+AdaptationBase::AdaptationBase(const Model& base) : fingerprint(model_fingerprint(base)), pose(base.pose.fc), root(base.root.fc) {}
+
+Adaptation parse_adaptation(const std::string& bytes, const std::string& file, const AdaptationBase& base) {
+    Reader r(bytes, file, kAdaptationKey);
+    const json& d = r.description();
+    if (!d.is_object()) fail(file, std::string("__metadata__.") + kAdaptationKey, "a JSON object", d.type_name());
+    if (!d.contains("format_version") || d["format_version"] != 1)
+        fail(file, "format_version", "1", d.contains("format_version") ? d["format_version"].dump() : "none");
+    if (!d.contains("base_fingerprint") || !d["base_fingerprint"].is_string())
+        fail(file, "base_fingerprint", "the base model's fingerprint (16 hex digits)", "none");
+    Adaptation a;
+    a.base_fingerprint = d["base_fingerprint"].get<std::string>();
+    if (a.base_fingerprint != base.fingerprint)
+        fail(file, "base_fingerprint", base.fingerprint + " (the model it would adapt)",
+             a.base_fingerprint + ": it was fit to another model; run `intentbody adapt` again for this one");
+    a.about_json = d.contains("about") ? d["about"].dump() : "{}";
+    read_readout(r, "pose", base.pose, &a.pose);
+    read_readout(r, "root", base.root, &a.root);
+    r.check_all_used();
+    return a;
+}
+
+Adaptation load_adaptation(const std::string& path, const AdaptationBase& base) {
+    std::string bytes;
+    try {
+        bytes = read_file(path, "an adaptation file");
+    } catch (const std::runtime_error& e) {
+        std::string why = e.what();
+        if (why.rfind(path + ": ", 0) == 0) why.erase(0, path.size() + 2);
+        throw ModelError(path + ": file: expected a readable adaptation file, found " + why);
+    }
+    return parse_adaptation(bytes, path, base);
+}
+
+void apply_adaptation(const Adaptation& a, Model* base) {
+    base->pose.fc = a.pose;
+    base->root.fc = a.root;
+}
+
+void save_adaptation(const std::string& path, const Adaptation& a) {
+    json about;
+    try {
+        about = json::parse(a.about_json);
+    } catch (const json::exception& e) {
+        throw ModelError(path + ": about: expected a JSON object, found invalid JSON (" + e.what() + ")");
+    }
+    const json desc = {{"format_version", 1}, {"base_fingerprint", a.base_fingerprint}, {"about", about}};
+    const std::vector<Blob> blobs = {
+        {"pose.fc.weight", {a.pose.weight.rows(), a.pose.weight.cols()}, a.pose.weight.data(), size_t(a.pose.weight.size())},
+        {"pose.fc.bias", {a.pose.bias.size()}, a.pose.bias.data(), size_t(a.pose.bias.size())},
+        {"root.fc.weight", {a.root.weight.rows(), a.root.weight.cols()}, a.root.weight.data(), size_t(a.root.weight.size())},
+        {"root.fc.bias", {a.root.bias.size()}, a.root.bias.data(), size_t(a.root.bias.size())}};
+    const std::string bytes = write_safetensors(blobs, {{kAdaptationKey, desc.dump()}});
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+        if (!f) throw ModelError(path + ": file: expected a writable path, found " + tmp + " cannot be created");
+        f.write(bytes.data(), std::streamsize(bytes.size()));
+        if (!f) throw ModelError(path + ": file: expected to write " + std::to_string(bytes.size()) + " bytes, found a write error");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw ModelError(path + ": file: expected to replace it, found " + ec.message());
 }
 
 }  // namespace intentbody

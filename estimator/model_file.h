@@ -27,4 +27,36 @@ Model parse_model(const std::string& bytes, const std::string& name);
 // before writing, so an inconsistent model throws ModelError instead of producing a bad file.
 std::string serialize_model(const Model& model);
 
+// --- a user's adaptation, kept beside the base model -------------------------------------------
+// The two readouts (each network's output Linear) refit to one user (training/adapt.h), in a small
+// safetensors file of their own: tensors pose.fc.weight, pose.fc.bias, root.fc.weight,
+// root.fc.bias; __metadata__.intentbody_adaptation = JSON {format_version: 1, base_fingerprint,
+// about: {how it was made}}. docs/formats.md, "Adaptation file".
+struct Adaptation {
+    LinearWeights pose, root;
+    std::string base_fingerprint;  // model_fingerprint() of the model it was fit to
+    std::string about_json = "{}";  // a JSON object: the session, the check figures, the date
+};
+
+// 16 hex digits: FNV-1a 64 over every tensor of both networks, so an adaptation is only ever
+// applied to the weights it was fit to.
+std::string model_fingerprint(const Model& model);
+
+// What an adaptation is checked against: the base's fingerprint and readouts (their shapes; and
+// what the estimator goes back to when the adaptation goes away).
+struct AdaptationBase {
+    std::string fingerprint;
+    LinearWeights pose, root;
+    explicit AdaptationBase(const Model& base);
+};
+
+// Throws ModelError "FILE: field: expected X, found Y": not an adaptation file, shapes other than
+// the base's readouts, non-finite values, or fit to another model (fingerprint).
+Adaptation parse_adaptation(const std::string& bytes, const std::string& name, const AdaptationBase& base);
+Adaptation load_adaptation(const std::string& path, const AdaptationBase& base);
+// The base with the adaptation's readouts (parse_adaptation has checked they fit).
+void apply_adaptation(const Adaptation& adaptation, Model* base);
+// Writes PATH.tmp and renames it over PATH, so a reader polling PATH never sees half a file.
+void save_adaptation(const std::string& path, const Adaptation& adaptation);
+
 }  // namespace intentbody

@@ -141,6 +141,21 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage, Kernel
     fc_b_ = nw.fc.bias;
 }
 
+void LstmNetwork::check_readout(const LinearWeights& fc) const {
+    if (fc.weight.rows() != out_ || fc.weight.cols() != hidden_ || fc.bias.size() != out_)
+        throw std::invalid_argument("readout: expected [" + std::to_string(out_) + ", " + std::to_string(hidden_) +
+                                    "] weights and " + std::to_string(out_) + " biases, found [" +
+                                    std::to_string(fc.weight.rows()) + ", " + std::to_string(fc.weight.cols()) + "] and " +
+                                    std::to_string(fc.bias.size()));
+    if (!fc.weight.allFinite() || !fc.bias.allFinite()) throw std::invalid_argument("readout: expected finite values");
+}
+
+void LstmNetwork::set_readout(const LinearWeights& fc) {
+    check_readout(fc);
+    fc_w_ = fc.weight;
+    fc_b_ = fc.bias;
+}
+
 LstmNetwork::~LstmNetwork() = default;
 LstmNetwork::LstmNetwork(LstmNetwork&&) noexcept = default;
 LstmNetwork& LstmNetwork::operator=(LstmNetwork&&) noexcept = default;

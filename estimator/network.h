@@ -53,6 +53,11 @@ public:
     size_t memory_bytes() const;
 
     void reset();  // h = c = 0
+    // Replaces the output Linear (same shape; a user's adaptation, model_file.h), keeping the state:
+    // the next step() reads out the same hidden state through the new weights. Throws
+    // std::invalid_argument for another shape or non-finite values (the old readout stays).
+    void set_readout(const LinearWeights& fc);
+    void check_readout(const LinearWeights& fc) const;  // set_readout's checks alone
     // One frame: input_size() floats in, output_size() floats out. No allocation, never throws.
     void step(const float* in, float* out);
 

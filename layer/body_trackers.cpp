@@ -27,6 +27,7 @@ EstimatorWorker* ensure_worker(SessionState& s) {
         const Config& cfg = s.instance->config;
         WorkerOptions o;
         o.model_path = cfg.model;
+        o.adaptation_path = cfg.adaptation;
         o.estimator = cfg.estimator;
         body->worker = std::make_unique<EstimatorWorker>(s.buffer, std::move(o));
         body->ready.store(body->worker.get(), std::memory_order_release);

@@ -86,6 +86,8 @@ const Key kKeys[] = {
      [](const Config& c) { return or_none(c.log_file, "(stderr only)"); }},
     {"model", [](const Reader& r, const json& v, Config* c) { r.string("model", v, &c->model); },
      [](const Config& c) { return or_none(c.model, "(none)"); }},
+    {"adaptation", [](const Reader& r, const json& v, Config* c) { r.string("adaptation", v, &c->adaptation); },
+     [](const Config& c) { return or_none(c.adaptation, "(none)"); }},
     {"mode",
      [](const Reader& r, const json& v, Config* c) {
          if (v.is_string() && (v == "seated-intent" || v == "standing-direct")) c->estimator.seated = v == "seated-intent";
@@ -176,6 +178,7 @@ Config parse_config(const std::string& text, const std::string& name, const std:
     cfg.record = platform::resolve_path(base_dir, cfg.record);
     cfg.log_file = platform::resolve_path(base_dir, cfg.log_file);
     cfg.model = platform::resolve_path(base_dir, cfg.model);
+    cfg.adaptation = platform::resolve_path(base_dir, cfg.adaptation);
     return cfg;
 }
 

@@ -19,6 +19,8 @@ struct Config {
     std::string log_file;             // "" = stderr only
     std::string model;                // model file (.safetensors); "" = the mode's shipped model
                                       // (load_layer_config), none if it is not found
+    std::string adaptation;           // a user's adaptation of the model (`intentbody adapt`); "" = none.
+                                      // Watched: a new one is picked up while the app runs.
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
     // "standing-direct": seated), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
     // "int8": storage), "smoothing" (0 .. 1), "foot_lock", "still_feet"; the rest keep the estimator's defaults.

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <optional>
 
 #include "estimator/estimator.h"
+#include "estimator/model_file.h"
 #include "layer/log.h"
 #include "layer/platform.h"
 
@@ -31,6 +33,51 @@ bool to_snapshot(const BodyFrame& f, EstimatorWorker::Snapshot* out) {
     }
     return true;
 }
+
+// The user's adaptation file, polled while the worker runs (WorkerOptions::adaptation_path).
+class AdaptationWatch {
+public:
+    AdaptationWatch(std::string path, const Model& base, double poll_s)
+        : path_(std::move(path)), base_(base), poll_s_(poll_s) {}
+    // Applies a new, changed or removed file to `est`; true when its readouts changed. Checks the
+    // file at most every poll_s unless `now_please`. Never throws (a bad file is logged once).
+    bool poll(Estimator& est, bool now_please) {
+        if (path_.empty()) return false;
+        const auto now = std::chrono::steady_clock::now();
+        if (!now_please && now < next_) return false;
+        next_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(poll_s_));
+        const std::optional<platform::FileStamp> stamp = platform::file_stamp(path_);
+        if (stamp == seen_ && !now_please) return false;
+        seen_ = stamp;
+        if (!stamp) {
+            if (now_please) IB_INFO("body tracking: no adaptation at '%s' yet: the model's own readouts run", path_.c_str());
+            if (!applied_) return false;
+            est.set_readouts(base_.pose, base_.root);
+            applied_ = false;
+            IB_INFO("body tracking: adaptation '%s' removed: back to the model's own readouts", path_.c_str());
+            return true;
+        }
+        try {
+            const Adaptation a = load_adaptation(path_, base_);
+            est.set_readouts(a.pose, a.root);
+            applied_ = true;
+            IB_INFO("body tracking: adaptation '%s' applied (%s)", path_.c_str(), a.about_json.substr(0, 300).c_str());
+            return true;
+        } catch (const std::exception& e) {
+            IB_ERROR("body tracking: adaptation not applied, %s: %s", applied_ ? "the previous one stays" : "the model's own readouts run",
+                     e.what());
+        }
+        return false;
+    }
+
+private:
+    std::string path_;
+    AdaptationBase base_;
+    double poll_s_;
+    std::chrono::steady_clock::time_point next_{};
+    std::optional<platform::FileStamp> seen_;
+    bool applied_ = false;
+};
 
 Quaternionf quat_of(const float* q) { return Quaternionf(q[3], q[0], q[1], q[2]); }
 // Slerp that also extrapolates (alpha > 1) along the same rotation.
@@ -159,6 +206,7 @@ bool EstimatorWorker::wait_until_idle(double timeout_s) const {
 void EstimatorWorker::run() {
     platform::set_current_thread_name("ib-estimator");
     std::unique_ptr<Estimator> est;
+    std::optional<AdaptationWatch> adaptation;
     int hidden = 0;
     try {
         Model model;
@@ -172,6 +220,7 @@ void EstimatorWorker::run() {
         EstimatorOptions eo = opt_.estimator;
         eo.smoothing = std::min(eo.smoothing, 1.f);
         hidden = model.pose.hidden_size();
+        adaptation.emplace(opt_.adaptation_path, model, opt_.adaptation_poll_s);
         est = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {
         IB_ERROR("body tracking inactive: cannot load the model '%s': %s", opt_.model_path.c_str(), e.what());
@@ -190,6 +239,7 @@ void EstimatorWorker::run() {
         IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights, %s kernels of this CPU's %s)",
                 opt_.model_path.c_str(), hidden, est->frame_rate_hz(), opt_.estimator.seated ? "seated-intent" : "standing-direct",
                 storage_name(opt_.estimator.storage), kernel_name(est->kernels()), kernel_name(cpu_kernel_level()));
+        if (adaptation->poll(*est, true)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
         status_.store(Status::kActive, std::memory_order_release);
 
         LogLimiter skip_log(3);
@@ -199,6 +249,7 @@ void EstimatorWorker::run() {
         for (;;) {
             const uint32_t seen = input_.signal();  // before stop_ and count(): see ~EstimatorWorker
             if (stop_.load()) break;
+            if (adaptation->poll(*est, false)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
             const uint64_t n = input_.count();
             if (cursor >= n) {
                 input_.wait(seen);  // until the next sample (or the stop)

@@ -36,6 +36,11 @@ struct WorkerOptions {
     double max_backlog_s = 0.2;       // behind by more than this: skip to the newest input
     // Tests and tools may hand the model over directly instead of a path.
     std::function<Model()> model_source;
+    // A user's adaptation of the model (config "adaptation", model_file.h); "" = none. Watched while
+    // the worker runs: a new or changed file is applied within adaptation_poll_s without a restart
+    // of the body, a removed one puts the model's own readouts back, a bad one is logged and ignored.
+    std::string adaptation_path;
+    double adaptation_poll_s = 1.0;
 };
 
 // The avatar and the joint maps built on it; immutable once published. A new rig (generation + 1)
@@ -83,6 +88,8 @@ public:
     }
 
     uint64_t frames_published() const { return frames_.load(std::memory_order_relaxed); }
+    // How many times the readouts changed (an adaptation applied or removed) since the model loaded.
+    uint64_t adaptation_changes() const { return adaptation_changes_.load(std::memory_order_relaxed); }
     uint64_t samples_skipped() const { return skipped_.load(std::memory_order_relaxed); }
     // Blocks until the worker has consumed every sample pushed so far (or timeout); for tests/tools.
     bool wait_until_idle(double timeout_s) const;
@@ -117,7 +124,7 @@ private:
     std::atomic<uint32_t> last_flags_{0};
     std::atomic<double> last_input_t_{0.0};
     std::atomic<uint64_t> consumed_{0};
-    std::atomic<uint64_t> frames_{0}, skipped_{0};
+    std::atomic<uint64_t> frames_{0}, skipped_{0}, adaptation_changes_{0};
     std::atomic<bool> stop_{false};
     std::thread thread_;
 };

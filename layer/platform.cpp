@@ -39,6 +39,16 @@ bool file_exists(const std::string& path) {
     return std::filesystem::is_regular_file(path, ec);
 }
 
+std::optional<FileStamp> file_stamp(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+    const auto mtime = std::filesystem::last_write_time(path, ec);
+    if (ec) return std::nullopt;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) return std::nullopt;
+    return FileStamp{static_cast<long long>(mtime.time_since_epoch().count()), static_cast<unsigned long long>(size)};
+}
+
 std::string this_library_path() {
 #if defined(_WIN32)
     HMODULE module = nullptr;

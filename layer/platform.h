@@ -20,6 +20,14 @@ std::string directory_of(const std::string& path);
 // `path` unchanged when absolute, else joined to `base_dir`.
 std::string resolve_path(const std::string& base_dir, const std::string& path);
 bool file_exists(const std::string& path);
+// What changes when a file is replaced or rewritten (its modification time and size); nullopt when
+// it is not a readable regular file. For watching a file by polling.
+struct FileStamp {
+    long long mtime = 0;  // the file clock's ticks
+    unsigned long long size = 0;
+    bool operator==(const FileStamp&) const = default;
+};
+std::optional<FileStamp> file_stamp(const std::string& path);
 // Absolute path of the shared library this code is linked into ("" if unknown).
 std::string this_library_path();
 // Names the calling thread (shown by top/gdb); at most 15 characters are kept on Linux.

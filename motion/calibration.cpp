@@ -154,7 +154,7 @@ CalibrationResult calibrate_height(const Recording& rec, const std::string& name
     return r;
 }
 
-void write_config_user_height(const std::string& path, double user_height_m) {
+void set_config_value(const std::string& path, const std::string& key, const std::string& value_json) {
     fs::path target = path;
     std::error_code ec;
     if (fs::is_symlink(target, ec)) target = fs::weakly_canonical(target);
@@ -171,7 +171,7 @@ void write_config_user_height(const std::string& path, double user_height_m) {
             throw std::runtime_error(path + ": the JSON is a " + std::string(doc.type_name()) +
                                      ", expected an object (the layer config)");
     }
-    doc["user_height_m"] = std::round(user_height_m * 1000.0) / 1000.0;
+    doc[key] = nlohmann::ordered_json::parse(value_json);
     const std::string text = doc.dump(4) + "\n";
 
     const fs::path tmp = target.string() + ".tmp-" + std::to_string(std::random_device{}() & 0xffffffu);

@@ -62,11 +62,12 @@ private:
 CalibrationResult calibrate_height(const Recording& rec, const std::string& name,
                                    const CalibrationOptions& options = {});
 
-// Sets "user_height_m" (rounded to the millimetre) in the layer config JSON file at `path`,
-// keeping every other key, its value and the key order; creates {"user_height_m": h} when the file
-// does not exist. Writes a temporary file next to it and renames it over the file (a symlink's
-// target is replaced). Throws std::runtime_error naming the file when it cannot be read, is not a
-// JSON object, or cannot be written.
-void write_config_user_height(const std::string& path, double user_height_m);
+// Sets `key` to `value_json` (JSON text) in the layer config JSON file at `path`, keeping every
+// other key, its value and the key order; creates {key: value} when the file does not exist.
+// Writes a temporary file next to it and renames it over the file (a symlink's target is
+// replaced). Throws std::runtime_error naming the file when it cannot be read, is not a JSON
+// object, or cannot be written. `calibrate` sets "user_height_m" (rounded to the millimetre),
+// `adapt` sets "adaptation".
+void set_config_value(const std::string& path, const std::string& key, const std::string& value_json);
 
 }  // namespace intentbody

@@ -34,8 +34,8 @@ int run_calibrate(const cli::Parsed& args) {
     if (const std::string note = partial_line_note(rec, rec_path); !note.empty())
         std::fprintf(stderr, "intentbody calibrate: warning: %s\n", note.c_str());
     const CalibrationResult r = calibrate_height(rec, rec_path);  // throws: main prints it, exit code 1
-    if (!config.empty()) write_config_user_height(config, r.user_height_m);
     const double height = std::round(r.user_height_m * 1000.0) / 1000.0;  // as written to the config
+    if (!config.empty()) set_config_value(config, "user_height_m", nlohmann::json(height).dump());
     if (args.flag("--json")) {
         nlohmann::ordered_json j = {{"recording", rec_path},
                                     {"user_height_m", height},

@@ -8,11 +8,12 @@
 // The estimator's post-processing (EstimatorOptions, estimator/estimator.h) defaults to what the
 // layer runs; --smoothing S, --head-follow SECONDS, --head-follow-horizontal, --no-hand-ik,
 // --no-foot-lock, --no-still-feet and --still-body change it, to tune it; --weights the networks' weight storage
-// (what the layer config's "weights" picks).
+// (what the layer config's "weights" picks); --adaptation FILE adds a user's adaptation (intentbody adapt).
 #include <cstdio>
 #include <stdexcept>
 
 #include "cli.h"
+#include "estimator/model_file.h"
 #include "evaluation/eval.h"
 #include "training/train_clips.h"
 #include "training/train_model.h"
@@ -40,6 +41,7 @@ const cli::Spec kSpec{
         cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
         cli::number("--still-body", "SHARE", 0, 1, "standing direct: how far a still user's pelvis and legs move toward the IK peer's")
             .fallback(kLayerDefaults.still_body),
+        cli::text("--adaptation", "USER.adapt.safetensors", "a user's adaptation of the model (intentbody adapt)"),
         cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default int8, as the layer's)"),
     },
     .about =
@@ -66,6 +68,7 @@ int run_eval(const cli::Parsed& args) {
     const std::string baseline = args.text("--baseline");
     eo.ik_peer = baseline == "ik";
     Model model = load_model(model_path);
+    if (const std::string a = args.text("--adaptation"); !a.empty()) apply_adaptation(load_adaptation(a, AdaptationBase(model)), &model);
     if (baseline == "mean") model = mean_pose_model(model);
     const auto clips = load_clips(data);
     const EvalReport rep = evaluate(model, clips, eo);

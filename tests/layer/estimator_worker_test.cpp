@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -13,6 +14,8 @@
 
 #include "support/heap_counter.h"
 #include "estimator/estimator.h"
+#include "estimator/model_file.h"
+#include "layer/log.h"
 #include "estimator/rotation.h"
 #include "training/random_model.h"
 
@@ -349,4 +352,83 @@ TEST(EstimatorWorker, BonesKeepTheirLengthsAtAnyLocateTime) {
     std::printf("located %d times; largest bone length change %.4f cm\n", located, 100.f * worst);
     EXPECT_GT(located, 300);
     EXPECT_LT(worst, 0.001f);
+}
+
+// A user's adaptation (config "adaptation"): absent at first, then written while the body runs,
+// replaced by a bad file, then removed. Each good change is applied within the poll interval
+// without the body going inactive or restarting; a bad file changes nothing; every change is
+// logged once.
+TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
+    const std::string dir = std::string(INTENTBODY_BINARY_DIR) + "/worker-adaptation-test";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/user.adapt.safetensors", log = dir + "/log.txt";
+    std::filesystem::remove(path);
+    std::filesystem::remove(log);
+    ASSERT_TRUE(log_set_file(log));
+    const Model base = random_model(32, 5);
+    WorkerOptions o = random_model_options();
+    o.adaptation_path = path;
+    o.adaptation_poll_s = 0.02;
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, o);
+    double t = 0.0;
+    // Runs the app on for `seconds` and returns the pose at its end.
+    auto run_for = [&](double seconds) {
+        const double end = t + seconds;
+        feed_paced(buf, w, t, end);
+        t = end;
+        AvatarPose p;
+        EXPECT_TRUE(w.locate(t - 0.02, &p));
+        EXPECT_TRUE(p.active);
+        return p;
+    };
+    const AvatarPose before = run_for(0.5);
+    EXPECT_EQ(w.adaptation_changes(), 0u);
+    const uint64_t frames_before = w.frames_published();
+
+    // The adaptation: every joint rotation fixed at the model's output mean (readout weights 0).
+    Adaptation a;
+    a.pose = base.pose.fc;
+    a.root = base.root.fc;
+    a.pose.weight.setZero();
+    a.pose.bias.setZero();
+    a.base_fingerprint = model_fingerprint(base);
+    save_adaptation(path, a);
+    AvatarPose after = run_for(0.3);
+    for (int i = 0; i < 20 && w.adaptation_changes() < 1; ++i) after = run_for(0.05);
+    ASSERT_EQ(w.adaptation_changes(), 1u);
+    EXPECT_EQ(w.status(), EstimatorWorker::Status::kActive);
+    EXPECT_GT(w.frames_published(), frames_before);
+    const AvatarPose later = run_for(0.3);
+    // The spine's rotation relative to the hips no longer moves with the input: the readout is constant.
+    auto spine_rel = [](const AvatarPose& p) { return p.q[kHips].conjugate() * p.q[kSpine]; };
+    EXPECT_LT(spine_rel(after).angularDistance(spine_rel(later)), 1e-3f);
+    EXPECT_GT(spine_rel(before).angularDistance(spine_rel(later)), 1e-3f);
+
+    // A bad file (cut short) changes nothing; the body runs on.
+    {
+        std::ofstream f(path, std::ios::binary | std::ios::trunc);
+        f << "not an adaptation";
+    }
+    run_for(0.3);
+    EXPECT_EQ(w.adaptation_changes(), 1u);
+    EXPECT_EQ(w.status(), EstimatorWorker::Status::kActive);
+    // Removed: back to the model's own readouts.
+    std::filesystem::remove(path);
+    for (int i = 0; i < 20 && w.adaptation_changes() < 2; ++i) run_for(0.05);
+    EXPECT_EQ(w.adaptation_changes(), 2u);
+    const AvatarPose base_again = run_for(0.3);
+    EXPECT_TRUE(base_again.active);
+    log_set_file("");
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto count = [&](const std::string& what) {
+        int n = 0;
+        for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+        return n;
+    };
+    EXPECT_EQ(count("no adaptation at '" + path + "' yet"), 1) << text;
+    EXPECT_EQ(count("adaptation '" + path + "' applied"), 1) << text;
+    EXPECT_EQ(count("adaptation not applied, the previous one stays: " + path + ": "), 1) << text;
+    EXPECT_EQ(count("adaptation '" + path + "' removed"), 1) << text;
 }

@@ -203,7 +203,7 @@ TEST(CalibrationConfig, UpdateKeepsEveryOtherKeyAndTheLayerReadsIt) {
     const std::string original = ts::read_text(INTENTBODY_SOURCE_DIR "/manifest/intentbody.json");
     ASSERT_FALSE(original.empty());
     ts::write_text(path, original);
-    write_config_user_height(path, 1.8234);
+    set_config_value(path, "user_height_m", "1.823");
 
     const auto before = nlohmann::ordered_json::parse(original);
     const auto after = nlohmann::ordered_json::parse(ts::read_text(path));
@@ -236,10 +236,10 @@ TEST(CalibrationConfig, UpdateKeepsEveryOtherKeyAndTheLayerReadsIt) {
 
 TEST(CalibrationConfig, CreatesAMissingFileAndAddsAMissingKey) {
     const std::string dir = ts::make_temp_dir("calib-config");
-    write_config_user_height(dir + "/new.json", 1.6);
+    set_config_value(dir + "/new.json", "user_height_m", "1.6");
     EXPECT_EQ(nlohmann::json::parse(ts::read_text(dir + "/new.json")), nlohmann::json({{"user_height_m", 1.6}}));
     ts::write_text(dir + "/partial.json", "{\"mode\": \"standing-direct\", \"extra\": {\"a\": [1, 2]}}");
-    write_config_user_height(dir + "/partial.json", 1.75);
+    set_config_value(dir + "/partial.json", "user_height_m", "1.75");
     const auto j = nlohmann::ordered_json::parse(ts::read_text(dir + "/partial.json"));
     EXPECT_EQ(j.dump(), "{\"mode\":\"standing-direct\",\"extra\":{\"a\":[1,2]},\"user_height_m\":1.75}");
 }
@@ -249,7 +249,7 @@ TEST(CalibrationConfig, BadFileIsNamedAndLeftAlone) {
     for (const std::string text : {"{\"mode\": ", "[1, 2]"}) {
         ts::write_text(dir + "/bad.json", text);
         try {
-            write_config_user_height(dir + "/bad.json", 1.7);
+            set_config_value(dir + "/bad.json", "user_height_m", "1.7");
             ADD_FAILURE() << "no error for " << text;
         } catch (const std::runtime_error& e) {
             EXPECT_NE(std::string(e.what()).find(dir + "/bad.json: "), std::string::npos) << e.what();

@@ -1,6 +1,6 @@
 intentbody_add_test(training_tests SOURCES
-  train_lstm_test.cpp fk_grad_test.cpp train_extra_loss_test.cpp train_data_test.cpp
-  LIBS IntentBody::training)
+  train_lstm_test.cpp fk_grad_test.cpp train_extra_loss_test.cpp train_data_test.cpp adapt_test.cpp
+  LIBS IntentBody::training IntentBody::evaluation)
 
 # Its own executable: heap_counter.cpp replaces the C allocator of the whole process.
 intentbody_add_test(training_alloc_tests SOURCES

@@ -1,0 +1,75 @@
+// Adapting the shipped seated model to one operator it never saw (training/adapt.h): a short
+// session of theirs makes the clips it was not fit on better, on a model that loads; a session
+// whose pairs are wrong (each recording paired with another motion) makes them worse and is refused.
+#include <gtest/gtest.h>
+
+#include "estimator/model_file.h"
+#include "evaluation/eval.h"
+#include "motion/dataset.h"
+#include "training/adapt.h"
+
+using namespace intentbody;
+
+namespace {
+
+std::vector<DatasetClip> session(const std::string& op, unsigned seed) {
+    BuiltinDatasetOptions o;
+    o.operators = {op};
+    o.mode = "seated";
+    o.clips_per_class = 1;
+    o.seed = seed;
+    return make_builtin_dataset(o);
+}
+
+double mpjpe(const Model& m, const std::vector<DatasetClip>& c) { return evaluate(m, c).overall.mpjpe_cm; }
+
+const Model& shipped_seated() {
+    static const Model m = load_model(INTENTBODY_SOURCE_DIR "/models/seated-intent.safetensors");
+    return m;
+}
+
+}  // namespace
+
+TEST(Adapt, AWideOperatorsSessionMakesTheirOtherClipsBetter) {
+    const auto clips = session("W1", 11);  // 11 clips, one per class: about 40 s of input
+    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
+    ASSERT_TRUE(r.accepted) << r.base_check_mpjpe_cm << " -> " << r.adapted_check_mpjpe_cm;
+    EXPECT_EQ(r.check_clips, 2);  // clips 4 and 8 (every 4th)
+    EXPECT_EQ(r.fit_clips, 9);
+    EXPECT_LT(r.adapted_check_mpjpe_cm, 0.9 * r.base_check_mpjpe_cm);
+    EXPECT_LT(r.seconds, 20.0);
+    // The readouts changed, nothing else; the adapted model saves and loads.
+    EXPECT_FALSE(r.adaptation.pose.weight.isApprox(shipped_seated().pose.fc.weight));
+    EXPECT_EQ(r.model.pose.lstm[0].w_hh, shipped_seated().pose.lstm[0].w_hh);
+    EXPECT_EQ(r.adaptation.base_fingerprint, model_fingerprint(shipped_seated()));
+    EXPECT_NO_THROW(parse_model(serialize_model(r.model), "adapted"));
+    // Another session of the same operator (other clips of every class): better too.
+    const auto other = session("W1", 12);
+    EXPECT_LT(evaluate(r.model, other).overall.mpjpe_cm, evaluate(shipped_seated(), other).overall.mpjpe_cm);
+}
+
+TEST(Adapt, ASessionThatMakesThingsWorseIsRefused) {
+    auto clips = session("W1", 11);
+    // Every clip that is fit gets the next fit clip's target: recordings paired with other motions.
+    std::vector<size_t> fit;
+    for (size_t i = 0; i < clips.size(); ++i)
+        if (i % 4 != 3) fit.push_back(i);
+    const MotionClip first = clips[fit.front()].target;
+    for (size_t k = 0; k + 1 < fit.size(); ++k) clips[fit[k]].target = clips[fit[k + 1]].target;
+    clips[fit.back()].target = first;
+    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
+    EXPECT_FALSE(r.accepted) << r.base_check_mpjpe_cm << " -> " << r.adapted_check_mpjpe_cm;
+    EXPECT_GE(r.adapted_check_mpjpe_cm, r.base_check_mpjpe_cm);
+    EXPECT_EQ(r.model.pose.fc.weight, shipped_seated().pose.fc.weight);  // the base, untouched
+}
+
+TEST(Adapt, ASessionOfOneClipIsAnError) {
+    auto clips = session("W1", 11);
+    clips.resize(1);
+    try {
+        adapt_model(shipped_seated(), clips, mpjpe);
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("expected at least 2 clips"), std::string::npos) << e.what();
+    }
+}

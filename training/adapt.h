@@ -1,0 +1,51 @@
+// Adapting a trained model to one user from a short session of their own data (the published
+// method's remedy for users the model never saw): the user's recorded expression of target motions
+// they watched, paired with those targets (a dataset, as `intentbody synth` or a guided session
+// writes it). Only the two readouts change (each network's output Linear, fc); the LSTMs stay as
+// trained. The readouts are refit in closed form, a ridge regression pulled towards the base
+// weights:
+//   W = argmin |W Z - Y|^2 + lambda N |W - W0|^2
+// with Z the base LSTM's hidden states (plus a constant 1 for the bias) over the session's frames,
+// Y the targets in the network's normalised output units and N the frames. The pose readout comes
+// first; the root readout is then fit on the root LSTM run over the adapted pose outputs, as the
+// estimator feeds it. Clips are split: `check_fraction` of them are never fit, lambda is chosen on
+// them and the adaptation is refused when it does not lower their score (the caller's: the tools
+// pass the evaluator's MPJPE, evaluation/eval.h, the model run as the layer runs it).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "estimator/model.h"
+#include "estimator/model_file.h"
+#include "motion/dataset.h"
+
+namespace intentbody {
+
+struct AdaptOptions {
+    double check_fraction = 0.25;  // of the clips (at least one clip each side)
+    std::vector<double> lambdas = {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0};
+    int warmup_frames = 8;  // frames after each clip's start left out of the fit (state still forming)
+};
+
+struct AdaptResult {
+    Adaptation adaptation;  // the refit readouts, for save_adaptation (about_json left "{}")
+    Model model;            // the base with them applied (the base itself when refused)
+    bool accepted = false;  // false: the adaptation did not lower the check clips' score
+    double pose_lambda = 0, root_lambda = 0;
+    double base_check_mpjpe_cm = 0, adapted_check_mpjpe_cm = 0;  // the score of the check clips
+    int fit_clips = 0, check_clips = 0;
+    long long fit_frames = 0, check_frames = 0;
+    double seconds = 0;  // wall time of the whole adaptation, the check included
+};
+
+// How well a model does on clips, lower is better, in cm: the tools pass
+//   [](const Model& m, const std::vector<DatasetClip>& c) { return evaluate(m, c).overall.mpjpe_cm; }
+using ModelScore = std::function<double(const Model&, const std::vector<DatasetClip>&)>;
+
+// Throws std::invalid_argument when the session has fewer than two clips or a clip does not fit
+// the model (training/train_data.h make_training_sequence).
+AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& session, const ModelScore& score,
+                        const AdaptOptions& options = {});
+
+}  // namespace intentbody
