@@ -5,8 +5,11 @@
 # adaptation on that operator's other clips:
 #   builtin:seated:2:7:OP   the paper's classes (the clips seated_strangers.sh evaluates)
 #   FOLD/heldout, OP only   real capture of people no model trained on (seated_strangers.sh's fold)
-# Usage: models/calibrated_strangers.sh [BUILD_DIR] [FOLD_DIR] [OUT_DIR] [OPERATORS] [N]
+# Usage: [MOCAP=DIR] models/calibrated_strangers.sh [BUILD_DIR] [FOLD_DIR] [OUT_DIR] [OPERATORS] [N]
 # FOLD_DIR: a fold folder of models/seated_strangers.sh (its heldout/ is used; missing: classes only).
+# MOCAP (optional): a BVH folder of people other than FOLD's held-out ones (e.g. links to the CMU
+# folders of ../shared/data/mocap); the session is then the 11 classes once plus in-place pieces of
+# MOCAP, spread over its list, up to 120 s of input in all (a two-minute calibration).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${1:-build}/tools/intentbody
@@ -18,7 +21,30 @@ MODEL=${MODEL:-$ROOT/models/seated-intent.safetensors}
 mkdir -p "$OUT"
 for op in ${OPS//,/ }; do
   s="$OUT/session-$op"
-  [ -f "$s/dataset.json" ] || "$BIN" synth --out "$s" --mode seated --mocap none --builtin "$N" --operators "$op" --seed 11 > /dev/null
+  if [ ! -f "$s/dataset.json" ] && [ -z "${MOCAP:-}" ]; then
+    "$BIN" synth --out "$s" --mode seated --mocap none --builtin "$N" --operators "$op" --seed 11 > /dev/null
+  elif [ ! -f "$s/dataset.json" ]; then
+    "$BIN" synth --out "$s" --mode seated --mocap "$MOCAP" --in-place 0.5 --augment 0 --splices 0 --builtin 1 \
+      --operators "$op" --seed 11 > /dev/null
+    /usr/bin/python3 - "$s" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1] + "/dataset.json"))
+def seconds(c):
+    rows = [l for l in open(sys.argv[1] + "/" + c["input"]) if l[:1].isdigit()]
+    return float(rows[-1].split(",")[0]) - float(rows[0].split(",")[0])
+keep = [c for c in d["clips"] if c["label"] != "mocap"]
+total = sum(seconds(c) for c in keep)
+pieces = [c for c in d["clips"] if c["label"] == "mocap"]
+for k in range(len(pieces)):  # evenly spread over the list: 0, n/2, n/4, 3n/4, ...
+    c = pieces[int((k * 0.6180339887 % 1.0) * len(pieces))]
+    if c in keep: continue
+    if total + seconds(c) > 120.0: break
+    keep.append(c); total += seconds(c)
+d["clips"] = keep
+json.dump(d, open(sys.argv[1] + "/dataset.json", "w"), indent=1)
+print("session %s: %d clips, %.0f s" % (sys.argv[1], len(keep), total))
+PY
+  fi
   [ -f "$OUT/$op.adapt.json" ] || { "$BIN" adapt --model "$MODEL" --data "$s" --out "$OUT/$op.adapt.safetensors" --json > "$OUT/$op.adapt.json" || true; }
   if [ -f "$FOLD/heldout/dataset.json" ] && [ ! -f "$OUT/real-$op/dataset.json" ]; then
     mkdir -p "$OUT/real-$op"

@@ -1,6 +1,7 @@
 #include "training/adapt.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
@@ -47,40 +48,58 @@ struct Frames {
     Eigen::MatrixXd z, y;
 };
 
-Frames collect(const std::vector<Eigen::MatrixXf>& z, const std::vector<const Eigen::MatrixXf*>& targets,
-               const NetworkWeights& net, int warmup) {
-    Eigen::Index n = 0;
-    for (const auto& m : z) n += std::max<Eigen::Index>(0, m.cols() - warmup);
-    Frames f{Eigen::MatrixXd(z.front().rows(), n), Eigen::MatrixXd(net.output_size(), n)};
-    Eigen::Index k = 0;
-    for (size_t i = 0; i < z.size(); ++i)
-        for (Eigen::Index t = warmup; t < z[i].cols(); ++t, ++k) {
-            f.z.col(k) = z[i].col(t).cast<double>();
-            f.y.col(k) = ((targets[i]->col(t) - net.out_mean).cwiseQuotient(net.out_std)).cast<double>();
-        }
+// One clip's frames after its warmup.
+Frames clip_frames(const Eigen::MatrixXf& z, const Eigen::MatrixXf& target, const NetworkWeights& net, int warmup) {
+    const Eigen::Index n = std::max<Eigen::Index>(0, z.cols() - warmup);
+    Frames f{z.rightCols(n).cast<double>(), Eigen::MatrixXd(net.output_size(), n)};
+    for (Eigen::Index k = 0; k < n; ++k)
+        f.y.col(k) = ((target.col(warmup + k) - net.out_mean).cwiseQuotient(net.out_std)).cast<double>();
     return f;
 }
 
-double mse(const Eigen::MatrixXd& w, const Frames& f) {
-    return f.z.cols() ? (w * f.z - f.y).squaredNorm() / double(f.y.size()) : 0.0;
+// Sums over the clips of `clips` whose index is not `skip` modulo `folds` (skip < 0: all):
+// Z Z^T, Z Y^T and the frame count.
+struct Moments {
+    Eigen::MatrixXd zz, zy;
+    double n = 0;
+};
+Moments moments(const std::vector<Frames>& clips, int folds, int skip) {
+    Moments m{Eigen::MatrixXd::Zero(clips.front().z.rows(), clips.front().z.rows()),
+              Eigen::MatrixXd::Zero(clips.front().z.rows(), clips.front().y.rows())};
+    for (size_t i = 0; i < clips.size(); ++i)
+        if (skip < 0 || int(i) % folds != skip) {
+            m.zz.noalias() += clips[i].z * clips[i].z.transpose();
+            m.zy.noalias() += clips[i].z * clips[i].y.transpose();
+            m.n += double(clips[i].z.cols());
+        }
+    return m;
 }
 
-// The ridge solution pulled towards w0, for the lambda of `lambdas` with the least check MSE.
-Eigen::MatrixXd fit_readout(const Eigen::MatrixXd& w0, const Frames& fit, const Frames& check,
+// argmin |W Z - Y|^2 + lambda N |W - w0|^2
+Eigen::MatrixXd ridge(const Moments& m, const Eigen::MatrixXd& w0, double lambda) {
+    Eigen::MatrixXd a = m.zz;
+    a.diagonal().array() += lambda * m.n;
+    return a.ldlt().solve(m.zy + lambda * m.n * w0.transpose()).transpose();
+}
+
+// The readout fit to every clip with the lambda of `lambdas` that predicts held-back clips best
+// (k-fold cross-validation over the clips, k = min(4, clips)).
+Eigen::MatrixXd fit_readout(const Eigen::MatrixXd& w0, const std::vector<Frames>& clips,
                             const std::vector<double>& lambdas, double* chosen) {
-    const double n = double(fit.z.cols());
-    const Eigen::MatrixXd zz = fit.z * fit.z.transpose(), zy = fit.z * fit.y.transpose();
-    Eigen::MatrixXd best = w0;
-    double best_mse = std::numeric_limits<double>::infinity();
-    *chosen = 0;
-    for (double lambda : lambdas) {
-        Eigen::MatrixXd a = zz;
-        a.diagonal().array() += lambda * n;
-        const Eigen::MatrixXd w = a.ldlt().solve(zy + lambda * n * w0.transpose()).transpose();
-        const double e = mse(w, check);
-        if (w.allFinite() && e < best_mse) best = w, best_mse = e, *chosen = lambda;
+    const int folds = int(std::min<size_t>(4, clips.size()));
+    std::vector<double> err(lambdas.size(), 0.0);
+    for (int f = 0; f < folds; ++f) {
+        const Moments m = moments(clips, folds, f);
+        for (size_t l = 0; l < lambdas.size(); ++l) {
+            const Eigen::MatrixXd w = ridge(m, w0, lambdas[l]);
+            for (size_t i = size_t(f); i < clips.size(); i += size_t(folds))
+                err[l] += w.allFinite() ? (w * clips[i].z - clips[i].y).squaredNorm() : std::numeric_limits<double>::infinity();
+        }
     }
-    return best;
+    const size_t best = size_t(std::min_element(err.begin(), err.end()) - err.begin());
+    *chosen = lambdas[best];
+    const Eigen::MatrixXd w = ridge(moments(clips, folds, -1), w0, lambdas[best]);
+    return w.allFinite() ? w : w0;
 }
 
 // The network's output over a clip for readout w (raw output units, [out, T]).
@@ -109,31 +128,27 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& sessi
     }
     AdaptResult r;
     r.model = base;
-    // Pose readout on the base pose LSTM's hidden states.
-    std::vector<Eigen::MatrixXf> pz[2];
-    std::vector<const Eigen::MatrixXf*> pose_targets[2], root_targets[2];
+    // Pose readout on the base pose LSTM's hidden states, fit to the fit clips only.
+    std::vector<Eigen::MatrixXf> pz;  // every clip's pose hidden states
+    std::vector<Frames> pose_fit, root_fit;
     for (size_t i = 0; i < seqs.size(); ++i) {
-        const int side = is_check[i] ? 1 : 0;
-        pz[side].push_back(hidden_states(base.pose, seqs[i].features));
-        pose_targets[side].push_back(&seqs[i].pose);
-        root_targets[side].push_back(&seqs[i].root);
+        pz.push_back(hidden_states(base.pose, seqs[i].features));
+        if (!is_check[i]) pose_fit.push_back(clip_frames(pz.back(), seqs[i].pose, base.pose, opt.warmup_frames));
     }
-    const Frames pose_fit = collect(pz[0], pose_targets[0], base.pose, opt.warmup_frames);
-    const Frames pose_check = collect(pz[1], pose_targets[1], base.pose, opt.warmup_frames);
-    const Eigen::MatrixXd pose_w = fit_readout(readout(base.pose.fc), pose_fit, pose_check, opt.lambdas, &r.pose_lambda);
+    const Eigen::MatrixXd pose_w = fit_readout(readout(base.pose.fc), pose_fit, opt.lambdas, &r.pose_lambda);
     set_readout(pose_w, &r.model.pose.fc);
-    // Root readout on the root LSTM's hidden states over the adapted pose outputs.
-    std::vector<Eigen::MatrixXf> rz[2];
-    for (int side = 0; side < 2; ++side)
-        for (const Eigen::MatrixXf& z : pz[side]) rz[side].push_back(hidden_states(base.root, outputs(pose_w, z, base.pose)));
-    const Frames root_fit = collect(rz[0], root_targets[0], base.root, opt.warmup_frames);
-    const Frames root_check = collect(rz[1], root_targets[1], base.root, opt.warmup_frames);
-    set_readout(fit_readout(readout(base.root.fc), root_fit, root_check, opt.lambdas, &r.root_lambda), &r.model.root.fc);
+    // Root readout on the root LSTM's hidden states over the adapted pose outputs, as the estimator feeds it.
+    for (size_t i = 0; i < seqs.size(); ++i)
+        if (!is_check[i])
+            root_fit.push_back(clip_frames(hidden_states(base.root, outputs(pose_w, pz[i], base.pose)), seqs[i].root,
+                                           base.root, opt.warmup_frames));
+    set_readout(fit_readout(readout(base.root.fc), root_fit, opt.lambdas, &r.root_lambda), &r.model.root.fc);
+    r.fit_clips = int(pose_fit.size());
+    r.check_clips = int(check_clips.size());
+    for (const Frames& f : pose_fit) r.fit_frames += f.z.cols();
+    for (size_t i = 0; i < seqs.size(); ++i)
+        if (is_check[i]) r.check_frames += seqs[i].features.cols();
     // Refused unless the check clips, run as the layer runs them, come out better.
-    r.fit_clips = int(pz[0].size());
-    r.check_clips = int(pz[1].size());
-    r.fit_frames = pose_fit.z.cols();
-    r.check_frames = pose_check.z.cols();
     r.base_check_mpjpe_cm = score(base, check_clips);
     r.adapted_check_mpjpe_cm = score(r.model, check_clips);
     r.adaptation.pose = r.model.pose.fc;

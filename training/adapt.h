@@ -8,9 +8,10 @@
 // with Z the base LSTM's hidden states (plus a constant 1 for the bias) over the session's frames,
 // Y the targets in the network's normalised output units and N the frames. The pose readout comes
 // first; the root readout is then fit on the root LSTM run over the adapted pose outputs, as the
-// estimator feeds it. Clips are split: `check_fraction` of them are never fit, lambda is chosen on
-// them and the adaptation is refused when it does not lower their score (the caller's: the tools
-// pass the evaluator's MPJPE, evaluation/eval.h, the model run as the layer runs it).
+// estimator feeds it. lambda is chosen per readout by 4-fold cross-validation over the fit clips
+// (held-back clips predicted best). `check_fraction` of the session's clips are never fit: the
+// adaptation is refused when it does not lower their score (the caller's: the tools pass the
+// evaluator's MPJPE, evaluation/eval.h, the model run as the layer runs it).
 #pragma once
 #include <functional>
 #include <string>
@@ -24,7 +25,7 @@ namespace intentbody {
 
 struct AdaptOptions {
     double check_fraction = 0.25;  // of the clips (at least one clip each side)
-    std::vector<double> lambdas = {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0};
+    std::vector<double> lambdas = {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0};
     int warmup_frames = 8;  // frames after each clip's start left out of the fit (state still forming)
 };
 
