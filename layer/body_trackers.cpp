@@ -26,7 +26,9 @@ EstimatorWorker* ensure_worker(SessionState& s) {
     if (!body->worker) {
         const Config& cfg = s.instance->config;
         WorkerOptions o;
-        o.model_path = cfg.model;
+        o.model_path = cfg.auto_mode ? cfg.seated_model : cfg.model;
+        o.auto_mode = cfg.auto_mode;
+        o.standing_model_path = cfg.standing_model;
         o.adaptation_path = cfg.adaptation;
         o.estimator = cfg.estimator;
         body->worker = std::make_unique<EstimatorWorker>(s.buffer, std::move(o));

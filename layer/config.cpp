@@ -90,10 +90,18 @@ const Key kKeys[] = {
      [](const Config& c) { return or_none(c.adaptation, "(none)"); }},
     {"mode",
      [](const Reader& r, const json& v, Config* c) {
-         if (v.is_string() && (v == "seated-intent" || v == "standing-direct")) c->estimator.seated = v == "seated-intent";
-         else r.bad("mode", "the string \"seated-intent\" or \"standing-direct\"", v);
+         if (v.is_string() && (v == "auto" || v == "seated-intent" || v == "standing-direct")) {
+             c->auto_mode = v == "auto";
+             c->estimator.seated = v != "standing-direct";
+         } else {
+             r.bad("mode", "one of the strings \"auto\", \"seated-intent\", \"standing-direct\"", v);
+         }
      },
-     [](const Config& c) { return std::string(c.estimator.seated ? "seated-intent" : "standing-direct"); }},
+     [](const Config& c) { return std::string(c.auto_mode ? "auto" : c.estimator.seated ? "seated-intent" : "standing-direct"); }},
+    {"seated_model", [](const Reader& r, const json& v, Config* c) { r.string("seated_model", v, &c->seated_model); },
+     [](const Config& c) { return or_none(c.seated_model, "(none)"); }},
+    {"standing_model", [](const Reader& r, const json& v, Config* c) { r.string("standing_model", v, &c->standing_model); },
+     [](const Config& c) { return or_none(c.standing_model, "(none)"); }},
     {"user_height_m",
      [](const Reader& r, const json& v, Config* c) { r.number("user_height_m", v, 0.5, 3.0, &c->estimator.user_height_m); },
      [](const Config& c) { return num(c.estimator.user_height_m); }},
@@ -175,10 +183,14 @@ Config parse_config(const std::string& text, const std::string& name, const std:
     }
     for (const Key& k : kKeys)
         if (const json* v = r.get(k.name)) k.read(r, *v, &cfg);
+    // A config that names a "model" and no "mode" means that model, seated (as before "auto").
+    if (!r.get("mode") && !cfg.model.empty()) cfg.auto_mode = false;
     cfg.record = platform::resolve_path(base_dir, cfg.record);
     cfg.log_file = platform::resolve_path(base_dir, cfg.log_file);
     cfg.model = platform::resolve_path(base_dir, cfg.model);
     cfg.adaptation = platform::resolve_path(base_dir, cfg.adaptation);
+    cfg.seated_model = platform::resolve_path(base_dir, cfg.seated_model);
+    cfg.standing_model = platform::resolve_path(base_dir, cfg.standing_model);
     return cfg;
 }
 
@@ -223,14 +235,25 @@ static std::string shipped_model(const std::string& lib, bool seated, std::strin
 Config load_layer_config(const std::string& layer_library, std::vector<std::string>* out_messages) {
     const std::string path = find_config_path(layer_library);
     Config cfg = path.empty() ? Config{} : load_config_file(path, out_messages);
-    if (cfg.model.empty()) {  // the mode's shipped model, or a warning that says what to set
-        const char* mode = cfg.estimator.seated ? "seated-intent" : "standing-direct";
+    // A model not set: the mode's shipped one, or a warning that says what to set.
+    auto find_shipped = [&](std::string* model, bool seated, const char* key) {
+        if (!model->empty()) return;
         std::string searched;
-        cfg.model = shipped_model(layer_library, cfg.estimator.seated, &searched);
-        if (out_messages && cfg.model.empty())  // found: the config line names the model used
-            out_messages->push_back(std::string("no \"model\" set and no shipped ") + mode + " model found (" +
+        *model = shipped_model(layer_library, seated, &searched);
+        if (out_messages && model->empty())  // found: the config line names the model used
+            out_messages->push_back(std::string("no \"") + key + "\" set and no shipped " +
+                                    (seated ? "seated-intent" : "standing-direct") + " model found (" +
                                     (searched.empty() ? "no models folder known" : "looked for " + searched) +
-                                    "): bodies stay inactive; set \"model\" to a .safetensors file");
+                                    "): bodies stay inactive; set \"" + key + "\" to a .safetensors file");
+    };
+    if (cfg.auto_mode) {
+        if (out_messages && !cfg.model.empty())
+            out_messages->push_back("\"model\" is for \"mode\" \"seated-intent\" or \"standing-direct\"; in \"auto\" "
+                                    "mode \"seated_model\" and \"standing_model\" name the models: \"model\" ignored");
+        find_shipped(&cfg.seated_model, true, "seated_model");
+        find_shipped(&cfg.standing_model, false, "standing_model");
+    } else {
+        find_shipped(&cfg.model, cfg.estimator.seated, "model");
     }
     if (auto rec = platform::get_env("INTENTBODY_RECORD"); rec && !rec->empty()) cfg.record = *rec;
     if (auto lvl = platform::get_env("INTENTBODY_LOG"); lvl && !lvl->empty()) {

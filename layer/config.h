@@ -19,10 +19,15 @@ struct Config {
     std::string log_file;             // "" = stderr only
     std::string model;                // model file (.safetensors); "" = the mode's shipped model
                                       // (load_layer_config), none if it is not found
+    // "mode": "auto" (the default): seated or standing decided from the headset
+    // (estimator/mode_switch.h), with these two models ("" = the shipped ones; `model` is for the
+    // fixed modes: a config with a "model" and no "mode" is seated-intent, as before "auto").
+    bool auto_mode = true;
+    std::string seated_model, standing_model;
     std::string adaptation;           // a user's adaptation of the model (`intentbody adapt`); "" = none.
                                       // Watched: a new one is picked up while the app runs.
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
-    // "standing-direct": seated), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
+    // "standing-direct": seated; "auto": auto_mode), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
     // "int8": storage), "smoothing" (0 .. 1), "foot_lock", "still_feet"; the rest keep the estimator's defaults.
     EstimatorOptions estimator{.user_height_m = 1.70f};
     // Body-tracking extensions the layer serves: names from layer/api.h kLayerExtensions, all by default.

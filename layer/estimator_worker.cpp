@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "estimator/estimator.h"
+#include "estimator/mode_switch.h"
 #include "estimator/model_file.h"
 #include "layer/log.h"
 #include "layer/platform.h"
@@ -205,42 +206,50 @@ bool EstimatorWorker::wait_until_idle(double timeout_s) const {
 
 void EstimatorWorker::run() {
     platform::set_current_thread_name("ib-estimator");
-    std::unique_ptr<Estimator> est;
+    std::unique_ptr<Estimator> fixed;             // mode seated-intent or standing-direct
+    std::unique_ptr<AutoModeEstimator> automode;  // mode auto
     std::optional<AdaptationWatch> adaptation;
     int hidden = 0;
+    const std::string models = opt_.auto_mode ? opt_.model_path + "' and '" + opt_.standing_model_path : opt_.model_path;
     try {
-        Model model;
-        if (opt_.model_source) {
-            model = opt_.model_source();
-        } else if (opt_.model_path.empty()) {
-            throw std::runtime_error("no model configured (config key \"model\")");
-        } else {
-            model = load_model(opt_.model_path);
-        }
+        auto load = [](const std::function<Model()>& source, const std::string& path, const char* key) {
+            if (source) return source();
+            if (path.empty()) throw std::runtime_error(std::string("no model configured (config key \"") + key + "\")");
+            return load_model(path);
+        };
+        Model model = load(opt_.model_source, opt_.model_path, opt_.auto_mode ? "seated_model" : "model");
         EstimatorOptions eo = opt_.estimator;
         eo.smoothing = std::min(eo.smoothing, 1.f);
         hidden = model.pose.hidden_size();
-        adaptation.emplace(opt_.adaptation_path, model, opt_.adaptation_poll_s);
-        est = std::make_unique<Estimator>(std::move(model), eo);
+        adaptation.emplace(opt_.adaptation_path, model, opt_.adaptation_poll_s);  // in auto mode: of the seated model
+        if (opt_.auto_mode)
+            automode = std::make_unique<AutoModeEstimator>(
+                std::move(model), load(opt_.standing_model_source, opt_.standing_model_path, "standing_model"), eo);
+        else
+            fixed = std::make_unique<Estimator>(std::move(model), eo);
     } catch (const std::exception& e) {
-        IB_ERROR("body tracking inactive: cannot load the model '%s': %s", opt_.model_path.c_str(), e.what());
+        IB_ERROR("body tracking inactive: cannot load the model '%s': %s", models.c_str(), e.what());
         status_.store(Status::kInactive, std::memory_order_release);
         return;
     } catch (...) {
-        IB_ERROR("body tracking inactive: cannot load the model '%s' (unknown error)", opt_.model_path.c_str());
+        IB_ERROR("body tracking inactive: cannot load the model '%s' (unknown error)", models.c_str());
         status_.store(Status::kInactive, std::memory_order_release);
         return;
     }
+    Estimator& adapted = automode ? automode->estimator(true) : *fixed;
     // Nothing may escape this thread: an exception leaving a std::thread function terminates the
     // app. Whatever is thrown (the estimator says it never throws; bad_alloc of a new rig can), the
     // body goes inactive with one log line and the thread ends; locate() keeps answering.
     try {
-        if (!same_skeleton(est->skeleton(), rig().avatar)) publish_rig(est->skeleton());
+        const Skeleton& avatar = automode ? automode->skeleton() : fixed->skeleton();
+        if (!same_skeleton(avatar, rig().avatar)) publish_rig(avatar);
         IB_INFO("body tracking: model '%s' loaded (%d hidden units, %.0f Hz, %s, %s weights, %s kernels of this CPU's %s)",
-                opt_.model_path.c_str(), hidden, est->frame_rate_hz(), opt_.estimator.seated ? "seated-intent" : "standing-direct",
-                storage_name(opt_.estimator.storage), kernel_name(est->kernels()), kernel_name(cpu_kernel_level()));
-        if (adaptation->poll(*est, true)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
+                models.c_str(), hidden, adapted.frame_rate_hz(),
+                opt_.auto_mode ? "auto: seated-intent or standing-direct" : opt_.estimator.seated ? "seated-intent" : "standing-direct",
+                storage_name(opt_.estimator.storage), kernel_name(adapted.kernels()), kernel_name(cpu_kernel_level()));
+        if (adaptation->poll(adapted, true)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
         status_.store(Status::kActive, std::memory_order_release);
+        int mode_logged = -1;  // auto mode: the mode last logged (0 standing, 1 seated)
 
         LogLimiter skip_log(3);
         uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
@@ -249,7 +258,7 @@ void EstimatorWorker::run() {
         for (;;) {
             const uint32_t seen = input_.signal();  // before stop_ and count(): see ~EstimatorWorker
             if (stop_.load()) break;
-            if (adaptation->poll(*est, false)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
+            if (adaptation->poll(adapted, false)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
             const uint64_t n = input_.count();
             if (cursor >= n) {
                 input_.wait(seen);  // until the next sample (or the stop)
@@ -270,7 +279,13 @@ void EstimatorWorker::run() {
                 if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
                 last_flags_.store(s.flags, std::memory_order_relaxed);
                 last_input_t_.store(s.t, std::memory_order_relaxed);
-                if (est->push(s, &frame) && to_snapshot(frame, &snap)) publish(snap, s.flags);
+                const bool produced = automode ? automode->push(s, &frame) : fixed->push(s, &frame);
+                if (produced && to_snapshot(frame, &snap)) publish(snap, s.flags);
+                if (automode && automode->detector().decided() && int(automode->seated()) != mode_logged) {
+                    mode_logged = int(automode->seated());
+                    IB_INFO("body tracking: the user %s: %s", mode_logged ? "sits" : "stands",
+                            mode_logged ? "seated-intent" : "standing-direct");
+                }
             }
             consumed_.store(cursor, std::memory_order_release);
         }

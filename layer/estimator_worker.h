@@ -29,13 +29,18 @@ namespace intentbody::layer {
 
 struct WorkerOptions {
     std::string model_path;           // .safetensors; "" = no model (inactive)
+    // Seated or standing decided from the headset (estimator/mode_switch.h): model_path is then the
+    // seated-intent model and standing_model_path the standing-direct one (estimator.seated ignored).
+    bool auto_mode = false;
+    std::string standing_model_path;
     // Handed whole to the Estimator (smoothing capped at 1); here smoothing defaults to off.
     EstimatorOptions estimator{.smoothing = 0.f};
     double max_extrapolation_s = 0.05;
     double stale_after_s = 0.5;       // no input newer than this before the requested time: inactive
     double max_backlog_s = 0.2;       // behind by more than this: skip to the newest input
-    // Tests and tools may hand the model over directly instead of a path.
-    std::function<Model()> model_source;
+    // Tests and tools may hand the model over directly instead of a path (auto mode: the seated
+    // one; standing_model_source the standing one).
+    std::function<Model()> model_source, standing_model_source;
     // A user's adaptation of the model (config "adaptation", model_file.h); "" = none. Watched while
     // the worker runs: a new or changed file is applied within adaptation_poll_s without a restart
     // of the body, a removed one puts the model's own readouts back, a bad one is logged and ignored.

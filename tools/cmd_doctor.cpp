@@ -194,10 +194,13 @@ layer::Config check_config(Report& r, const std::string& library) {
     return cfg;
 }
 
-void check_model(Report& r, const layer::Config& cfg) {
-    if (cfg.model.empty()) return;  // check_config said why
+// One model the layer will run (`key` names its config key), in its mode.
+void check_model(Report& r, const layer::Config& cfg, const std::string& path, const char* key, bool seated) {
+    if (path.empty()) return;  // check_config said why
     try {
-        Estimator est(load_model(cfg.model), cfg.estimator);
+        EstimatorOptions eo = cfg.estimator;
+        eo.seated = seated;
+        Estimator est(load_model(path), eo);
         const double rate = est.frame_rate_hz();
         BodyFrame f;
         std::vector<double> us;
@@ -216,11 +219,12 @@ void check_model(Report& r, const layer::Config& cfg) {
         std::nth_element(us.begin(), us.begin() + std::ptrdiff_t(us.size() / 2), us.end());
         char line[512];
         std::snprintf(line, sizeof line, "%s: %.1f MB of weights, %.0f Hz, %s weights, %s kernels (this CPU runs %s): %.1f us per frame (median of %zu)",
-                      cfg.model.c_str(), double(est.weight_bytes()) / 1e6, rate, storage_name(cfg.estimator.storage),
+                      path.c_str(), double(est.weight_bytes()) / 1e6, rate, storage_name(cfg.estimator.storage),
                       kernel_name(est.kernels()), kernel_name(cpu_kernel_level()), us[us.size() / 2], us.size());
         r.ok("model", line);
     } catch (const std::exception& e) {
-        r.bad("model", "cannot load " + cfg.model + ": " + e.what(), "set \"model\" to a model file (or leave it out for the shipped one)");
+        r.bad("model", "cannot load " + path + ": " + e.what(),
+              std::string("set \"") + key + "\" to a model file (or leave it out for the shipped one)");
     }
 }
 
@@ -308,7 +312,12 @@ int run_doctor(const cli::Parsed&) {
     check_runtime(r);
     const LayerFound layer = check_layer(r);
     const layer::Config cfg = check_config(r, layer.library);
-    check_model(r, cfg);
+    if (cfg.auto_mode) {
+        check_model(r, cfg, cfg.seated_model, "seated_model", true);
+        check_model(r, cfg, cfg.standing_model, "standing_model", false);
+    } else {
+        check_model(r, cfg, cfg.model, "model", cfg.estimator.seated);
+    }
     check_loader(r, cfg, layer.disable);
     std::printf("%s\n", r.problems ? (std::to_string(r.problems) + " problem(s): body tracking will not work as configured").c_str()
                                     : "body tracking will work in OpenXR apps started from this environment");

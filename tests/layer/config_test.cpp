@@ -61,7 +61,7 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_EQ(msgs.size(), 12u);
     EXPECT_TRUE(any_contains(msgs, "bad.json: key \"record\" must be a string (found 3)"));
     EXPECT_TRUE(any_contains(msgs, "key \"log_level\" must be one of the strings"));
-    EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be the string \"seated-intent\" or \"standing-direct\""));
+    EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be one of the strings \"auto\", \"seated-intent\", \"standing-direct\""));
     EXPECT_TRUE(any_contains(msgs, "key \"user_height_m\" must be a number in [0.5, 3]"));
     EXPECT_TRUE(any_contains(msgs, "key \"smoothing\" must be a number in [0, 1]"));
     EXPECT_TRUE(any_contains(msgs, "key \"extensions\" must be an array of extension names"));
@@ -147,10 +147,11 @@ TEST(LayerConfig, ShippedDefaultConfigIsClean) {
     std::vector<std::string> msgs;
     const Config c = intentbody::layer::load_config_file(std::string(INTENTBODY_SOURCE_DIR) + "/manifest/intentbody.json", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
-    EXPECT_TRUE(c.estimator.seated);
-    // The default config drives the shipped seated model (the path resolves against manifest/).
-    EXPECT_EQ(std::filesystem::path(c.model).filename(), "seated-intent.safetensors");
-    EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
+    // The default config decides seated or standing by itself, with the shipped models.
+    EXPECT_TRUE(c.auto_mode);
+    EXPECT_EQ(c.model, "");
+    EXPECT_EQ(c.seated_model, "");
+    EXPECT_EQ(c.standing_model, "");
 }
 
 // A config that names no model gets the shipped model of its mode (issue 15: a standing-direct
@@ -165,6 +166,48 @@ TEST(LayerConfig, NoModelMeansTheModesShippedModel) {
         EXPECT_TRUE(msgs.empty()) << msgs.front();
         EXPECT_EQ(std::filesystem::path(c.model).filename(), std::string(mode) + ".safetensors");
         EXPECT_TRUE(std::filesystem::exists(c.model)) << c.model;
+    }
+    unsetenv("INTENTBODY_CONFIG");
+}
+
+// "auto" (the default, and what no "mode" means) runs both shipped models unless the config names
+// them; a "model" without a "mode" is that model seated, as before; "model" in auto mode is named
+// as ignored.
+TEST(LayerConfig, AutoModeRunsBothShippedModels) {
+    const std::string dir = testing_support::make_temp_dir("config-auto");
+    struct Case {
+        const char* json;
+        bool auto_mode;
+        const char* seated;    // file name of seated_model (auto) or model (fixed)
+        const char* standing;  // file name of standing_model (auto)
+        const char* message;
+    };
+    const Case cases[] = {
+        {"{}", true, "seated-intent.safetensors", "standing-direct.safetensors", nullptr},
+        {R"({"mode": "auto"})", true, "seated-intent.safetensors", "standing-direct.safetensors", nullptr},
+        {R"({"standing_model": "mine.safetensors"})", true, "seated-intent.safetensors", "mine.safetensors", nullptr},
+        {R"({"model": "old.safetensors"})", false, "old.safetensors", "", nullptr},
+        {R"({"mode": "auto", "model": "old.safetensors"})", true, "seated-intent.safetensors", "standing-direct.safetensors",
+         "\"model\" is for \"mode\" \"seated-intent\" or \"standing-direct\""},
+    };
+    for (const Case& k : cases) {
+        testing_support::write_text(dir + "/c.json", k.json);
+        setenv("INTENTBODY_CONFIG", (dir + "/c.json").c_str(), 1);
+        std::vector<std::string> msgs;
+        const Config c = intentbody::layer::load_layer_config("", &msgs);
+        EXPECT_EQ(c.auto_mode, k.auto_mode) << k.json;
+        if (k.message) {
+            EXPECT_TRUE(any_contains(msgs, k.message)) << k.json;
+        } else {
+            EXPECT_TRUE(msgs.empty()) << k.json << ": " << msgs.front();
+        }
+        if (k.auto_mode) {
+            EXPECT_EQ(std::filesystem::path(c.seated_model).filename(), k.seated) << k.json;
+            EXPECT_EQ(std::filesystem::path(c.standing_model).filename(), k.standing) << k.json;
+        } else {
+            EXPECT_EQ(std::filesystem::path(c.model).filename(), k.seated) << k.json;
+            EXPECT_TRUE(c.estimator.seated) << k.json;
+        }
     }
     unsetenv("INTENTBODY_CONFIG");
 }

@@ -395,7 +395,10 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
     a.base_fingerprint = model_fingerprint(base);
     save_adaptation(path, a);
     AvatarPose after = run_for(0.3);
-    for (int i = 0; i < 20 && w.adaptation_changes() < 1; ++i) after = run_for(0.05);
+    for (int i = 0; i < 20 && w.adaptation_changes() < 1; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        after = run_for(0.05);
+    }
     ASSERT_EQ(w.adaptation_changes(), 1u);
     EXPECT_EQ(w.status(), EstimatorWorker::Status::kActive);
     EXPECT_GT(w.frames_published(), frames_before);
@@ -410,12 +413,16 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
         std::ofstream f(path, std::ios::binary | std::ios::trunc);
         f << "not an adaptation";
     }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the worker polls every 20 ms of wall time
     run_for(0.3);
     EXPECT_EQ(w.adaptation_changes(), 1u);
     EXPECT_EQ(w.status(), EstimatorWorker::Status::kActive);
     // Removed: back to the model's own readouts.
     std::filesystem::remove(path);
-    for (int i = 0; i < 20 && w.adaptation_changes() < 2; ++i) run_for(0.05);
+    for (int i = 0; i < 20 && w.adaptation_changes() < 2; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        run_for(0.05);
+    }
     EXPECT_EQ(w.adaptation_changes(), 2u);
     const AvatarPose base_again = run_for(0.3);
     EXPECT_TRUE(base_again.active);
@@ -431,4 +438,46 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
     EXPECT_EQ(count("adaptation '" + path + "' applied"), 1) << text;
     EXPECT_EQ(count("adaptation not applied, the previous one stays: " + path + ": "), 1) << text;
     EXPECT_EQ(count("adaptation '" + path + "' removed"), 1) << text;
+}
+
+// Mode "auto": both models loaded, the body active from the first frames, and each change of
+// mode (the headset at seated height, then at standing height) logged once.
+TEST(EstimatorWorker, AutoModeFollowsTheHeadsetsHeight) {
+    const std::string dir = std::string(INTENTBODY_BINARY_DIR) + "/worker-auto-test";
+    std::filesystem::create_directories(dir);
+    const std::string log = dir + "/log.txt";
+    std::filesystem::remove(log);
+    ASSERT_TRUE(log_set_file(log));
+    WorkerOptions o = random_model_options();
+    o.auto_mode = true;
+    o.standing_model_source = [] { return random_model(32, 6); };
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, o);
+    feed_paced(buf, w, 0.0, 2.0);  // seated_sample: the headset at 1.2 m (the 1.75 m avatar's seated height)
+    ASSERT_EQ(w.status(), EstimatorWorker::Status::kActive);
+    AvatarPose p;
+    ASSERT_TRUE(w.locate(1.95, &p));
+    EXPECT_TRUE(p.active);
+    int i = 0;
+    for (double t = 2.0; t < 4.0; t += 1.0 / 90.0) {  // stood up: the headset at 1.61 m
+        TrackingSample s = seated_sample(t);
+        s.head.position.y() = 1.61f;
+        s.left.position.y() += 0.41f;
+        s.right.position.y() += 0.41f;
+        buf.push(s);
+        if (++i % 3 == 0) w.wait_until_idle(10.0);
+    }
+    w.wait_until_idle(10.0);
+    ASSERT_TRUE(w.locate(3.95, &p));
+    EXPECT_TRUE(p.active);
+    EXPECT_GT(p.p[kHead].y(), 1.4f);  // the standing body, its head under the headset
+    log_set_file("");
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("auto: seated-intent or standing-direct"), std::string::npos) << text;
+    const size_t sits = text.find("the user sits: seated-intent"), stands = text.find("the user stands: standing-direct");
+    EXPECT_NE(sits, std::string::npos) << text;
+    EXPECT_NE(stands, std::string::npos) << text;
+    EXPECT_LT(sits, stands) << text;
+    EXPECT_EQ(text.find("the user sits", sits + 1), std::string::npos) << text;  // once each
 }

@@ -121,7 +121,7 @@ TEST(LayerAppConfig, BadConfigIsReportedAndTheAppRunsOn) {
     const AppResult r = run_app(run, "badconfig");
     ASSERT_EQ(r.process.exit_code, 0) << r.process.err;
     EXPECT_NE(r.process.err.find("key \"record\" must be a string"), std::string::npos) << r.process.err;
-    EXPECT_NE(r.process.err.find("key \"mode\" must be the string \"seated-intent\" or \"standing-direct\""), std::string::npos);
+    EXPECT_NE(r.process.err.find("key \"mode\" must be one of the strings \"auto\", \"seated-intent\", \"standing-direct\""), std::string::npos);
     EXPECT_NE(r.process.err.find("unknown key \"colour\""), std::string::npos);
     EXPECT_FALSE(exists(r.recording));
 }
