@@ -29,7 +29,8 @@ struct ModeDetectorOptions {
 class ModeDetector {
 public:
     explicit ModeDetector(ModeDetectorOptions o = {}) : opt_(o) {}
-    // The two heights in use (the band edges are a fifth of their difference from the midpoint).
+    // The two heights in use. Sitting needs the headset below 30 % of the way from the seated to
+    // the standing height, standing above 70 % (the midpoint +- a fifth of the difference).
     void set_heights(float standing_hmd_m, float seated_hmd_m);
     void reset();
     // One tracking sample (any rate); dt its time since the last. Returns seated().
