@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -100,6 +101,15 @@ TEST(AutoMode, FollowsSittingDownAndStandingUpAndNothingElse) {
         EXPECT_TRUE(at(5.0).seated);
         EXPECT_EQ(at(5.0).share, 0.f);
         EXPECT_TRUE(at(8.9).seated);  // leaning and a raised hand do not stand it up
+        // The figures behind docs/body-tracking.md: how long after the motion ends the mode is served
+        // whole (decided and blended).
+        auto served_whole = [&](double from, bool seated) {
+            for (const Served& s : frames)
+                if (s.t >= from && s.seated == seated && s.share == (seated ? 0.f : 1.f)) return s.t - from;
+            return 99.0;
+        };
+        std::printf("user %.2f m, chair %.3f, sit %.1f s: seated %.2f s after sitting down, standing %.2f s after standing up\n",
+                    who.height, who.seated_ratio, who.sit_s, served_whole(4.0, true), served_whole(9.0 + who.sit_s, false));
         // Stood up at 9 s + sit_s.
         EXPECT_FALSE(at(10.0 + who.sit_s).seated);
         EXPECT_EQ(at(10.0 + who.sit_s).share, 1.f);
