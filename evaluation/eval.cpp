@@ -96,12 +96,13 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     };
 
     // The first seat frame, computed as the estimator computes it, places the target.
-    std::vector<double> times;
+    std::vector<double> times;  // model frames of the recording (features_for_recording); then the scored ones
     std::vector<SeatFrame> seats;
     features_for_recording(model.meta, clip.input.samples, &times, &seats);
     if (seats.empty()) throw std::invalid_argument("clip '" + clip.name + "': the recording yields no model frame");
     const TargetPlacement place = placement_for(clip, seats[0]);
     const double t0 = clip.input.samples.front().t;
+    times.clear();
 
     JointSequence pred, gt;
     pred.joints = gt.joints = J;
@@ -132,6 +133,7 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
             }
             ++pred.frames;
             ++gt.frames;
+            if (options.keep_sequences) times.push_back(frame.t);
         }
     }
     if (pred.frames == 0) throw std::invalid_argument("clip '" + clip.name + "': the estimator produced no frame");
@@ -160,6 +162,11 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     m.still_frames = still.frames;
     m.still_drift_cm = m.still_drift_mean_cm = still.drift_cm;
     m.still_lift_cm = m.still_lift_mean_cm = still.lift_cm;
+    if (options.keep_sequences) {
+        r.estimate = std::move(pred);
+        r.truth = std::move(gt);
+        r.times = std::move(times);
+    }
     return r;
 }
 
@@ -167,7 +174,12 @@ EvalReport evaluate(const Model& model, const std::vector<DatasetClip>& clips, c
     EvalReport rep;
     for (const DatasetClip& c : clips) {
         rep.clips.push_back(evaluate_clip(model, c, options));
-        const ClipEval& e = rep.clips.back();
+        ClipEval& e = rep.clips.back();
+        if (options.on_clip) {
+            options.on_clip(c, e);
+            e.estimate = e.truth = JointSequence{};
+            e.times = {};
+        }
         accumulate(rep.overall, e.metrics);
         accumulate(rep.by_group[e.group], e.metrics);
         accumulate(rep.by_label[e.label], e.metrics);

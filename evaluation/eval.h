@@ -5,15 +5,19 @@
 // Aggregates are frame-weighted means over clips: overall, per group (creator / heldout), per
 // class label and per operator.
 #pragma once
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "evaluation/metrics.h"
 #include "motion/dataset.h"
 #include "estimator/estimator.h"
 #include "estimator/model.h"
 
 namespace intentbody {
+
+struct ClipEval;
 
 struct EvalOptions {
     EstimatorOptions estimator;   // `seated` is set per clip (direct mode -> standing)
@@ -22,6 +26,11 @@ struct EvalOptions {
     // two-bone IK, feet planted under the hips): the same input samples resampled to the model's
     // rate, the same user size, placement and metrics; the model's skeleton and rate only.
     bool ik_peer = false;
+    // Keep every clip's estimated and true joints (ClipEval::estimate / truth; eval --save).
+    bool keep_sequences = false;
+    // evaluate() calls this after each clip, with its sequences when kept; the report then keeps
+    // the clip's metrics only (a large dataset's frames are not all held at once).
+    std::function<void(const DatasetClip&, const ClipEval&)> on_clip;
 };
 
 struct EvalMetrics {
@@ -42,6 +51,10 @@ struct EvalMetrics {
 struct ClipEval {
     std::string name, operator_id, label, group;
     EvalMetrics metrics;
+    // With EvalOptions::keep_sequences: the body frames scored, estimate and truth (world
+    // positions; times on the recording's clock).
+    JointSequence estimate, truth;
+    std::vector<double> times;
 };
 
 struct EvalReport {

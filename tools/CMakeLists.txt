@@ -4,10 +4,32 @@ add_library(intentbody_sheet STATIC sheet_svg.cpp)
 target_include_directories(intentbody_sheet PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(intentbody_sheet PUBLIC IntentBody::estimator)
 
+# view_page.{h,cpp}: the 3D page of `intentbody view` and `eval --save`'s replays. Its files
+# (viewer.html, viewer.js, and three.js, which scripts/bootstrap installs from npm into
+# tools/viewer/node_modules) are copied to build/share/intentbody/viewer and installed beside the
+# models; a page inlines them all.
+include(GNUInstallDirs)
+set(INTENTBODY_VIEWER_OUT ${CMAKE_BINARY_DIR}/share/intentbody/viewer)
+set(INTENTBODY_THREE ${CMAKE_CURRENT_SOURCE_DIR}/viewer/node_modules/three/build/three.module.min.js)
+configure_file(viewer/viewer.html ${INTENTBODY_VIEWER_OUT}/viewer.html COPYONLY)
+configure_file(viewer/viewer.js ${INTENTBODY_VIEWER_OUT}/viewer.js COPYONLY)
+if(EXISTS ${INTENTBODY_THREE})
+  configure_file(${INTENTBODY_THREE} ${INTENTBODY_VIEWER_OUT}/three.module.min.js COPYONLY)
+else()
+  message(STATUS "three.js not installed (scripts/bootstrap runs npm ci in tools/viewer): `intentbody view` writes no 3D page")
+endif()
+install(DIRECTORY ${INTENTBODY_VIEWER_OUT}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/intentbody/viewer)
+add_library(intentbody_view_page STATIC view_page.cpp)
+target_include_directories(intentbody_view_page PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(intentbody_view_page PUBLIC IntentBody::estimator)
+target_compile_definitions(intentbody_view_page PRIVATE
+  INTENTBODY_VIEWER_BUILD_DIR="${INTENTBODY_VIEWER_OUT}"
+  INTENTBODY_VIEWER_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/intentbody/viewer")
+
 file(GLOB INTENTBODY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(intentbody main.cpp cli.cpp ${INTENTBODY_CLI_SOURCES})
 target_link_libraries(intentbody PRIVATE IntentBody::evaluation IntentBody::training IntentBody::motion intentbody_sheet
-  intentbody_layer_config OpenXR::openxr_loader)  # cmd_doctor.cpp: the layer's config reading, the loader
+  intentbody_view_page intentbody_layer_config OpenXR::openxr_loader)  # cmd_doctor.cpp: the layer's config reading, the loader
 target_compile_definitions(intentbody PRIVATE INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}")
 install(TARGETS intentbody RUNTIME DESTINATION bin)
 foreach(sub demo_client)

@@ -10,9 +10,13 @@
 // --no-foot-lock, --no-still-feet and --still-body change it, to tune it; --weights the networks' weight storage
 // (what the layer config's "weights" picks); --adaptation FILE adds a user's adaptation (intentbody adapt).
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "cli.h"
+#include "sheet_svg.h"
+#include "view_page.h"
 #include "estimator/model_file.h"
 #include "evaluation/eval.h"
 #include "training/train_clips.h"
@@ -42,6 +46,7 @@ const cli::Spec kSpec{
         cli::number("--still-body", "SHARE", 0, 1, "standing direct: how far a still user's pelvis and legs move toward the IK peer's")
             .fallback(kLayerDefaults.still_body),
         cli::text("--adaptation", "USER.adapt.safetensors", "a user's adaptation of the model (intentbody adapt)"),
+        cli::text("--save", "DIR", "a replay per clip, DIR/CLIP.json: the estimate beside the truth (intentbody view --open)"),
         cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default int8, as the layer's)"),
     },
     .about =
@@ -52,6 +57,30 @@ const cli::Spec kSpec{
         "  strategy, unseen: operators unlike the creators, docs/operator-model.md); still:SPEC = SPEC's arms over a still stance\n"
         "  (docs/training.md). The post-processing options default to what the layer runs.\n",
 };
+
+// DIR/CLIP.json: the clip's scored frames as a replay (tools/view_page.h): the estimate, the
+// truth, the tracked points at each frame's time, the error.
+void save_replay(const std::string& dir, const Model& model, const DatasetClip& clip, const ClipEval& e) {
+    view::Replay r;
+    r.title = "IntentBody eval: " + clip.name + " (operator " + clip.operator_id + ", " + clip.label + ")";
+    r.fps = model.meta.frame_rate_hz;
+    r.names = model.skeleton.names;
+    r.parents = model.skeleton.parents;
+    r.tracks.push_back({"estimate", "#4aa3ff", e.estimate.positions});
+    r.tracks.push_back({"truth", "#c8ccd4", e.truth.positions});
+    for (double t : e.times) {
+        const TrackingSample* s = sheet::sample_near(clip.input.samples, t, 1.0);
+        r.markers.push_back(s ? *s : TrackingSample{});
+    }
+    r.compute_errors();
+    std::string file = clip.name;
+    for (char& c : file)
+        if (c == '/' || c == '\\' || c == ':') c = '_';
+    const std::string path = dir + "/" + file + ".json";
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f << view::to_json(r);
+    if (!f) throw std::runtime_error(path + ": cannot be written");
+}
 
 int run_eval(const cli::Parsed& args) {
     const std::string model_path = args.text("--model"), data = args.text("--data");
@@ -71,6 +100,11 @@ int run_eval(const cli::Parsed& args) {
     if (const std::string a = args.text("--adaptation"); !a.empty()) apply_adaptation(load_adaptation(a, AdaptationBase(model)), &model);
     if (baseline == "mean") model = mean_pose_model(model);
     const auto clips = load_clips(data);
+    if (const std::string dir = args.text("--save"); !dir.empty()) {
+        std::filesystem::create_directories(dir);
+        eo.keep_sequences = true;
+        eo.on_clip = [dir, &model](const DatasetClip& clip, const ClipEval& e) { save_replay(dir, model, clip, e); };
+    }
     const EvalReport rep = evaluate(model, clips, eo);
     if (args.flag("--json")) {
         std::printf("%s\n", report_json(rep).c_str());

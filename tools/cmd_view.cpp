@@ -1,12 +1,16 @@
-// intentbody view (--bvh FILE.bvh | --recording REC.csv [--model M.safetensors] [--mode MODE] [--height M])
-//                 --out SHEET.svg [--frames N]
-// Draws N evenly spaced frames, front and side view, as an SVG sheet (sheet_svg.h, the picture
-// intentbody-demo draws): a BVH as the 25-joint avatar (any rig the retargeter reads); a recording
-// as its tracked head and hands, and with --model also the body the estimator produces from it
-// (Estimator::push on every sample, as the layer and `intentbody eval` run it).
+// intentbody view (--open FILE | --bvh FILE.bvh | --recording REC.csv [--model M.safetensors] [--mode MODE]
+//                  [--height M]) --out PAGE.html|PICTURE.png|SHEET.svg [--frame N] [--frames N]
+// Shows a replay (tools/view_page.h): a BVH as the 25-joint avatar (any rig the retargeter reads);
+// a recording as its tracked head and hands, and with --model also the body the estimator produces
+// from it (Estimator::push on every sample, as the layer and `intentbody eval` run it); a replay
+// file of `intentbody eval --save` (the estimate beside the truth, with the error). --out picks the
+// form by its extension: a 3D page (three.js, self-contained), a PNG of one frame of that page
+// rendered by headless Chromium, or the SVG sheet of evenly spaced frames (sheet_svg.h, the picture
+// intentbody-demo draws).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -14,90 +18,80 @@
 #include "estimator/estimator.h"
 #include "estimator/model.h"
 #include "estimator/recording.h"
-#include "motion/retarget.h"
 #include "estimator/text_util.h"
+#include "motion/retarget.h"
 #include "sheet_svg.h"
+#include "view_page.h"
 
 namespace {
 
 using namespace intentbody;
+namespace fs = std::filesystem;
 
 const cli::Spec kSpec{
     .name = "view",
     .options = {
+        cli::text("--open", "FILE", "a BVH (.bvh), a recording (.csv) or a replay of eval --save (.json)"),
         cli::text("--bvh", "FILE.bvh", "the motion retargeted to the 25-joint avatar (the avatar's own BVH or a\n"
                                        "built-in rig)"),
         cli::text("--recording", "REC.csv", "the tracked head (green) and hands (orange)"),
-        cli::text("--model", "M.safetensors", "with --recording: also the body the estimator produces from it"),
+        cli::text("--model", "M.safetensors", "with a recording: also the body the estimator produces from it"),
         cli::choice("--mode", {"seated-intent", "standing-direct"}, "with --model").otherwise("the model's own"),
         cli::number("--height", "M", 0.5, 3.0, "with --model: the user's height in metres, as the layer's config").fallback(1.70),
-        cli::text("--out", "SHEET.svg", "the SVG sheet").needed(),
-        cli::integer("--frames", "N", 1, 100, "evenly spaced frames drawn").fallback(8),
+        cli::text("--out", "PAGE.html|PICTURE.png|SHEET.svg", "a 3D page, a PNG of one frame of it, or an SVG sheet").needed(),
+        cli::integer("--frame", "N", 0, 100000000, "with a .png: the frame shown").otherwise("the middle one"),
+        cli::integer("--frames", "N", 1, 100, "with a .svg: evenly spaced frames drawn").fallback(8),
     },
-    .about = "  Draws evenly spaced frames, front view above side view, as an SVG sheet.\n",
-    .forms = {"view --bvh FILE.bvh --out SHEET.svg [--frames N]",
-              "view --recording REC.csv [--model M.safetensors [--mode MODE] [--height M]] --out SHEET.svg [--frames N]"},
+    .about = "  Shows a motion, a recording (and a model's body) or an evaluation's replay: a 3D page to open in\n"
+             "  a browser (orbit, scrub, play; the error per joint for a replay), a PNG of one frame of it\n"
+             "  (headless Chromium), or an SVG sheet of frames, front view above side view.\n",
+    .forms = {"view --open FILE --out PAGE.html|PICTURE.png|SHEET.svg [--frame N] [--frames N]",
+              "view --bvh FILE.bvh --out ... ",
+              "view --recording REC.csv [--model M.safetensors [--mode MODE] [--height M]] --out ..."},
 };
 
-// Bones of a body on `skeleton` (joint positions `p`), coloured by the joint names' side.
-void add_body(const Skeleton& skeleton, const Eigen::Vector3f* p, sheet::Frame* out) {
-    for (int j = 0; j < skeleton.size(); ++j) {
-        const int parent = skeleton.parents[size_t(j)];
-        if (parent < 0) continue;
-        const std::string& name = skeleton.names[size_t(j)];
-        const sheet::Side side = name.rfind("Left", 0) == 0    ? sheet::Side::kLeft
-                                 : name.rfind("Right", 0) == 0 ? sheet::Side::kRight
-                                                               : sheet::Side::kCentre;
-        out->bones.push_back({p[j], p[parent], side, false});
-    }
-    const int head = skeleton.index_of("Head"), hips = skeleton.index_of("Hips");
-    out->has_head = head >= 0;
-    if (head >= 0) out->head = p[head];
-    out->centre = p[hips >= 0 ? hips : 0];
+// The avatar's joints as the replay names them.
+void set_skeleton(const Skeleton& sk, view::Replay* r) {
+    r->names = sk.names;
+    r->parents = sk.parents;
 }
 
-sheet::Sheet bvh_sheet(const std::string& path, int n) {
+view::Replay bvh_replay(const std::string& path) {
     const JointMap* map = nullptr;
     const MotionClip clip = load_target_bvh(path, nullptr, &map);  // throws naming the file for an unknown rig
     if (clip.num_frames() == 0) throw std::runtime_error(path + ": no frames; expected a BVH with motion");
-    sheet::Sheet s;
-    s.title = "IntentBody view: " + path + " (" + (map ? "rig " + map->name : std::string("avatar BVH")) + ", " +
+    view::Replay r;
+    r.title = "IntentBody view: " + path + " (" + (map ? "rig " + map->name : std::string("avatar BVH")) + ", " +
               std::to_string(clip.num_frames()) + strprintf(" frames at %.1f fps) on the 25-joint avatar", clip.fps);
-    s.subtitle = sheet::kLegend;
+    r.fps = clip.fps;
+    set_skeleton(clip.skeleton, &r);
+    view::Track t{"motion", "#c8ccd4", {}};
     std::vector<Eigen::Vector3f> p(size_t(clip.num_joints()));
     std::vector<Eigen::Quaternionf> q(size_t(clip.num_joints()));
-    for (size_t f : sheet::evenly_spaced(size_t(clip.num_frames()), n)) {
-        clip_pose(clip, int(f), p.data(), q.data());
-        sheet::Frame fr;
-        add_body(clip.skeleton, p.data(), &fr);
-        fr.label = strprintf("t = %.2f s (frame %.0f)", double(f) / clip.fps, double(f));
-        s.frames.push_back(std::move(fr));
+    for (int f = 0; f < clip.num_frames(); ++f) {
+        clip_pose(clip, f, p.data(), q.data());
+        t.positions.insert(t.positions.end(), p.begin(), p.end());
     }
-    return s;
+    r.tracks.push_back(std::move(t));
+    return r;
 }
 
-sheet::Sheet recording_sheet(const std::string& path, const std::string& model_path, const std::string& mode_arg,
-                             float height, int n) {
+view::Replay recording_replay(const std::string& path, const std::string& model_path, const std::string& mode_arg,
+                              float height) {
     const Recording rec = read_recording(path);
     if (const std::string note = partial_line_note(rec, path); !note.empty())
         std::fprintf(stderr, "intentbody view: warning: %s\n", note.c_str());
     if (rec.samples.empty()) throw std::runtime_error(path + ": no samples; expected a recording with head/hand samples");
     const double t0 = rec.samples.front().t;
-    sheet::Sheet s;
-    s.title = "IntentBody view: " + path + " (" + std::to_string(rec.samples.size()) +
+    view::Replay r;
+    r.title = "IntentBody view: " + path + " (" + std::to_string(rec.samples.size()) +
               strprintf(" samples, %.1f s)", rec.samples.back().t - t0);
-    s.subtitle = sheet::kLegend;
-    if (model_path.empty()) {
-        s.title += ", tracked points only";
-        for (size_t k : sheet::evenly_spaced(rec.samples.size(), n)) {
-            sheet::Frame fr;
-            fr.centre = rec.samples[k].head.position;
-            fr.has_tracked = true;
-            fr.tracked = rec.samples[k];
-            fr.label = strprintf("t = %.2f s", rec.samples[k].t - t0);
-            s.frames.push_back(std::move(fr));
-        }
-        return s;
+    if (model_path.empty()) {  // the tracked points at 30 Hz
+        r.title += ", tracked points only";
+        set_skeleton(default_skeleton(), &r);
+        for (double t = t0; t <= rec.samples.back().t; t += 1.0 / r.fps)
+            if (const TrackingSample* x = sheet::sample_near(rec.samples, t)) r.markers.push_back(*x);
+        return r;
     }
     if (std::none_of(rec.samples.begin(), rec.samples.end(), [](const TrackingSample& x) { return x.flags & kHeadValid; }))
         throw std::runtime_error(path + ": the head is not tracked in any of the " + std::to_string(rec.samples.size()) +
@@ -115,46 +109,101 @@ sheet::Sheet recording_sheet(const std::string& path, const std::string& model_p
         throw std::runtime_error(model_path + ": " + e.what());
     }
     const Skeleton& sk = est->skeleton();
-    const size_t J = size_t(sk.size());
-    std::vector<double> times;
-    std::vector<Eigen::Vector3f> positions;  // J per produced frame
+    set_skeleton(sk, &r);
+    r.fps = est->frame_rate_hz();
+    view::Track body{"estimate", "#4aa3ff", {}};
     BodyFrame frame;
     for (const TrackingSample& x : rec.samples) {
         if (!est->push(x, &frame) || !frame.valid) continue;
-        times.push_back(frame.t);
-        positions.insert(positions.end(), frame.positions.begin(), frame.positions.begin() + J);
+        body.positions.insert(body.positions.end(), frame.positions.begin(), frame.positions.begin() + sk.size());
+        const TrackingSample* near = sheet::sample_near(rec.samples, frame.t);
+        r.markers.push_back(near ? *near : x);
     }
-    if (times.empty())
+    if (body.positions.empty())
         throw std::runtime_error(path + ": the estimator produced no body frame from " +
                                  std::to_string(rec.samples.size()) + " samples; expected a longer recording");
-    s.title += "; model " + model_path + " (" + mode + strprintf(", user height %.2f m)", height);
-    for (size_t k : sheet::evenly_spaced(times.size(), n)) {
+    r.tracks.push_back(std::move(body));
+    r.title += "; model " + model_path + " (" + mode + strprintf(", user height %.2f m)", height);
+    return r;
+}
+
+// Evenly spaced frames of a replay as an SVG sheet: every track's bones (coloured by side), the
+// tracked points.
+sheet::Sheet replay_sheet(const view::Replay& r, int n) {
+    sheet::Sheet s;
+    s.title = r.title;
+    s.subtitle = sheet::kLegend;
+    const int J = r.joints(), head = int(std::find(r.names.begin(), r.names.end(), "Head") - r.names.begin());
+    for (size_t f : sheet::evenly_spaced(size_t(r.frames()), n)) {
         sheet::Frame fr;
-        add_body(sk, positions.data() + k * J, &fr);
-        if (const TrackingSample* x = sheet::sample_near(rec.samples, times[k])) {
-            fr.has_tracked = true;
-            fr.tracked = *x;
+        for (const view::Track& t : r.tracks) {
+            const Eigen::Vector3f* p = t.positions.data() + f * size_t(J);
+            for (int j = 0; j < J; ++j) {
+                if (r.parents[size_t(j)] < 0) continue;
+                const std::string& name = r.names[size_t(j)];
+                const sheet::Side side = name.rfind("Left", 0) == 0    ? sheet::Side::kLeft
+                                         : name.rfind("Right", 0) == 0 ? sheet::Side::kRight
+                                                                       : sheet::Side::kCentre;
+                fr.bones.push_back({p[j], p[r.parents[size_t(j)]], side, &t != &r.tracks.front()});
+            }
+            if (&t == &r.tracks.front()) {
+                fr.centre = p[0];
+                fr.has_head = head < J;
+                if (fr.has_head) fr.head = p[head];
+            }
         }
-        fr.label = strprintf("t = %.2f s", times[k] - t0);
+        if (!r.markers.empty()) {
+            fr.has_tracked = true;
+            fr.tracked = r.markers[f];
+            if (r.tracks.empty()) fr.centre = r.markers[f].head.position;
+        }
+        fr.label = strprintf("t = %.2f s (frame %zu)", double(f) / r.fps, f);
         s.frames.push_back(std::move(fr));
     }
     return s;
 }
 
+bool ends_with(const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 int run_view(const cli::Parsed& args) {
-    const std::string bvh = args.text("--bvh"), rec = args.text("--recording"), out = args.text("--out"),
-                      model = args.text("--model"), mode = args.text("--mode");
-    if (bvh.empty() == rec.empty()) cli::usage_error("expected --bvh or --recording (one of them)");
-    if (!bvh.empty() && (!model.empty() || !mode.empty())) cli::usage_error("--model and --mode go with --recording");
+    std::string open = args.text("--open"), bvh = args.text("--bvh"), rec = args.text("--recording");
+    const std::string out = args.text("--out"), model = args.text("--model"), mode = args.text("--mode");
+    if (int(!open.empty()) + int(!bvh.empty()) + int(!rec.empty()) != 1)
+        cli::usage_error("expected --open, --bvh or --recording (one of them)");
+    if (!open.empty()) {
+        if (ends_with(open, ".bvh")) bvh = open;
+        else if (ends_with(open, ".csv")) rec = open;
+        else if (!ends_with(open, ".json")) cli::usage_error("--open takes a .bvh, a .csv recording or a .json replay, not " + open);
+    }
+    if (rec.empty() && (!model.empty() || !mode.empty())) cli::usage_error("--model and --mode go with a recording");
     if (model.empty() && (!mode.empty() || args.given("--height"))) cli::usage_error("--mode and --height go with --model");
-    const int n = int(args.integer("--frames"));
-    const float h = float(args.number("--height"));  // metres
-    const sheet::Sheet s = bvh.empty() ? recording_sheet(rec, model, mode, h, n) : bvh_sheet(bvh, n);
-    sheet::write_svg(out, s);
-    std::printf("%s: %zu frames of %s\n", out.c_str(), s.frames.size(), (bvh.empty() ? rec : bvh).c_str());
+    const bool svg = ends_with(out, ".svg"), png = ends_with(out, ".png"), html = ends_with(out, ".html");
+    if (!svg && !png && !html) cli::usage_error("--out must end in .html, .png or .svg, not " + out);
+    const view::Replay r = !bvh.empty() ? bvh_replay(bvh)
+                           : !rec.empty() ? recording_replay(rec, model, mode, float(args.number("--height")))
+                                          : view::from_json(read_file(open, "a replay file"), open);
+    const std::string source = !bvh.empty() ? bvh : !rec.empty() ? rec : open;
+    if (svg) {
+        const sheet::Sheet s = replay_sheet(r, int(args.integer("--frames")));
+        sheet::write_svg(out, s);
+        std::printf("%s: %zu frames of %s\n", out.c_str(), s.frames.size(), source.c_str());
+    } else if (html) {
+        view::write_page(out, r);
+        std::printf("%s: %d frames of %s; open it in a browser\n", out.c_str(), r.frames(), source.c_str());
+    } else {
+        const int frame = args.given("--frame") ? std::min(int(args.integer("--frame")), std::max(0, r.frames() - 1)) : r.frames() / 2;
+        const std::string page = (fs::temp_directory_path() / (fs::path(out).stem().string() + "-page.html")).string();
+        view::write_page(page, r);
+        view::render_png(page, out, frame);
+        std::error_code ec;
+        fs::remove(page, ec);
+        std::printf("%s: frame %d of %s\n", out.c_str(), frame, source.c_str());
+    }
     return 0;
 }
 
-INTENTBODY_COMMAND("draw frames of a BVH or a recording (and a model's body) as an SVG sheet", kSpec, run_view);
+INTENTBODY_COMMAND("show a motion, a recording or an evaluation in 3D (a page, a PNG) or as an SVG sheet", kSpec, run_view);
 
 }  // namespace

@@ -69,8 +69,8 @@ TEST(CliOptions, UnknownOptionIsRefusedNamingTheClosestKnownOne) {
          "intentbody synth: unknown option --buildin (did you mean --builtin?)"},
         {{"synth", "--out", dir + "/ds", "--mocap", "none", "--arm-swap", "1"},
          "intentbody synth: unknown option --arm-swap (did you mean --arm-swaps?)"},
-        {{"view", "--recording", "r.csv", "--out", dir + "/s.svg", "--frame", "3"},
-         "intentbody view: unknown option --frame (did you mean --frames?)"},
+        {{"view", "--recording", "r.csv", "--out", dir + "/s.svg", "--framess", "3"},
+         "intentbody view: unknown option --framess (did you mean --frames?)"},
         {{"train", "--data", "d", "--out", dir + "/m.safetensors", "--no-checkpiont"},
          "intentbody train: unknown option --no-checkpiont (did you mean --no-checkpoint?)"},
         {{"bench-train", "--hidden", "8", "--no-peer", "--thread", "1"},
@@ -220,7 +220,7 @@ TEST(CliOptions, RetargetRefusesToWriteNoFrames) {
 }
 
 TEST(CliOptions, EveryCommandAnswersHelpWithItsUsageAndRunsNothing) {
-    for (const std::string cmd : {"bench-train", "bvh", "calibrate", "eval", "record", "synth", "train", "version", "view"}) {
+    for (const std::string cmd : {"adapt", "bench-train", "bvh", "calibrate", "eval", "record", "synth", "train", "version", "view"}) {
         const auto r = run_cli({cmd, "--help"});
         EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.err;
         EXPECT_EQ(r.out.rfind("usage: intentbody " + cmd, 0), 0u) << cmd << "\n" << r.out;
@@ -229,7 +229,7 @@ TEST(CliOptions, EveryCommandAnswersHelpWithItsUsageAndRunsNothing) {
     const auto list = run_cli({"help"});
     EXPECT_EQ(list.exit_code, 0);
     EXPECT_NE(list.out.find("  bench-train  training throughput"), std::string::npos) << list.out;
-    EXPECT_NE(list.out.find("  view         draw frames"), std::string::npos) << list.out;
+    EXPECT_NE(list.out.find("  view         show a motion"), std::string::npos) << list.out;
     const auto missing = run_cli({"eval"});  // a usage error prints the same text to stderr
     EXPECT_EQ(missing.exit_code, 2);
     EXPECT_EQ(missing.err.rfind("usage: intentbody eval", 0), 0u) << missing.err;

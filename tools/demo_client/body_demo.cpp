@@ -11,6 +11,7 @@
 #include "estimator/estimator.h"
 #include "estimator/model.h"
 #include "estimator/recording.h"
+#include "view_page.h"
 #include "fb_joint_side.h"
 #include "sheet_svg.h"
 
@@ -210,14 +211,33 @@ bool BodyDemo::finish(const std::string& recording_path) {
         sheet.frames.push_back(std::move(out));
     }
     const std::string svg = (fs::path(out_dir_) / "body_sheet.svg").string();
+    // The replay of what the app received (tools/view_page.h): `intentbody view --open` shows it in
+    // 3D or renders it (scripts/demo does).
+    intentbody::view::Replay replay;
+    replay.title = sheet.title;
+    replay.fps = 90.0;
+    for (uint32_t j = 0; j < joint_count_ && j < parents_.size(); ++j) {
+        replay.names.push_back("FB" + std::to_string(j));
+        replay.parents.push_back(parents_[j]);
+    }
+    intentbody::view::Track located{"located", "#4aa3ff", {}};
+    for (size_t k : pool) {
+        for (size_t j = 0; j < replay.names.size(); ++j) located.positions.push_back(v3(frames_[k].joints[j].pose.position));
+        intentbody::TrackingSample tracked;
+        if (!tracked_at(frames_[k].time, &tracked)) tracked.flags = 0;
+        replay.markers.push_back(tracked);
+    }
+    replay.tracks.push_back(std::move(located));
+    const std::string replay_path = (fs::path(out_dir_) / "body_replay.json").string();
     try {
         intentbody::sheet::write_svg(svg, sheet);
+        std::ofstream(replay_path) << intentbody::view::to_json(replay);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "demo: %s\n", e.what());
         return false;
     }
     std::printf("demo: joints per frame: %s and %s\n", csv.c_str(), json.c_str());
-    std::printf("demo: picture: %s\n", svg.c_str());
+    std::printf("demo: picture: %s; replay: %s\n", svg.c_str(), replay_path.c_str());
     return true;
 }
 

@@ -1,0 +1,93 @@
+// The 3D page in a real browser (issue 16): headless Chromium opens a replay that `intentbody eval
+// --save` wrote and the page reports, per joint, the pixel it projects to and whether the avatar
+// is drawn there (tools/viewer/viewer.js, <pre id="probe">). The avatar is drawn, it moves between
+// two frames, and the page's error readout is the evaluator's MPJPE for that clip. Skipped, saying
+// so, where Chromium is absent (CI installs it).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "support/process.h"
+#include "view_page.h"
+
+namespace ts = testing_support;
+using namespace intentbody;
+
+namespace {
+
+struct Probe {
+    int frame = -1;
+    double mpjpe_cm = -1;
+    std::map<std::string, std::array<int, 3>> joints;  // "track joint" -> x, y, drawn
+};
+
+Probe probe_of(const std::string& dom) {
+    const size_t a = dom.find("<pre id=\"probe\">"), b = dom.find("</pre>", a);
+    EXPECT_NE(a, std::string::npos) << dom.substr(0, 2000);
+    Probe p;
+    if (a == std::string::npos) return p;
+    std::istringstream in(dom.substr(a + 16, b - a - 16));
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream l(line);
+        std::string what;
+        l >> what;
+        if (what == "frame") l >> p.frame;
+        if (what == "mpjpe_cm") l >> p.mpjpe_cm;
+        if (what == "joint") {
+            std::string track, joint;
+            std::array<int, 3> v{};
+            l >> track >> joint >> v[0] >> v[1] >> v[2];
+            p.joints[track + " " + joint] = v;
+        }
+    }
+    return p;
+}
+
+ts::ProcessResult cli(const std::vector<std::string>& args, const std::string& dir) {
+    std::vector<std::string> argv = {INTENTBODY_CLI};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return ts::run_process(argv, {}, dir);
+}
+
+}  // namespace
+
+TEST(ViewerInBrowser, ReplayOfAnEvaluationIsDrawnMovesAndReadsTheEvaluatorsError) {
+    if (view::find_chromium().empty()) GTEST_SKIP() << "Chromium is absent (apt-get install chromium): browser test skipped";
+    const std::string dir = ts::make_temp_dir("viewer-browser");
+    const auto eval = cli({"eval", "--model", INTENTBODY_SOURCE_DIR "/models/seated-intent.safetensors", "--data",
+                           "builtin:seated:1:7:W1", "--save", dir + "/replays", "--json"}, dir);
+    ASSERT_EQ(eval.exit_code, 0) << eval.err;
+    const std::string clip = "W1_seated_raise_both_hands_0";
+    double expected = -1;
+    const nlohmann::json report = nlohmann::json::parse(eval.out);
+    for (const auto& c : report["per_clip"])
+        if (c["name"] == clip) expected = c["mpjpe_cm"].get<double>();
+    ASSERT_GT(expected, 0.0) << "no clip " << clip << " in the report";
+    const auto page = cli({"view", "--open", dir + "/replays/" + clip + ".json", "--out", dir + "/page.html"}, dir);
+    ASSERT_EQ(page.exit_code, 0) << page.err << page.out;
+
+    const Probe a = probe_of(view::dump_dom(dir + "/page.html", "frame=10", 960, 600));
+    const Probe b = probe_of(view::dump_dom(dir + "/page.html", "frame=60", 960, 600));
+    ASSERT_EQ(a.frame, 10);
+    ASSERT_EQ(b.frame, 60);
+    ASSERT_EQ(a.joints.size(), 50u);  // 25 joints of the estimate and of the truth
+    int drawn = 0, moved = 0;
+    for (const auto& [name, v] : a.joints) {
+        drawn += v[2];
+        const auto& w = b.joints.at(name);
+        moved += std::hypot(w[0] - v[0], w[1] - v[1]) > 5.0 ? 1 : 0;
+    }
+    EXPECT_GE(drawn, 45) << "of 50 joints, drawn where they project";
+    EXPECT_GE(moved, 4) << "joints that moved more than 5 px from frame 10 to 60 (both hands go up)";
+    // The readout: the evaluator's figure for this clip (positions stored to 0.1 mm).
+    EXPECT_NEAR(a.mpjpe_cm, expected, 0.01);
+    // And the PNG the command line renders from it.
+    const auto png = cli({"view", "--open", dir + "/replays/" + clip + ".json", "--out", dir + "/frame.png", "--frame", "30"}, dir);
+    ASSERT_EQ(png.exit_code, 0) << png.err;
+    EXPECT_TRUE(ts::exists(dir + "/frame.png"));
+    EXPECT_EQ(ts::read_text(dir + "/frame.png").substr(1, 3), "PNG");
+}
