@@ -14,6 +14,9 @@ set(INTENTBODY_LAYER_FILE_NAME ${INTENTBODY_LAYER_PREFIX}XrApiLayer_intentbody${
 target_include_directories(XrApiLayer_intentbody PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # The estimator is the only project library the layer links (tests/layer checks the link line).
 target_link_libraries(XrApiLayer_intentbody PRIVATE IntentBody::estimator IntentBody::xr Threads::Threads ${CMAKE_DL_LIBS})
+if(WIN32)
+  target_link_libraries(XrApiLayer_intentbody PRIVATE ws2_32)  # platform.cpp: the live view's UDP socket
+endif()
 set(INTENTBODY_LAYER_CONFIG_DEFINITIONS INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json")
 target_compile_definitions(XrApiLayer_intentbody PRIVATE ${INTENTBODY_LAYER_CONFIG_DEFINITIONS})
 set_target_properties(XrApiLayer_intentbody PROPERTIES

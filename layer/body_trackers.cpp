@@ -30,6 +30,8 @@ EstimatorWorker* ensure_worker(SessionState& s) {
         o.auto_mode = cfg.auto_mode;
         o.standing_model_path = cfg.standing_model;
         o.adaptation_path = cfg.adaptation;
+        o.live_port = cfg.live_view ? static_cast<unsigned short>(cfg.live_view_port) : 0;
+        o.live_app = s.instance->app_name;
         o.estimator = cfg.estimator;
         body->worker = std::make_unique<EstimatorWorker>(s.buffer, std::move(o));
         body->ready.store(body->worker.get(), std::memory_order_release);

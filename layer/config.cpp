@@ -86,6 +86,14 @@ const Key kKeys[] = {
      [](const Config& c) { return or_none(c.log_file, "(stderr only)"); }},
     {"model", [](const Reader& r, const json& v, Config* c) { r.string("model", v, &c->model); },
      [](const Config& c) { return or_none(c.model, "(none)"); }},
+    {"live_view", [](const Reader& r, const json& v, Config* c) { r.boolean("live_view", v, &c->live_view); },
+     [](const Config& c) { return yes(c.live_view); }},
+    {"live_view_port",
+     [](const Reader& r, const json& v, Config* c) {
+         if (v.is_number_integer()) r.number("live_view_port", v, 1024, 65535, &c->live_view_port);
+         else r.bad("live_view_port", "an integer in [1024, 65535]", v);
+     },
+     [](const Config& c) { return num(c.live_view_port); }},
     {"adaptation", [](const Reader& r, const json& v, Config* c) { r.string("adaptation", v, &c->adaptation); },
      [](const Config& c) { return or_none(c.adaptation, "(none)"); }},
     {"mode",

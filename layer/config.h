@@ -24,6 +24,9 @@ struct Config {
     // fixed modes: a config with a "model" and no "mode" is seated-intent, as before "auto").
     bool auto_mode = true;
     std::string seated_model, standing_model;
+    // The live view (layer/live_view.h): every served body also sent to 127.0.0.1:live_view_port.
+    bool live_view = false;
+    float live_view_port = 47800;
     std::string adaptation;           // a user's adaptation of the model (`intentbody adapt`); "" = none.
                                       // Watched: a new one is picked up while the app runs.
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |

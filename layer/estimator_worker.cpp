@@ -10,6 +10,7 @@
 #include "estimator/estimator.h"
 #include "estimator/mode_switch.h"
 #include "estimator/model_file.h"
+#include "layer/live_view.h"
 #include "layer/log.h"
 #include "layer/platform.h"
 
@@ -78,6 +79,46 @@ private:
     std::chrono::steady_clock::time_point next_{};
     std::optional<platform::FileStamp> seen_;
     bool applied_ = false;
+};
+
+// The live view's sender (layer/live_view.h): one datagram per published body, never blocking.
+class LiveSender {
+public:
+    LiveSender(unsigned short port, const std::string& app) : port_(port) {
+        if (!port_) return;
+        socket_ = platform::udp_open();
+        if (socket_ < 0) {
+            IB_WARN("live view: no UDP socket; bodies are not sent");
+            return;
+        }
+        packet_.pid = uint32_t(platform::process_id());
+        for (size_t i = 0; i + 1 < sizeof packet_.app && i < app.size(); ++i) packet_.app[i] = app[i];
+        IB_INFO("live view: sending bodies to 127.0.0.1:%u (intentbody view --live)", unsigned(port_));
+    }
+    ~LiveSender() { platform::udp_close(socket_); }
+    LiveSender(const LiveSender&) = delete;
+    LiveSender& operator=(const LiveSender&) = delete;
+
+    void send(const EstimatorWorker::Snapshot& body, const TrackingSample& input, bool seated) {
+        if (socket_ < 0) return;
+        ++packet_.seq;
+        packet_.t = body.t;
+        packet_.sent_unix_s =
+            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+        packet_.seated = seated ? 1 : 0;
+        packet_.flags = uint8_t(input.flags);
+        std::memcpy(packet_.p, body.p, sizeof packet_.p);
+        std::memcpy(packet_.q, body.q, sizeof packet_.q);
+        const Pose* parts[3] = {&input.head, &input.left, &input.right};
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 3; ++c) packet_.tracked[k][c] = parts[k]->position[c];
+        platform::udp_send_loopback(socket_, port_, &packet_, sizeof packet_);  // nobody listening: dropped
+    }
+
+private:
+    unsigned short port_;
+    int socket_ = -1;
+    LivePacket packet_;
 };
 
 Quaternionf quat_of(const float* q) { return Quaternionf(q[3], q[0], q[1], q[2]); }
@@ -250,6 +291,7 @@ void EstimatorWorker::run() {
         if (adaptation->poll(adapted, true)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
         status_.store(Status::kActive, std::memory_order_release);
         int mode_logged = -1;  // auto mode: the mode last logged (0 standing, 1 seated)
+        LiveSender live(opt_.live_port, opt_.live_app);
 
         LogLimiter skip_log(3);
         uint64_t cursor = input_.count() > TrackingBuffer::kCapacity ? input_.count() - TrackingBuffer::kCapacity / 2 : 0;
@@ -280,7 +322,10 @@ void EstimatorWorker::run() {
                 last_flags_.store(s.flags, std::memory_order_relaxed);
                 last_input_t_.store(s.t, std::memory_order_relaxed);
                 const bool produced = automode ? automode->push(s, &frame) : fixed->push(s, &frame);
-                if (produced && to_snapshot(frame, &snap)) publish(snap, s.flags);
+                if (produced && to_snapshot(frame, &snap)) {
+                    publish(snap, s.flags);
+                    live.send(snap, s, automode ? automode->seated() : opt_.estimator.seated);
+                }
                 if (automode && automode->detector().decided() && int(automode->seated()) != mode_logged) {
                     mode_logged = int(automode->seated());
                     IB_INFO("body tracking: the user %s: %s", mode_logged ? "sits" : "stands",

@@ -46,6 +46,10 @@ struct WorkerOptions {
     // of the body, a removed one puts the model's own readouts back, a bad one is logged and ignored.
     std::string adaptation_path;
     double adaptation_poll_s = 1.0;
+    // The live view (layer/live_view.h): 0 = off, else every published body is also sent to
+    // 127.0.0.1 on this UDP port, with the application's name.
+    unsigned short live_port = 0;
+    std::string live_app;
 };
 
 // The avatar and the joint maps built on it; immutable once published. A new rig (generation + 1)

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #if defined(_WIN32)
+#include <winsock2.h>
 #include <windows.h>
 #include <process.h>
 #else
@@ -13,6 +14,9 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #endif
 
 namespace intentbody::layer::platform {
@@ -84,6 +88,54 @@ long process_id() {
     return static_cast<long>(::getpid());
 #endif
 }
+
+#if defined(_WIN32)
+int udp_open() {
+    static const bool started = [] {
+        WSADATA d;
+        return WSAStartup(MAKEWORD(2, 2), &d) == 0;
+    }();
+    if (!started) return -1;
+    const SOCKET s = ::socket(AF_INET, SOCK_DGRAM, IPPROTO_UDP);
+    if (s == INVALID_SOCKET) return -1;
+    u_long nonblocking = 1;
+    ioctlsocket(s, FIONBIO, &nonblocking);
+    return static_cast<int>(s);
+}
+
+bool udp_send_loopback(int socket, unsigned short port, const void* data, size_t size) {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(port);
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    return ::sendto(static_cast<SOCKET>(socket), static_cast<const char*>(data), static_cast<int>(size), 0,
+                    reinterpret_cast<const sockaddr*>(&to), sizeof to) == static_cast<int>(size);
+}
+
+void udp_close(int socket) {
+    if (socket >= 0) ::closesocket(static_cast<SOCKET>(socket));
+}
+#else
+int udp_open() {
+    const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    if (s < 0) return -1;
+    ::fcntl(s, F_SETFL, ::fcntl(s, F_GETFL) | O_NONBLOCK);
+    return s;
+}
+
+bool udp_send_loopback(int socket, unsigned short port, const void* data, size_t size) {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(port);
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    return ::sendto(socket, data, size, MSG_DONTWAIT | MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
+           static_cast<ssize_t>(size);
+}
+
+void udp_close(int socket) {
+    if (socket >= 0) ::close(socket);
+}
+#endif
 
 FileLock lock_file(const std::string& path, int* handle) {
     *handle = -1;

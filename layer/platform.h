@@ -34,6 +34,13 @@ std::string this_library_path();
 void set_current_thread_name(const char* name);
 long process_id();
 
+// A UDP socket that sends to 127.0.0.1 only, never blocking (the live view, layer/live_view.h).
+// udp_open returns -1 when no socket can be made; udp_send returns false when the datagram was not
+// sent (nobody listening is not an error it reports: the datagram is simply dropped).
+int udp_open();
+bool udp_send_loopback(int socket, unsigned short port, const void* data, size_t size);
+void udp_close(int socket);
+
 // An exclusive advisory lock on a file (created if missing), held until unlock_file: what keeps
 // two recorders from writing one file. Where the OS offers no such lock (Windows, for now) every
 // lock succeeds without locking anything.

@@ -19,9 +19,10 @@ else()
   message(STATUS "three.js not installed (scripts/bootstrap runs npm ci in tools/viewer): `intentbody view` writes no 3D page")
 endif()
 install(DIRECTORY ${INTENTBODY_VIEWER_OUT}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/intentbody/viewer)
-add_library(intentbody_view_page STATIC view_page.cpp)
+add_library(intentbody_view_page STATIC view_page.cpp live_server.cpp)
 target_include_directories(intentbody_view_page PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(intentbody_view_page PUBLIC IntentBody::estimator)
+target_include_directories(intentbody_view_page PRIVATE ${INTENTBODY_SOURCE_DIR})  # layer/live_view.h
 target_compile_definitions(intentbody_view_page PRIVATE
   INTENTBODY_VIEWER_BUILD_DIR="${INTENTBODY_VIEWER_OUT}"
   INTENTBODY_VIEWER_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/intentbody/viewer")

@@ -8,6 +8,9 @@
 // rendered by headless Chromium, or the SVG sheet of evenly spaced frames (sheet_svg.h, the picture
 // intentbody-demo draws).
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +24,7 @@
 #include "estimator/text_util.h"
 #include "motion/retarget.h"
 #include "sheet_svg.h"
+#include "live_server.h"
 #include "view_page.h"
 
 namespace {
@@ -31,6 +35,10 @@ namespace fs = std::filesystem;
 const cli::Spec kSpec{
     .name = "view",
     .options = {
+        cli::flag("--live", "serve the bodies apps send (config \"live_view\": true) on a page at 127.0.0.1"),
+        cli::integer("--port", "N", 1024, 65535, "with --live: the UDP port the layer sends to (config \"live_view_port\")").fallback(47800),
+        cli::integer("--http-port", "N", 1024, 65535, "with --live: the page's port").fallback(8765),
+        cli::integer("--seconds", "S", 0, 100000000, "with --live: stop after S seconds (0 = at Ctrl-C)").fallback(0),
         cli::text("--open", "FILE", "a BVH (.bvh), a recording (.csv) or a replay of eval --save (.json)"),
         cli::text("--bvh", "FILE.bvh", "the motion retargeted to the 25-joint avatar (the avatar's own BVH or a\n"
                                        "built-in rig)"),
@@ -38,14 +46,17 @@ const cli::Spec kSpec{
         cli::text("--model", "M.safetensors", "with a recording: also the body the estimator produces from it"),
         cli::choice("--mode", {"seated-intent", "standing-direct"}, "with --model").otherwise("the model's own"),
         cli::number("--height", "M", 0.5, 3.0, "with --model: the user's height in metres, as the layer's config").fallback(1.70),
-        cli::text("--out", "PAGE.html|PICTURE.png|SHEET.svg", "a 3D page, a PNG of one frame of it, or an SVG sheet").needed(),
+        cli::text("--out", "PAGE.html|PICTURE.png|SHEET.svg", "a 3D page, a PNG of one frame of it, or an SVG sheet"),
         cli::integer("--frame", "N", 0, 100000000, "with a .png: the frame shown").otherwise("the middle one"),
         cli::integer("--frames", "N", 1, 100, "with a .svg: evenly spaced frames drawn").fallback(8),
     },
-    .about = "  Shows a motion, a recording (and a model's body) or an evaluation's replay: a 3D page to open in\n"
+    .about = "  --live: the avatars of running apps whose layer config has \"live_view\": true, one stream each,\n"
+             "  at the app's rate, on a page served at 127.0.0.1 (printed).\n"
+             "  Otherwise shows a motion, a recording (and a model's body) or an evaluation's replay: a 3D page to open in\n"
              "  a browser (orbit, scrub, play; the error per joint for a replay), a PNG of one frame of it\n"
              "  (headless Chromium), or an SVG sheet of frames, front view above side view.\n",
-    .forms = {"view --open FILE --out PAGE.html|PICTURE.png|SHEET.svg [--frame N] [--frames N]",
+    .forms = {"view --live [--port N] [--http-port N] [--seconds S]",
+              "view --open FILE --out PAGE.html|PICTURE.png|SHEET.svg [--frame N] [--frames N]",
               "view --bvh FILE.bvh --out ... ",
               "view --recording REC.csv [--model M.safetensors [--mode MODE] [--height M]] --out ..."},
 };
@@ -167,7 +178,32 @@ bool ends_with(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
+std::atomic<bool> g_interrupted{false};
+
+int run_live(const cli::Parsed& args) {
+    view::Replay r;
+    r.title = "IntentBody live view";
+    r.live = true;
+    r.names = default_skeleton().names;
+    r.parents = default_skeleton().parents;
+    const std::string page = view::page_html(r);
+    std::signal(SIGINT, [](int) { g_interrupted = true; });
+    const auto seconds = args.integer("--seconds");
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    view::serve_live(
+        static_cast<unsigned short>(args.integer("--port")), static_cast<unsigned short>(args.integer("--http-port")), page,
+        [&](const std::string& url) {
+            std::printf("live view: open %s (bodies from UDP 127.0.0.1:%lld; Ctrl-C stops)\n", url.c_str(),
+                        static_cast<long long>(args.integer("--port")));
+            std::fflush(stdout);
+        },
+        [&] { return g_interrupted.load() || (seconds > 0 && std::chrono::steady_clock::now() >= until); });
+    return 0;
+}
+
 int run_view(const cli::Parsed& args) {
+    if (args.flag("--live")) return run_live(args);
+    if (args.text("--out").empty()) cli::usage_error("--out is needed (or --live)");
     std::string open = args.text("--open"), bvh = args.text("--bvh"), rec = args.text("--recording");
     const std::string out = args.text("--out"), model = args.text("--model"), mode = args.text("--mode");
     if (int(!open.empty()) + int(!bvh.empty()) + int(!rec.empty()) != 1)

@@ -77,7 +77,7 @@ void Replay::compute_errors() {
 
 std::string to_json(const Replay& r) {
     json j = {{"format", "intentbody-replay"}, {"version", 1}, {"title", r.title}, {"fps", r.fps}, {"names", r.names},
-              {"parents", r.parents}};
+              {"parents", r.parents}, {"live", r.live}};
     const int J = r.joints(), F = r.frames();
     j["tracks"] = json::array();
     for (const Track& t : r.tracks) {
@@ -182,7 +182,7 @@ std::string viewer_dir() {
                              "; run scripts/bootstrap (it installs three.js from npm into tools/viewer) and build again");
 }
 
-void write_page(const std::string& path, const Replay& r) {
+std::string page_html(const Replay& r) {
     const fs::path dir = viewer_dir();
     std::string page = read(dir / "viewer.html");
     fill(page, "@THREE@", read(dir / "three.module.min.js"));
@@ -190,6 +190,11 @@ void write_page(const std::string& path, const Replay& r) {
     std::string data = to_json(r);
     for (size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 2)) data.replace(at, 2, "<\\/");
     fill(page, "@DATA@", data);
+    return page;
+}
+
+void write_page(const std::string& path, const Replay& r) {
+    const std::string page = page_html(r);
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error(path + ": cannot be created");
     f << page;
@@ -231,7 +236,8 @@ int run_chromium(const std::string& html, const std::string& hash, const std::st
         throw std::runtime_error("no Chromium to render with (apt-get install chromium, or set INTENTBODY_CHROMIUM); " +
                                  html + " can be opened in any browser");
     const fs::path profile = fs::temp_directory_path() / ("intentbody-view-" + std::to_string(std::random_device{}()));
-    const std::string url = "file://" + fs::absolute(html).string() + (hash.empty() ? "" : "#" + hash);
+    const bool http = html.rfind("http://", 0) == 0;
+    const std::string url = (http ? html : "file://" + fs::absolute(html).string()) + (hash.empty() ? "" : "#" + hash);
     const std::string cmd = chromium_command(chromium, profile.string(), width, height) + " " + what + " " + quote(url) +
                             " > " + quote(out) + " 2> /dev/null";
     const int rc = std::system(cmd.c_str());

@@ -29,6 +29,7 @@ struct Replay {
     // when there is no truth.
     std::vector<float> error_cm, joint_error_cm;
     double mpjpe_cm = 0.0;
+    bool live = false;  // the page takes its bodies from /events (intentbody view --live), not from tracks
     int joints() const { return int(names.size()); }
     int frames() const;
     // Fills error_cm, joint_error_cm and mpjpe_cm from tracks[0] and tracks[1].
@@ -42,7 +43,9 @@ Replay from_json(const std::string& text, const std::string& name);
 // Where the page's files are: $INTENTBODY_VIEWER_DIR, the build tree's share/intentbody/viewer,
 // the installed one. Throws std::runtime_error naming where it looked when three.js is missing.
 std::string viewer_dir();
-// The page for `r`, self-contained. Throws std::runtime_error naming `path` when it cannot be written.
+// The page for `r`, self-contained (throws as viewer_dir), and written to `path` (throws naming it
+// when it cannot be written).
+std::string page_html(const Replay& r);
 void write_page(const std::string& path, const Replay& r);
 
 // Chromium's path ($INTENTBODY_CHROMIUM, else chromium or chromium-browser on PATH), or "".
@@ -50,8 +53,9 @@ std::string find_chromium();
 // Renders page `html` paused at `frame` into `png` (width x height) with headless Chromium
 // (WebGL in software). Throws std::runtime_error saying why (no Chromium, it failed).
 void render_png(const std::string& html, const std::string& png, int frame, int width = 1280, int height = 720);
-// The page's DOM once it has rendered (`hash`: the URL's #..., e.g. "frame=10"): what the browser
-// tests read (the page's <pre id="probe">). Throws as render_png.
+// The page's DOM once it has rendered (`html`: a file, or an http:// address; `hash`: the URL's
+// #..., e.g. "frame=10"): what the browser tests read (the page's <pre id="probe">). Throws as
+// render_png.
 std::string dump_dom(const std::string& html, const std::string& hash = "", int width = 1280, int height = 720);
 
 }  // namespace intentbody::view

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "support/process.h"
 #include "view_page.h"
@@ -25,12 +26,13 @@ struct Probe {
     std::map<std::string, std::array<int, 3>> joints;  // "track joint" -> x, y, drawn
 };
 
-Probe probe_of(const std::string& dom) {
-    const size_t a = dom.find("<pre id=\"probe\">"), b = dom.find("</pre>", a);
+Probe probe_of(const std::string& dom, const std::string& id = "probe") {
+    const std::string tag = "<pre id=\"" + id + "\">";
+    const size_t a = dom.find(tag), b = dom.find("</pre>", a);
     EXPECT_NE(a, std::string::npos) << dom.substr(0, 2000);
     Probe p;
     if (a == std::string::npos) return p;
-    std::istringstream in(dom.substr(a + 16, b - a - 16));
+    std::istringstream in(dom.substr(a + tag.size(), b - a - tag.size()));
     for (std::string line; std::getline(in, line);) {
         std::istringstream l(line);
         std::string what;
@@ -90,4 +92,53 @@ TEST(ViewerInBrowser, ReplayOfAnEvaluationIsDrawnMovesAndReadsTheEvaluatorsError
     ASSERT_EQ(png.exit_code, 0) << png.err;
     EXPECT_TRUE(ts::exists(dir + "/frame.png"));
     EXPECT_EQ(ts::read_text(dir + "/frame.png").substr(1, 3), "PNG");
+}
+
+// Live: the demo app runs through loader + layer + mock runtime with "live_view" on, `intentbody
+// view --live` serves the page, and Chromium on that page draws the demo's avatar and sees it move
+// (the 5th body received against the 40th).
+TEST(ViewerInBrowser, LivePageShowsARunningAppsAvatar) {
+    if (view::find_chromium().empty()) GTEST_SKIP() << "Chromium is absent (apt-get install chromium): browser test skipped";
+    const std::string dir = ts::make_temp_dir("viewer-live");
+    const std::string build = INTENTBODY_BINARY_DIR;
+    ts::ProcessResult server, demo;
+    // Each child in its own folder (run_process keeps its stdout and stderr there).
+    std::thread serve([&] { server = cli({"view", "--live", "--seconds", "34"}, ts::make_temp_dir("viewer-live-server")); });
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    ts::write_text(dir + "/mock.json", "{\"script\": \"" INTENTBODY_SOURCE_DIR "/tools/demo_client/data/seated_input_H2.csv\", "
+                                       "\"rate_hz\": 90, \"paced\": true, \"loop\": true}");
+    std::thread app([&] {
+        demo = ts::run_process({build + "/tools/intentbody-demo", "--frames", "2700", "--body", dir + "/demo", "--model",
+                                INTENTBODY_SOURCE_DIR "/models/seated-intent.safetensors"},
+                               {{"HOME", dir}, {"XDG_CONFIG_DIRS", dir + "/none"}, {"XDG_CONFIG_HOME", dir + "/none"},
+                                {"XDG_DATA_HOME", dir + "/none"}, {"XDG_DATA_DIRS", build + "/share"},
+                                {"XR_RUNTIME_JSON", build + "/tests/mock_runtime/mock_runtime.json"},
+                                {"INTENTBODY_MOCK_CONFIG", dir + "/mock.json"}},
+                               ts::make_temp_dir("viewer-live-app"), 120);
+    });
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    std::string dom;
+    try {
+        dom = view::dump_dom("http://127.0.0.1:8765/", "", 960, 600);
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << e.what();
+    }
+    app.join();
+    serve.join();
+    EXPECT_EQ(demo.exit_code, 0) << demo.err;
+    EXPECT_EQ(server.exit_code, 0) << server.err;
+    EXPECT_NE(server.out.find("live view: open http://127.0.0.1:8765/"), std::string::npos) << server.out;
+    EXPECT_NE(dom.find("intentbody-demo"), std::string::npos) << "the stream is named after the app";
+    const Probe a = probe_of(dom, "probe"), b = probe_of(dom, "probe-later");
+    ASSERT_EQ(a.joints.size(), 25u);
+    ASSERT_EQ(b.joints.size(), 25u);
+    EXPECT_GT(b.frame, a.frame) << "bodies counted by the layer";
+    int drawn = 0, moved = 0;
+    for (const auto& [name, v] : a.joints) {
+        drawn += v[2];
+        const auto& w = b.joints.at(name);
+        moved += std::hypot(w[0] - v[0], w[1] - v[1]) > 2.0 ? 1 : 0;
+    }
+    EXPECT_GE(drawn, 22) << "of 25 joints, drawn where they project";
+    EXPECT_GE(moved, 1) << "joints that moved more than 2 px between the 5th and the 40th body";
 }

@@ -60,8 +60,9 @@ bool BodyDemo::prepare(const std::string& out_dir, const std::string& model, con
     model_note_ += " (" + use_mode + ")";
     std::printf("demo: %s\n", model_note_.c_str());
     const std::string config = (fs::path(out_dir) / "intentbody.json").string();
+    // live_view: `intentbody view --live` in another terminal shows the demo's avatar as it runs.
     std::ofstream(config) << "{\n  \"model\": \"" << path << "\",\n  \"mode\": \"" << use_mode
-                          << "\",\n  \"log_level\": \"info\"\n}\n";
+                          << "\",\n  \"log_level\": \"info\",\n  \"live_view\": true\n}\n";
     setenv("INTENTBODY_CONFIG", config.c_str(), 1);
     if (!body_client::instance_extension_offered(XR_FB_BODY_TRACKING_EXTENSION_NAME)) {
         std::fprintf(stderr, "demo: XR_FB_body_tracking is not offered (is the IntentBody layer enabled?)\n");

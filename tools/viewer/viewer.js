@@ -5,9 +5,16 @@
 //          error_cm: [per frame] | null (the first track against the second), mpjpe_cm: number | null}
 // URL hash: #frame=N shows frame N paused (for headless renders); #play=0 starts paused.
 // When rendered, document.body gets data-ready="1" and a <pre id="probe"> with what the tests
-// check: each joint's screen position and whether a drawn (non-background) pixel is there.
+// check: each joint's screen position and whether a drawn (non-background) pixel is there. Live,
+// "probe" is written at the 5th body received and "probe-later" at the 40th.
 export async function start(THREE, data) {
   const J = data.names.length;
+  // Live (intentbody view --live): one body at a time, from the server's event stream; the first
+  // stream shown until another is chosen.
+  if (data.live) {
+    data.tracks = [{name: 'live', color: '#4aa3ff', frames: [new Array(3 * J).fill(0)]}];
+    data.markers = [[0, 0, 0, 0, 0, 0, 0, 0, 0, 0]];
+  }
   const nFrames = data.tracks.length ? data.tracks[0].frames.length : (data.markers || []).length;
   const canvas = document.getElementById('view');
   const renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
@@ -168,6 +175,47 @@ export async function start(THREE, data) {
   writeProbe();
   document.body.dataset.ready = '1';
 
+  // Live: every event updates its stream; the chosen one is drawn.
+  const live = {streams: new Map(), chosen: null, received: 0, rateT: performance.now(), rateN: 0, rate: 0, latency: 0};
+  if (data.live) {
+    document.getElementById('bar').style.display = 'none';
+    const pick = document.createElement('select');
+    pick.id = 'stream';
+    document.getElementById('top').appendChild(pick);
+    pick.style.pointerEvents = 'auto';
+    pick.onchange = () => { live.chosen = pick.value; };
+    const events = new EventSource('/events');
+    events.onmessage = (m) => {
+      const b = JSON.parse(m.data);
+      if (!live.streams.has(b.stream)) {
+        const o = document.createElement('option');
+        o.value = o.textContent = b.stream;
+        pick.appendChild(o);
+        if (live.chosen === null) live.chosen = b.stream;
+      }
+      live.streams.set(b.stream, b);
+      if (b.stream !== live.chosen) return;
+      ++live.received;
+      ++live.rateN;
+      live.latency = Date.now() / 1000 - b.sent;
+      data.tracks[0].frames[0] = b.p;
+      data.markers[0] = [...b.tracked, b.flags];
+      if (live.received === 1) { orbit.target.set(b.p[0], Math.max(0.5, b.p[1]), b.p[2]); placeCamera(); }
+      show(0);
+      const now = performance.now();
+      if (now - live.rateT > 1000) { live.rate = live.rateN / ((now - live.rateT) / 1000); live.rateN = 0; live.rateT = now; }
+      document.getElementById('time').textContent = '';
+      document.getElementById('err').textContent = `stream ${b.stream} (${live.streams.size} in all), ${b.seated ? 'seated-intent' : 'standing-direct'}, ` +
+          `${live.rate.toFixed(0)} bodies/s, latency ${(live.latency * 1000).toFixed(1)} ms, body ${b.seq}`;
+      renderer.render(scene, camera);
+      if (live.received === 5 || live.received === 40) {
+        frame = b.seq;
+        writeProbe(live.received === 5 ? 'probe' : 'probe-later');
+        document.body.dataset.live = String(live.received);
+      }
+    };
+  }
+
   function loop(now) {
     const dt = (now - last) / 1000;
     last = now;
@@ -188,7 +236,7 @@ export async function start(THREE, data) {
 
   // What the browser tests read (--dump-dom): per joint of every track, its pixel and whether
   // that pixel differs from the background (the avatar is drawn there).
-  function writeProbe() {
+  function writeProbe(id = 'probe') {
     const gl = renderer.getContext(), w = gl.drawingBufferWidth, h = gl.drawingBufferHeight, px = new Uint8Array(4);
     const bg = [background.r * 255, background.g * 255, background.b * 255];
     const lines = [`frame ${frame}`, `size ${w} ${h}`];
@@ -204,6 +252,6 @@ export async function start(THREE, data) {
         }
         lines.push(`joint ${a.track.name} ${data.names[j]} ${x} ${h - 1 - y} ${drawn}`);
       }
-    document.getElementById('probe').textContent = lines.join('\n');
+    document.getElementById(id).textContent = lines.join('\n');
   }
 }
