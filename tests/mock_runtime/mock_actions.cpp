@@ -335,6 +335,7 @@ XrResult XRAPI_CALL mock_xrSyncActions(XrSession session, const XrActionsSyncInf
         if (!is_attached(*s, set)) return reject(__func__, XR_ERROR_ACTIONSET_NOT_ATTACHED, "set '" + set->name + "'");
         active.push_back({set, info->activeActionSets[i].subactionPath});
     }
+    if (fault_active(*s->instance, FaultKind::kSyncFails)) return XR_ERROR_RUNTIME_FAILURE;  // states stay as they were
     const bool focused = s->state == XR_SESSION_STATE_FOCUSED;
     const XrTime now = s->last_predicted ? s->last_predicted : now_ns();
     for (ActionSet* set : s->attached_sets) {

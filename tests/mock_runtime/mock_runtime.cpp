@@ -85,6 +85,22 @@ int64_t now_ns() {
         .count();
 }
 
+bool fault_active(const Instance& inst, FaultKind kind) {
+    const long frame = long(inst.frames);
+    for (const Fault& f : inst.config.faults)
+        if (f.kind == kind && frame >= f.from_frame && frame - f.from_frame < f.frames) return true;
+    return false;
+}
+
+void log_fault_changes(const Instance& inst) {
+    const long frame = long(inst.frames);
+    for (const Fault& f : inst.config.faults) {
+        if (frame == f.from_frame) log_info(std::string("fault ") + fault_name(f.kind) + " starts at frame " + std::to_string(frame));
+        if (f.kind != FaultKind::kInstanceLost && frame - f.from_frame == f.frames)
+            log_info(std::string("fault ") + fault_name(f.kind) + " ends at frame " + std::to_string(frame));
+    }
+}
+
 bool Instance::has(const char* ext) const {
     for (const auto& e : extensions)
         if (e == ext) return true;
@@ -173,8 +189,8 @@ XrResult XRAPI_CALL mock_xrCreateInstance(const XrInstanceCreateInfo* info, XrIn
         inst->extensions.emplace_back(e);
     }
     inst->config = g_boot_config;
-    for (const auto& e : g_boot_errors) log_info("config: " + e);
     if (!inst->config.log.empty() && !g_log_file) g_log_file = std::fopen(inst->config.log.c_str(), "a");
+    for (const auto& e : g_boot_errors) log_info("config: " + e);  // after opening the log: it gets them too
     if (!inst->config.trace.empty() && !g_trace_file) g_trace_file = std::fopen(inst->config.trace.c_str(), "a");
     try {
         inst->script.load(inst->config.script, inst->config.loop);
@@ -381,13 +397,67 @@ XrResult XRAPI_CALL mock_xrPathToString(XrInstance instance, XrPath path, uint32
 }
 
 // ---------------------------------------------------------------- dispatch
+// Lost instances and sessions (faults instance_lost, session_loss) answer every call with the
+// loss, decided here for all entry points at once from the call's first argument: the handle
+// whose instance or session is lost. Swapchains and calls without a handle are not checked.
+namespace {
+
+XrResult loss_of(const Instance* inst) {
+    return inst && fault_active(*inst, FaultKind::kInstanceLost) ? XR_ERROR_INSTANCE_LOST : XR_SUCCESS;
+}
+XrResult loss_of(const Session* s) {
+    if (!s) return XR_SUCCESS;
+    const XrResult r = loss_of(s->instance);
+    return XR_FAILED(r) ? r : s->lost ? XR_ERROR_SESSION_LOST : XR_SUCCESS;
+}
+XrResult loss_of(XrInstance h) { return loss_of(get<Instance>(h, Tag::Instance)); }
+XrResult loss_of(XrSession h) { return loss_of(get<Session>(h, Tag::Session)); }
+XrResult loss_of(XrSpace h) {
+    const Space* sp = get<Space>(h, Tag::Space);
+    return sp ? loss_of(sp->session) : XR_SUCCESS;
+}
+XrResult loss_of(XrActionSet h) {
+    const ActionSet* set = get<ActionSet>(h, Tag::ActionSet);
+    return set ? loss_of(set->instance) : XR_SUCCESS;
+}
+XrResult loss_of(XrAction h) {
+    const Action* a = get<Action>(h, Tag::Action);
+    return a ? loss_of(a->set->instance) : XR_SUCCESS;
+}
+template <typename T>
+XrResult loss_of(T) {
+    return XR_SUCCESS;
+}
+
+// mock_xrFoo behind the loss check (the lock only for the check: xrWaitFrame sleeps unlocked).
+template <auto F, typename Fn = decltype(F)>
+struct LossChecked;
+template <auto F, typename H, typename... A>
+struct LossChecked<F, XrResult (*)(H, A...)> {
+    static XrResult XRAPI_CALL call(H h, A... a) {
+        {
+            std::lock_guard<std::recursive_mutex> lock(big_lock());
+            const XrResult lost = loss_of(h);
+            if (XR_FAILED(lost)) return lost;
+        }
+        return F(h, a...);
+    }
+};
+
+}  // namespace
+
 struct Entry {
     const char* name;
     PFN_xrVoidFunction fn;
+    PFN_xrVoidFunction loss_checked;
     const char* extension;
 };
-#define MOCK_ENTRY(name) {#name, reinterpret_cast<PFN_xrVoidFunction>(&mock_##name), nullptr},
-#define MOCK_EXT_ENTRY(name, ext) {#name, reinterpret_cast<PFN_xrVoidFunction>(&mock_##name), ext},
+#define MOCK_ENTRY(name)                                                                                             \
+    {#name, reinterpret_cast<PFN_xrVoidFunction>(&mock_##name),                                                      \
+     reinterpret_cast<PFN_xrVoidFunction>(&LossChecked<&mock_##name>::call), nullptr},
+#define MOCK_EXT_ENTRY(name, ext)                                                                                    \
+    {#name, reinterpret_cast<PFN_xrVoidFunction>(&mock_##name),                                                      \
+     reinterpret_cast<PFN_xrVoidFunction>(&LossChecked<&mock_##name>::call), ext},
 
 XrResult XRAPI_CALL mock_xrGetInstanceProcAddr(XrInstance instance, const char* name, PFN_xrVoidFunction* function);
 
@@ -409,7 +479,9 @@ XrResult XRAPI_CALL mock_xrGetInstanceProcAddr(XrInstance instance, const char* 
         } else if (e.extension && !inst->has(e.extension)) {
             return XR_ERROR_FUNCTION_UNSUPPORTED;
         }
-        *function = e.fn;
+        // Destroying what was lost is how an app recovers: those calls answer as always.
+        const bool unchecked = !std::strncmp(name, "xrDestroy", 9) || !std::strcmp(name, "xrGetInstanceProcAddr");
+        *function = unchecked ? e.fn : e.loss_checked;
         return XR_SUCCESS;
     }
     return XR_ERROR_FUNCTION_UNSUPPORTED;

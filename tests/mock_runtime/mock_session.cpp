@@ -44,7 +44,9 @@ bool space_in_world(const Session& s, const Space& sp, XrTime time, Eigen::Isome
 
 intentbody::TrackingSample world_sample(const Session& s, XrTime time) {
     const double t = s.first_display_time ? double(time - s.first_display_time) * 1e-9 : 0.0;
-    return s.instance->script.at(t);
+    intentbody::TrackingSample smp = s.instance->script.at(t);
+    if (fault_active(*s.instance, FaultKind::kHeadLost)) smp.flags &= ~uint32_t(intentbody::kHeadValid);
+    return smp;
 }
 
 void destroy_session_objects(Session& s) {
@@ -169,8 +171,18 @@ XrResult XRAPI_CALL mock_xrWaitFrame(XrSession session, const XrFrameWaitInfo* i
         if (info && info->type != XR_TYPE_FRAME_WAIT_INFO) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "frameWaitInfo type");
         if (!state || state->type != XR_TYPE_FRAME_STATE) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "frameState");
         if (!s->running) return reject(__func__, XR_ERROR_SESSION_NOT_RUNNING, "not begun");
-        const XrTime display = s->next_display_time;
+        Instance& inst = *s->instance;
+        ++inst.frames;
+        log_fault_changes(inst);
+        const XrTime paced_display = s->next_display_time;
+        XrTime display = paced_display;
         s->next_display_time += s->frame_period_ns;
+        if (fault_active(inst, FaultKind::kTimeFrozen) && s->last_predicted) display = s->last_predicted;
+        if (fault_active(inst, FaultKind::kTimeBack)) display -= 1'000'000'000;
+        if (fault_active(inst, FaultKind::kSessionLoss) && !s->lost) {
+            push_event_state(*s, XR_SESSION_STATE_LOSS_PENDING);
+            s->lost = true;  // this call succeeds; every later one on the session is refused
+        }
         if (!s->first_display_time) {
             s->first_display_time = display;
             trace("first_display_time " + std::to_string(display));
@@ -183,7 +195,7 @@ XrResult XRAPI_CALL mock_xrWaitFrame(XrSession session, const XrFrameWaitInfo* i
         state->shouldRender = (s->state == XR_SESSION_STATE_VISIBLE || s->state == XR_SESSION_STATE_FOCUSED) ? XR_TRUE : XR_FALSE;
         const long exit_after = s->instance->config.exit_after_frames;
         if (exit_after > 0 && long(s->frames_waited) >= exit_after) request_exit(*s);
-        if (s->instance->config.paced) sleep_until = display - s->frame_period_ns;  // wake one period before display
+        if (s->instance->config.paced) sleep_until = paced_display - s->frame_period_ns;  // wake one period before display
     }
     if (sleep_until) {
         const int64_t wait = sleep_until - now_ns();
@@ -293,6 +305,7 @@ XrResult XRAPI_CALL mock_xrLocateSpace(XrSpace space, XrSpace base, XrTime time,
     if (sp->session != bs->session) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "spaces of different sessions");
     if (time <= 0) return reject(__func__, XR_ERROR_TIME_INVALID, "time <= 0");
     if (!loc || loc->type != XR_TYPE_SPACE_LOCATION) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "location");
+    if (fault_active(*sp->session->instance, FaultKind::kLocateFails)) return XR_ERROR_RUNTIME_FAILURE;  // not logged: every call
     if (loc->next) {
         auto* v = static_cast<XrBaseOutStructure*>(loc->next);
         if (v->type != XR_TYPE_SPACE_VELOCITY || v->next)
@@ -315,8 +328,15 @@ XrResult XRAPI_CALL mock_xrLocateSpace(XrSpace space, XrSpace base, XrTime time,
                       w.orientation.x, w.orientation.y, w.orientation.z, w.orientation.w);
         trace(line);
     }
+    const Instance& inst = *sp->session->instance;
     loc->locationFlags = XR_SPACE_LOCATION_ORIENTATION_VALID_BIT | XR_SPACE_LOCATION_POSITION_VALID_BIT |
                          XR_SPACE_LOCATION_ORIENTATION_TRACKED_BIT | XR_SPACE_LOCATION_POSITION_TRACKED_BIT;
+    // The faults leave the pose as located: a runtime's pose without its flags is not to be used.
+    if (fault_active(inst, FaultKind::kFlagsPositionOnly))
+        loc->locationFlags = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_POSITION_TRACKED_BIT;
+    if (fault_active(inst, FaultKind::kFlagsWithoutTracked))
+        loc->locationFlags = XR_SPACE_LOCATION_ORIENTATION_VALID_BIT | XR_SPACE_LOCATION_POSITION_VALID_BIT;
+    if (fault_active(inst, FaultKind::kLocateUntracked)) loc->locationFlags = 0;
     return XR_SUCCESS;
 }
 

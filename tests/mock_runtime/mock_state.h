@@ -95,6 +95,7 @@ struct Session : Object {
     uint64_t frames_waited = 0, frames_begun = 0, frames_ended = 0;
     bool frame_waited = false, frame_begun = false;
     XrTime last_predicted = 0;
+    bool lost = false;  // fault session_loss: its calls return XR_ERROR_SESSION_LOST
     std::set<Space*> spaces;
     std::set<Swapchain*> swapchains;
     void* graphics = nullptr;  // graphics binding state (owned by the graphics file)
@@ -122,6 +123,7 @@ struct Instance : Object {
     bool system_got = false;
     bool graphics_requirements_called = false;  // xrGetVulkanGraphicsRequirements*KHR before xrCreateSession
     void* graphics_device = nullptr;            // the VkPhysicalDevice the runtime named
+    uint64_t frames = 0;  // xrWaitFrame calls answered over all its sessions: the clock of config "faults"
     bool has(const char* ext) const;
 };
 
@@ -146,6 +148,12 @@ const std::string* path_string(const Instance& inst, XrPath p);
 void push_event_state(Session& s, XrSessionState state);
 void push_event_raw(Instance& inst, const void* event, size_t size);
 int64_t now_ns();
+
+// Injected faults (config "faults"): the one place that decides whether `kind` covers the
+// instance's current frame.
+bool fault_active(const Instance& inst, FaultKind kind);
+// At each xrWaitFrame, after counting it: one log line where a fault starts and where it ends.
+void log_fault_changes(const Instance& inst);
 
 // Script-time poses in the mock's world (= STAGE, floor at y = 0).
 intentbody::TrackingSample world_sample(const Session& s, XrTime time);
