@@ -162,7 +162,15 @@ XrResult XRAPI_CALL layer_xrSyncActions(XrSession session, const XrActionsSyncIn
         copy.countActiveActionSets = n + 1;
         copy.activeActionSets = sets;
         XrResult res = down(session, &copy);
-        if (XR_FAILED(res)) return down(session, info);  // the app's own call decides its result
+        static LogLimiter sync_log(8);
+        if (XR_FAILED(res)) {
+            res = down(session, info);  // the app's own call decides its result
+            // Not counted as the app's sync: after a few frames xrWaitFrame samples instead.
+            note_call_result(s->sync_failing, sync_log, "xrSyncActions", res,
+                             "head and hands are sampled at xrWaitFrame meanwhile");
+            return res;
+        }
+        note_call_result(s->sync_failing, sync_log, "xrSyncActions", res, "");
         s->last_app_sync_frame.store(s->frames.load(std::memory_order_relaxed), std::memory_order_relaxed);
         s->app_ever_synced.store(true, std::memory_order_relaxed);
         sample_tracking(*s, s->predicted_time.load(std::memory_order_relaxed));

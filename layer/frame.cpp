@@ -36,7 +36,11 @@ XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* 
         InstanceState* inst = s ? s->instance : first_instance();
         if (!inst) return XR_ERROR_HANDLE_INVALID;
         const XrResult res = inst->next.xrWaitFrame(session, info, state);
-        if (!s || XR_FAILED(res) || !state) return res;
+        if (!s) return res;
+        static LogLimiter wait_log(8);
+        note_call_result(s->wait_failing, wait_log, "xrWaitFrame", res,
+                         "no head or hand samples until it succeeds (bodies go inactive)");
+        if (XR_FAILED(res) || !state) return res;
         const uint64_t frames = s->frames.fetch_add(1, std::memory_order_relaxed) + 1;
         // Headless runtimes may report time 0: keep the last good time then.
         if (state->predictedDisplayTime > 0) {

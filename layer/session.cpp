@@ -1,6 +1,8 @@
 // Session creation/destruction and the per-frame sampling of head and hands.
 #include "layer/session.h"
 
+#include <openxr/openxr_reflection.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -21,6 +23,25 @@ bool usable_pose(const XrPosef& p) {
         if (!std::isfinite(x)) return false;
     const float n2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6];
     return n2 > 0.25f && n2 < 2.25f;
+}
+
+const char* result_name(XrResult r) {
+    switch (r) {
+#define INTENTBODY_RESULT_CASE(name, value) \
+    case name: return #name;
+        XR_LIST_ENUM_XrResult(INTENTBODY_RESULT_CASE)
+#undef INTENTBODY_RESULT_CASE
+        default: return "an unknown XrResult";
+    }
+}
+
+void note_call_result(std::atomic<XrResult>& failing, LogLimiter& site, const char* call, XrResult r, const char* meanwhile) {
+    const XrResult now = XR_FAILED(r) ? r : XR_SUCCESS;
+    if (failing.load(std::memory_order_relaxed) == now) return;
+    const XrResult before = failing.exchange(now, std::memory_order_relaxed);
+    if (before == now) return;  // another thread said it
+    if (XR_FAILED(now)) IB_LOG_LIMITED(site, LogLevel::Warn, "%s: the runtime returns %s; %s", call, result_name(now), meanwhile);
+    else IB_LOG_LIMITED(site, LogLevel::Info, "%s succeeds again (it returned %s)", call, result_name(before));
 }
 
 namespace {
@@ -62,14 +83,39 @@ bool usable(const XrSpaceLocation& loc) {
 }
 
 // Writes the located pose into `out` when usable; otherwise leaves the last good pose there.
-bool locate(InstanceState& inst, XrSpace space, XrSpace base, XrTime time, Pose* out) {
+// `loc` receives the runtime's answer (flags 0 when the call failed), `out_result` its result.
+bool locate(InstanceState& inst, XrSpace space, XrSpace base, XrTime time, Pose* out, XrSpaceLocation* loc_out = nullptr,
+            XrResult* out_result = nullptr) {
     if (space == XR_NULL_HANDLE) return false;
-    XrSpaceLocation loc{XR_TYPE_SPACE_LOCATION};
-    if (XR_FAILED(inst.next.xrLocateSpace(space, base, time, &loc)) || !usable(loc)) return false;
+    XrSpaceLocation own{XR_TYPE_SPACE_LOCATION};
+    XrSpaceLocation& loc = loc_out ? *loc_out : own;
+    const XrResult r = inst.next.xrLocateSpace(space, base, time, &loc);
+    if (out_result) *out_result = r;
+    if (XR_FAILED(r)) loc.locationFlags = 0;
+    if (XR_FAILED(r) || !usable(loc)) return false;
     const XrPosef& p = loc.pose;
     out->position = Eigen::Vector3f(p.position.x, p.position.y, p.position.z);
     out->orientation = Eigen::Quaternionf(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z).normalized();
     return true;
+}
+
+// The head decides whether there is a body: a change of its tracking is logged, with the
+// runtime's reason, once each way (a runtime that flaps is quiet after a few). Under `sampling`.
+void note_head(SessionState& s, bool tracked, XrResult r, XrSpaceLocationFlags flags) {
+    static LogLimiter head_log(8);
+    if (tracked != s.head_lost) return;
+    s.head_lost = !tracked;
+    if (tracked)
+        IB_LOG_LIMITED(head_log, LogLevel::Info, "head tracked again (VIEW location flags 0x%x): bodies are active again",
+                       unsigned(flags));
+    else if (XR_FAILED(r))
+        IB_LOG_LIMITED(head_log, LogLevel::Warn, "head not tracked: xrLocateSpace of VIEW returns %s; bodies are inactive until it is tracked again",
+                       result_name(r));
+    else
+        IB_LOG_LIMITED(head_log, LogLevel::Warn,
+                       "head not tracked: the runtime flags VIEW 0x%x (the layer needs ORIENTATION_VALID and POSITION_VALID "
+                       "and a finite pose); bodies are inactive until it is tracked again",
+                       unsigned(flags));
 }
 
 }  // namespace
@@ -171,7 +217,10 @@ void sample_tracking(SessionState& s, XrTime time) {
     TrackingSample out = s.last_good;
     out.t = static_cast<double>(time) * 1e-9;
     out.flags = 0;
-    if (locate(inst, s.view_space, s.base_space, time, &out.head)) out.flags |= kHeadValid;
+    XrSpaceLocation head{XR_TYPE_SPACE_LOCATION};
+    XrResult head_result = XR_SUCCESS;
+    if (locate(inst, s.view_space, s.base_space, time, &out.head, &head, &head_result)) out.flags |= kHeadValid;
+    if (s.view_space != XR_NULL_HANDLE) note_head(s, out.flags & kHeadValid, head_result, head.locationFlags);
     if (locate(inst, s.left_space.load(std::memory_order_acquire), s.base_space, time, &out.left)) out.flags |= kLeftValid;
     if (locate(inst, s.right_space.load(std::memory_order_acquire), s.base_space, time, &out.right)) out.flags |= kRightValid;
     s.last_good = out;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "estimator/tracking.h"
+#include "layer/log.h"
 #include "layer/tracking_buffer.h"
 
 namespace intentbody::layer {
@@ -41,7 +42,13 @@ struct SessionState {
     std::atomic<bool> frame_clock{false};
     std::atomic<bool> said_locate_clock{false};  // the log line saying so, once
 
+    // Faults of the runtime on the per-frame path, each logged when it starts and when it ends, not
+    // every frame: the app's xrWaitFrame or xrSyncActions failing (the failing result; XR_SUCCESS =
+    // none).
+    std::atomic<XrResult> wait_failing{XR_SUCCESS}, sync_failing{XR_SUCCESS};
+
     std::atomic<bool> sampling{false};  // guards the single-producer side of `buffer`
+    bool head_lost = false;             // the latest sample had no head; only under `sampling`
     TrackingSample last_good;          // poses kept when a locate comes back invalid
     TrackingBuffer buffer;             // single producer: the app thread
     std::unique_ptr<Recorder> recorder;
@@ -61,6 +68,15 @@ void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_
 // A pose the layer can use: every component finite and a quaternion of norm 0.5-1.5 (runtimes
 // may flag NaN, inf or zero-quaternion poses valid).
 bool usable_pose(const XrPosef& p);
+
+// "XR_ERROR_SESSION_LOST" for XR_ERROR_SESSION_LOST; "an unknown XrResult" for a value the headers
+// do not name.
+const char* result_name(XrResult r);
+
+// The result of a runtime call on a session's per-frame path (`failing`: the session's record of
+// that call): logs once when the call starts failing (or fails differently), saying what the
+// layer does `meanwhile`, and once when it succeeds again. One relaxed load when nothing changed.
+void note_call_result(std::atomic<XrResult>& failing, LogLimiter& site, const char* call, XrResult r, const char* meanwhile);
 
 // Locates head and hands at `time` and pushes one sample (at most one per distinct time).
 // App thread only; no allocation.
