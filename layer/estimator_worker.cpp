@@ -268,6 +268,12 @@ void EstimatorWorker::run() {
             for (; cursor < n; ++cursor) {
                 TrackingSample s;
                 if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
+                if (s.t < last_input_t_.load(std::memory_order_relaxed)) {
+                    // The layer's input went back in time: the runtime's clock restarted (frame.cpp).
+                    // The estimator starts over on the new clock; the frames of the old one go.
+                    est->reset();
+                    published_.write(Published{}, frames_.load(std::memory_order_relaxed));
+                }
                 last_flags_.store(s.flags, std::memory_order_relaxed);
                 last_input_t_.store(s.t, std::memory_order_relaxed);
                 if (est->push(s, &frame) && to_snapshot(frame, &snap)) publish(snap, s.flags);

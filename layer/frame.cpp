@@ -17,7 +17,36 @@ constexpr uint64_t kSelfAttachAfterFrames = 60;
 // An app that has not synced for this many frames is taken not to sync; the layer syncs its set.
 constexpr uint64_t kSelfSyncAfterFrames = 3;
 
+// A display time this far behind the previous one is a new clock, not jitter or a stale frame.
+constexpr XrTime kClockRestartBackNs = 100'000'000;
+
 std::atomic<int> g_without_frame_clock{0};
+
+// The runtime's clock, frame to frame. One that stands still (or steps back a little) gives no new
+// samples until it advances (one sample per distinct time): the body holds, as the runtime's poses
+// at that time do. One that goes back further is a new clock: the next sample starts it and the
+// estimator restarts on it (it takes time in order), instead of the body waiting for the old
+// clock's time to come round again. Each logged once per episode.
+void note_display_time(SessionState& s, XrTime previous, XrTime now) {
+    static LogLimiter clock_log(8);
+    if (now > previous) {
+        if (const uint32_t n = s.clock_stalled_frames.exchange(0, std::memory_order_relaxed))
+            IB_LOG_LIMITED(clock_log, LogLevel::Info, "xrWaitFrame: the display time advances again after %u frames", unsigned(n));
+        return;
+    }
+    if (previous - now > kClockRestartBackNs) {
+        s.clock_stalled_frames.store(0, std::memory_order_relaxed);
+        s.clock_restart.store(true, std::memory_order_relaxed);
+        IB_LOG_LIMITED(clock_log, LogLevel::Warn,
+                       "xrWaitFrame: the display time went back %.3f s; head and hands are tracked on the new clock (the body restarts)",
+                       double(previous - now) * 1e-9);
+        return;
+    }
+    if (s.clock_stalled_frames.fetch_add(1, std::memory_order_relaxed) == 0)
+        IB_LOG_LIMITED(clock_log, LogLevel::Warn,
+                       "xrWaitFrame: the display time does not advance (%.3f ms back); no new head or hand samples until it does",
+                       double(previous - now) * 1e-6);
+}
 
 }  // namespace
 
@@ -44,7 +73,8 @@ XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* 
         const uint64_t frames = s->frames.fetch_add(1, std::memory_order_relaxed) + 1;
         // Headless runtimes may report time 0: keep the last good time then.
         if (state->predictedDisplayTime > 0) {
-            s->predicted_time.store(state->predictedDisplayTime, std::memory_order_relaxed);
+            const XrTime previous = s->predicted_time.exchange(state->predictedDisplayTime, std::memory_order_relaxed);
+            if (previous > 0) note_display_time(*s, previous, state->predictedDisplayTime);
             note_frame_clock(*s);
         }
         if (!s->attached.load(std::memory_order_relaxed) && frames >= kSelfAttachAfterFrames) attach_layer_set_alone(*s);

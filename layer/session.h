@@ -44,8 +44,10 @@ struct SessionState {
 
     // Faults of the runtime on the per-frame path, each logged when it starts and when it ends, not
     // every frame: the app's xrWaitFrame or xrSyncActions failing (the failing result; XR_SUCCESS =
-    // none).
+    // none), the display time standing still (frames so far; 0 = it advances) or going back.
     std::atomic<XrResult> wait_failing{XR_SUCCESS}, sync_failing{XR_SUCCESS};
+    std::atomic<uint32_t> clock_stalled_frames{0};
+    std::atomic<bool> clock_restart{false};  // the display time went back: the next sample starts the new clock
 
     std::atomic<bool> sampling{false};  // guards the single-producer side of `buffer`
     bool head_lost = false;             // the latest sample had no head; only under `sampling`
@@ -78,8 +80,8 @@ const char* result_name(XrResult r);
 // layer does `meanwhile`, and once when it succeeds again. One relaxed load when nothing changed.
 void note_call_result(std::atomic<XrResult>& failing, LogLimiter& site, const char* call, XrResult r, const char* meanwhile);
 
-// Locates head and hands at `time` and pushes one sample (at most one per distinct time).
-// App thread only; no allocation.
+// Locates head and hands at `time` and pushes one sample (at most one per distinct time; after a
+// clock restart, the first of the new clock). App thread only; no allocation.
 void sample_tracking(SessionState& s, XrTime time);
 
 // Frame clocks (frame.cpp): xrWaitFrame gave `s` a display time; and the live sessions without one
