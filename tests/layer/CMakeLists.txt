@@ -28,7 +28,7 @@ intentbody_add_test(layer_hot_path_tests
   LIBS IntentBody::estimator IntentBody::training IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(layer_hot_path_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
 
-# Through the real loader, in process: body tracking, its allocations.
+# Through the real loader, in process: body tracking, its allocations, runtime faults.
 function(layer_through_loader target)
   add_dependencies(${target} XrApiLayer_intentbody intentbody_mock_runtime)
 endfunction()
@@ -40,6 +40,11 @@ intentbody_add_test(layer_loader_alloc_tests
   SOURCES loader_alloc_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
   LIBS intentbody_test_xr_app ${CMAKE_DL_LIBS})
 layer_through_loader(layer_loader_alloc_tests)
+# Through the real loader, in process: the mock runtime failing on command (config "faults").
+intentbody_add_test(layer_fault_tests
+  SOURCES fault_test.cpp
+  LIBS intentbody_test_xr_app)
+layer_through_loader(layer_fault_tests)
 
 # Through the real loader, as child processes: the test app, hello_xr, app patterns.
 foreach(t layer_app hello_xr app_patterns)
