@@ -209,7 +209,8 @@ void sample_tracking(SessionState& s, XrTime time) {
     // One producer at a time: apps may call xrSyncActions and xrWaitFrame from different threads.
     // last_sample_time and last_good are only touched while holding the flag.
     if (s.sampling.exchange(true, std::memory_order_acquire)) return;
-    if (s.clock_restart.exchange(false, std::memory_order_relaxed)) s.last_sample_time = 0;  // the new clock's first
+    if (s.clock_restart.load(std::memory_order_relaxed) && s.clock_restart.exchange(false, std::memory_order_relaxed))
+        s.last_sample_time = 0;  // the display time went back (frame.cpp): this is the new clock's first sample
     if (time <= s.last_sample_time) {  // already sampled, or older than a sample another thread took
         s.sampling.store(false, std::memory_order_release);
         return;

@@ -68,6 +68,7 @@ struct Frame {
     int number = 0;  // the mock's frame number (its instance's xrWaitFrame calls so far)
     XrTime time = 0;
     XrResult wait = XR_SUCCESS, sync = XR_SUCCESS, view = XR_SUCCESS, fb = XR_SUCCESS, htc = XR_SUCCESS;
+    XrResult fb_skeleton = XR_SUCCESS, htc_skeleton = XR_SUCCESS;  // htc: once a generation was returned
     XrSpaceLocationFlags view_flags = 0;
     bool fb_active = false, htc_active = false;
     bool fb_flags_consistent = true;  // every joint flagged kValid when active, 0 when not
@@ -93,7 +94,16 @@ protected:
         return create_trackers();
     }
 
+    // Whatever the fault: no line per frame in the layer's log (a 0.67 s fault is 60 frames).
+    void TearDown() override {
+        if (!log_path_.empty()) {
+            EXPECT_LT(log_lines(""), 20) << layer_log();
+        }
+        LoaderTest::TearDown();
+    }
+
     ::testing::AssertionResult create_trackers() {
+        generation_ = 0;
         XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
         ci.bodyJointSet = XR_BODY_JOINT_SET_DEFAULT_FB;
         XrBodyTrackerCreateInfoHTC hci{XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC};
@@ -114,6 +124,8 @@ protected:
         std::vector<Frame> out;
         Guarded<XrBodyJointLocationFB> fb_joints(XR_BODY_JOINT_COUNT_FB);
         Guarded<XrBodyJointLocationHTC> htc_joints(XR_BODY_JOINT_COUNT_HTC);
+        Guarded<XrBodySkeletonJointFB> fb_skeleton(XR_BODY_JOINT_COUNT_FB);
+        Guarded<XrBodySkeletonJointHTC> htc_skeleton(XR_BODY_JOINT_COUNT_HTC);
         for (int i = 0; i < frames; ++i) {
             Frame fr;
             fr.number = first + i;
@@ -168,7 +180,26 @@ protected:
             } else if (!htc_joints.untouched()) {
                 fr.untouched_on_failure = false;
             }
-            fr.guards_intact = fb_joints.guards_intact() && htc_joints.guards_intact();
+            if (XR_SUCCEEDED(fr.htc)) generation_ = hl.skeletonGenerationId;
+
+            // The skeletons: FB's needs no runtime call, HTC's places the T-pose where the body is
+            // now (a locate down to the runtime).
+            fb_skeleton.refill();
+            XrBodySkeletonFB fsk{XR_TYPE_BODY_SKELETON_FB};
+            fsk.jointCount = XR_BODY_JOINT_COUNT_FB;
+            fsk.joints = fb_skeleton.data();
+            fr.fb_skeleton = f.skeleton_fb(fb_, &fsk);
+            if (XR_FAILED(fr.fb_skeleton) && !fb_skeleton.untouched()) fr.untouched_on_failure = false;
+            if (generation_) {
+                htc_skeleton.refill();
+                XrBodySkeletonHTC hsk{XR_TYPE_BODY_SKELETON_HTC};
+                hsk.jointCount = XR_BODY_JOINT_COUNT_HTC;
+                hsk.joints = htc_skeleton.data();
+                fr.htc_skeleton = f.skeleton_htc(htc_, app.local, generation_, &hsk);
+                if (XR_FAILED(fr.htc_skeleton) && !htc_skeleton.untouched()) fr.untouched_on_failure = false;
+            }
+            fr.guards_intact = fb_joints.guards_intact() && htc_joints.guards_intact() && fb_skeleton.guards_intact() &&
+                               htc_skeleton.guards_intact();
 
             if (XR_SUCCEEDED(begun)) {
                 XrFrameEndInfo fe{XR_TYPE_FRAME_END_INFO};
@@ -198,6 +229,7 @@ protected:
 
     XrBodyTrackerFB fb_ = XR_NULL_HANDLE;
     XrBodyTrackerHTC htc_ = XR_NULL_HANDLE;
+    uint32_t generation_ = 0;  // the latest skeletonGenerationId xrLocateBodyJointsHTC returned
     std::string log_path_;
 };
 
@@ -211,6 +243,8 @@ void expect_every_frame_sound(const std::vector<Frame>& frames) {
         EXPECT_TRUE(fr.untouched_on_failure) << "frame " << fr.number;
         EXPECT_TRUE(locate_result_allowed(fr.fb)) << "frame " << fr.number << ": " << fr.fb;
         EXPECT_TRUE(locate_result_allowed(fr.htc)) << "frame " << fr.number << ": " << fr.htc;
+        EXPECT_TRUE(locate_result_allowed(fr.fb_skeleton)) << "frame " << fr.number << ": " << fr.fb_skeleton;
+        EXPECT_TRUE(locate_result_allowed(fr.htc_skeleton)) << "frame " << fr.number << ": " << fr.htc_skeleton;
         EXPECT_TRUE(fr.fb_flags_consistent) << "frame " << fr.number;
     }
 }
@@ -271,6 +305,8 @@ TEST_F(Faults, LocateSpaceFailing) {
         EXPECT_EQ(fr.view, want) << "frame " << fr.number;
         EXPECT_EQ(fr.fb, want) << "frame " << fr.number;
         EXPECT_EQ(fr.htc, want) << "frame " << fr.number;
+        EXPECT_EQ(fr.htc_skeleton, want) << "frame " << fr.number;
+        EXPECT_EQ(fr.fb_skeleton, XR_SUCCESS) << "frame " << fr.number;
     }
     expect_back_within(frames, kFrom + kFrames);
     EXPECT_EQ(log_lines("head not tracked: xrLocateSpace of VIEW returns XR_ERROR_RUNTIME_FAILURE"), 1) << layer_log();
@@ -411,6 +447,7 @@ TEST_F(Faults, SessionLossPending) {
         EXPECT_EQ(fr.view, XR_ERROR_SESSION_LOST) << "frame " << fr.number;
         EXPECT_EQ(fr.fb, XR_ERROR_SESSION_LOST) << "frame " << fr.number;
         EXPECT_EQ(fr.htc, XR_ERROR_SESSION_LOST) << "frame " << fr.number;
+        EXPECT_EQ(fr.htc_skeleton, XR_ERROR_SESSION_LOST) << "frame " << fr.number;
     }
     EXPECT_TRUE(pending_seen);
     // The app does what the spec asks: destroys the session (its trackers first) and makes a new
@@ -441,6 +478,7 @@ TEST_F(Faults, InstanceLost) {
         EXPECT_EQ(fr.view, XR_ERROR_INSTANCE_LOST) << "frame " << fr.number;
         EXPECT_EQ(fr.fb, XR_ERROR_INSTANCE_LOST) << "frame " << fr.number;
         EXPECT_EQ(fr.htc, XR_ERROR_INSTANCE_LOST) << "frame " << fr.number;
+        EXPECT_EQ(fr.htc_skeleton, XR_ERROR_INSTANCE_LOST) << "frame " << fr.number;
     }
     EXPECT_EQ(log_lines("xrWaitFrame: the runtime returns XR_ERROR_INSTANCE_LOST"), 1) << layer_log();
     // The app destroys everything and starts over (the runtime is back: no fault this time).
