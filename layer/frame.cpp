@@ -67,8 +67,7 @@ XrResult XRAPI_CALL layer_xrWaitFrame(XrSession session, const XrFrameWaitInfo* 
         const XrResult res = inst->next.xrWaitFrame(session, info, state);
         if (!s) return res;
         static LogLimiter wait_log(8);
-        note_call_result(s->wait_failing, wait_log, "xrWaitFrame", res,
-                         "no head or hand samples until it succeeds (bodies go inactive)");
+        note_call_result(s->wait_failing, wait_log, "xrWaitFrame", res, "no head or hand samples until it succeeds");
         if (XR_FAILED(res) || !state) return res;
         const uint64_t frames = s->frames.fetch_add(1, std::memory_order_relaxed) + 1;
         // Headless runtimes may report time 0: keep the last good time then.

@@ -83,7 +83,7 @@ bool usable(const XrSpaceLocation& loc) {
 }
 
 // Writes the located pose into `out` when usable; otherwise leaves the last good pose there.
-// `loc` receives the runtime's answer (flags 0 when the call failed), `out_result` its result.
+// `loc_out` receives the runtime's answer (flags 0 when the call failed), `out_result` its result.
 bool locate(InstanceState& inst, XrSpace space, XrSpace base, XrTime time, Pose* out, XrSpaceLocation* loc_out = nullptr,
             XrResult* out_result = nullptr) {
     if (space == XR_NULL_HANDLE) return false;
