@@ -187,7 +187,12 @@ bool EstimatorWorker::locate(double t, AvatarPose* out) const {
     out->time = (t >= a.t && t <= represented) ? t : represented;
     out->frame_time = b.t;
     out->confidence = confidence;
-    out->active = (flags & kHeadValid) && t - last_input < opt_.stale_after_s;
+    // The newest input counts too, not only what the worker has read: a head lost a moment ago
+    // makes the body inactive at once, also while the worker is behind (a busy machine). A newest
+    // sample overwritten while it was read leaves the decision to the read input.
+    TrackingSample newest;
+    const bool head_now = !input_.latest(&newest) || (newest.flags & kHeadValid);
+    out->active = (flags & kHeadValid) && head_now && t - last_input < opt_.stale_after_s;
     if (!out->active) out->confidence = 0.f;
     return true;
 }

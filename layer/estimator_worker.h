@@ -58,7 +58,7 @@ struct BodyRig {
 
 // The avatar at one requested time (world = the session's base space).
 struct AvatarPose {
-    bool active = false;       // a frame exists, head tracking is valid and input is recent
+    bool active = false;       // a frame exists, head tracking is valid (in the input read and the newest) and input is recent
     float confidence = 0.f;    // [0, 1]
     double time = 0.0;         // the time the pose represents (requested time unless clamped)
     double frame_time = 0.0;   // time of the newest estimator frame

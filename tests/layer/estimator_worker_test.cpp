@@ -1,6 +1,7 @@
 // The estimator worker: loads a model off the app thread, consumes the tracking buffer, publishes
 // frames, and locate() interpolates / extrapolates (clamped) without allocating; missing or corrupt
-// models leave it inactive; lost head tracking makes the body inactive; smoothing smooths.
+// models leave it inactive; lost head tracking makes the body inactive (at once); input that goes
+// back in time restarts it; smoothing smooths.
 #include "layer/estimator_worker.h"
 
 #include <gtest/gtest.h>
@@ -178,6 +179,39 @@ TEST(EstimatorWorker, LostHeadTrackingMakesTheBodyInactive) {
     EXPECT_TRUE(p.active);
     ASSERT_TRUE(w.locate(5.0, &p));
     EXPECT_FALSE(p.active);
+}
+
+TEST(EstimatorWorker, HeadLostInTheNewestInputIsInactiveBeforeTheWorkerReadsIt) {
+    // A busy machine: the worker is behind the app. The app's next locate already says inactive.
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    feed_paced(buf, w, 0.0, 0.5);
+    TrackingSample lost = seated_sample(0.52);
+    lost.flags = kLeftValid | kRightValid;
+    buf.push(lost);
+    AvatarPose p;
+    ASSERT_TRUE(w.locate(0.52, &p));  // at once, without waiting for the worker
+    EXPECT_FALSE(p.active);
+    EXPECT_EQ(p.confidence, 0.f);
+    buf.push(seated_sample(0.53));
+    ASSERT_TRUE(w.wait_until_idle(10.0));
+    ASSERT_TRUE(w.locate(0.53, &p));
+    EXPECT_TRUE(p.active);
+}
+
+TEST(EstimatorWorker, InputThatGoesBackInTimeRestartsTheBody) {
+    // The runtime's clock went back 1 s (the layer's frame.cpp then samples on the new clock): the
+    // body follows the new clock instead of holding the old clock's last frame.
+    TrackingBuffer buf;
+    EstimatorWorker w(buf, random_model_options());
+    feed_paced(buf, w, 0.0, 2.0);
+    feed_paced(buf, w, 1.0, 1.5);
+    AvatarPose p;
+    ASSERT_TRUE(w.locate(1.49, &p));
+    EXPECT_TRUE(p.active);
+    EXPECT_LT(p.frame_time, 1.5);
+    EXPECT_NEAR(p.time, 1.49, 0.05);
+    EXPECT_TRUE(finite_pose(p));
 }
 
 TEST(EstimatorWorker, SkipsToTheNewestInputWhenBehind) {
