@@ -229,7 +229,12 @@ bool EstimatorWorker::locate(double t, AvatarPose* out) const {
     out->time = (t >= a.t && t <= represented) ? t : represented;
     out->frame_time = b.t;
     out->confidence = confidence;
-    out->active = (flags & kHeadValid) && t - last_input < opt_.stale_after_s;
+    // The newest input counts too, not only what the worker has read: a head lost a moment ago
+    // makes the body inactive at once, also while the worker is behind (a busy machine). A newest
+    // sample overwritten while it was read leaves the decision to the read input.
+    TrackingSample newest;
+    const bool head_now = !input_.latest(&newest) || (newest.flags & kHeadValid);
+    out->active = (flags & kHeadValid) && head_now && t - last_input < opt_.stale_after_s;
     if (!out->active) out->confidence = 0.f;
     return true;
 }
@@ -319,6 +324,12 @@ void EstimatorWorker::run() {
             for (; cursor < n; ++cursor) {
                 TrackingSample s;
                 if (!input_.read(cursor, &s)) continue;  // overwritten meanwhile: skip it
+                if (s.t < last_input_t_.load(std::memory_order_relaxed)) {
+                    // The layer's input went back in time: the runtime's clock restarted (frame.cpp).
+                    // The estimator starts over on the new clock; the frames of the old one go.
+                    est->reset();
+                    published_.write(Published{}, frames_.load(std::memory_order_relaxed));
+                }
                 last_flags_.store(s.flags, std::memory_order_relaxed);
                 last_input_t_.store(s.t, std::memory_order_relaxed);
                 const bool produced = automode ? automode->push(s, &frame) : fixed->push(s, &frame);

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "estimator/tracking.h"
+#include "layer/log.h"
 #include "layer/tracking_buffer.h"
 
 namespace intentbody::layer {
@@ -41,7 +42,15 @@ struct SessionState {
     std::atomic<bool> frame_clock{false};
     std::atomic<bool> said_locate_clock{false};  // the log line saying so, once
 
+    // Faults of the runtime on the per-frame path, each logged when it starts and when it ends, not
+    // every frame: the app's xrWaitFrame or xrSyncActions failing (the failing result; XR_SUCCESS =
+    // none), the display time standing still (frames so far; 0 = it advances) or going back.
+    std::atomic<XrResult> wait_failing{XR_SUCCESS}, sync_failing{XR_SUCCESS};
+    std::atomic<uint32_t> clock_stalled_frames{0};
+    std::atomic<bool> clock_restart{false};  // the display time went back: the next sample starts the new clock
+
     std::atomic<bool> sampling{false};  // guards the single-producer side of `buffer`
+    bool head_lost = false;             // the latest sample had no head; only under `sampling`
     TrackingSample last_good;          // poses kept when a locate comes back invalid
     TrackingBuffer buffer;             // single producer: the app thread
     std::unique_ptr<Recorder> recorder;
@@ -62,8 +71,17 @@ void destroy_session_state(InstanceState& inst, XrSession session, bool destroy_
 // may flag NaN, inf or zero-quaternion poses valid).
 bool usable_pose(const XrPosef& p);
 
-// Locates head and hands at `time` and pushes one sample (at most one per distinct time).
-// App thread only; no allocation.
+// "XR_ERROR_SESSION_LOST" for XR_ERROR_SESSION_LOST; "an unknown XrResult" for a value the headers
+// do not name.
+const char* result_name(XrResult r);
+
+// The result of a runtime call on a session's per-frame path (`failing`: the session's record of
+// that call): logs once when the call starts failing (or fails differently), saying what the
+// layer does `meanwhile`, and once when it succeeds again. One relaxed load when nothing changed.
+void note_call_result(std::atomic<XrResult>& failing, LogLimiter& site, const char* call, XrResult r, const char* meanwhile);
+
+// Locates head and hands at `time` and pushes one sample (at most one per distinct time; after a
+// clock restart, the first of the new clock). App thread only; no allocation.
 void sample_tracking(SessionState& s, XrTime time);
 
 // Frame clocks (frame.cpp): xrWaitFrame gave `s` a display time; and the live sessions without one
