@@ -327,7 +327,8 @@ void EstimatorWorker::run() {
                 if (s.t < last_input_t_.load(std::memory_order_relaxed)) {
                     // The layer's input went back in time: the runtime's clock restarted (frame.cpp).
                     // The estimator starts over on the new clock; the frames of the old one go.
-                    est->reset();
+                    if (automode) automode->reset();
+                    else fixed->reset();
                     published_.write(Published{}, frames_.load(std::memory_order_relaxed));
                 }
                 last_flags_.store(s.flags, std::memory_order_relaxed);
