@@ -21,7 +21,11 @@ else()
   set(INTENTBODY_ARCH_DEFAULT "")
 endif()
 set(INTENTBODY_ARCH "${INTENTBODY_ARCH_DEFAULT}" CACHE STRING "-march= of every binary (x86-64-v2, native, or empty)")
-option(INTENTBODY_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+# Sanitizers (scripts/sanitize): "address" = AddressSanitizer (with LeakSanitizer) and UBSan,
+# "thread" = ThreadSanitizer; "" or OFF = none. ON still means "address" (the option's old form).
+# The two cannot share a build: both replace the allocator and the thread start-up.
+set(INTENTBODY_SANITIZE "" CACHE STRING "Sanitizer build: \"\" (none), address (ASan + UBSan) or thread (TSan)")
+set_property(CACHE INTENTBODY_SANITIZE PROPERTY STRINGS "" address thread)
 # Only the estimator library and the layer: no tools, tests or benchmarks (scripts/check-windows).
 option(INTENTBODY_LIBRARIES_ONLY "Build only the estimator library and the layer" OFF)
 option(INTENTBODY_WERROR "Treat compiler warnings in the project's code as errors (CI)" OFF)
@@ -45,9 +49,23 @@ else()
     add_compile_options(-march=${INTENTBODY_ARCH})
   endif()
 endif()
-if(INTENTBODY_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+if(INTENTBODY_SANITIZE STREQUAL "ON" OR INTENTBODY_SANITIZE STREQUAL "address")
+  # -fno-sanitize-recover: a UBSan report aborts the process (UBSan's default is to print and
+  # carry on), so it fails the test that triggered it instead of scrolling past in its log.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  set(INTENTBODY_SANITIZER address)
+elseif(INTENTBODY_SANITIZE STREQUAL "thread")
+  # -Wno-tsan: GCC warns that TSan does not model std::atomic_thread_fence. The only fences are
+  # in layer/seqlock.h, where every word they order is itself an atomic, so TSan sees no race
+  # there with or without the fence; the warning would otherwise fail an INTENTBODY_WERROR build.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
+  add_link_options(-fsanitize=thread)
+  set(INTENTBODY_SANITIZER thread)
+elseif(INTENTBODY_SANITIZE)
+  message(FATAL_ERROR "INTENTBODY_SANITIZE must be empty, address or thread (is '${INTENTBODY_SANITIZE}')")
+else()
+  set(INTENTBODY_SANITIZER "")
 endif()
 
 if(INTENTBODY_DEPS_INCLUDE_DIR)
