@@ -42,12 +42,10 @@ EstimatorWorker* ensure_worker(SessionState& s) {
 void create_session_body(SessionState& s) { s.body_tracking = std::make_unique<SessionBody>(); }
 
 void destroy_session_body(SessionState& s) {
-    // Trackers are children of the session: they die with it.
-    std::vector<uint64_t> ids;
-    g_trackers.for_each([&](BodyTracker* t) {
-        if (t->session == &s) ids.push_back(t->id);
-    });
-    for (uint64_t id : ids) delete g_trackers.erase(id);
+    // Trackers are children of the session: they die with it. Picked under the registry's lock,
+    // not by for_each: another thread may be destroying a tracker of another session meanwhile, and
+    // for_each would read that tracker's session as it is freed.
+    for (BodyTracker* t : g_trackers.erase_if([&](const BodyTracker* t) { return t->session == &s; })) delete t;
     s.body_tracking.reset();
 }
 

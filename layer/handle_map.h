@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
+#include <vector>
 
 namespace intentbody::layer {
 
@@ -36,6 +37,23 @@ public:
         }
         return nullptr;
     }
+    // Removes every entry whose value satisfies `pred` and returns their values. `pred` runs under
+    // the lock, so it may read any value still in the map: a value is freed by whoever erase()
+    // returned it to, which waits for the lock (for_each gives no such guarantee).
+    template <typename P>
+    std::vector<T*> erase_if(P&& pred) {
+        std::vector<T*> out;
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (auto& e : entries_) {
+            T* v = e.value.load(std::memory_order_relaxed);
+            if (v && pred(static_cast<const T*>(v))) {
+                e.value.store(nullptr, std::memory_order_release);
+                e.key.store(0, std::memory_order_relaxed);
+                out.push_back(v);
+            }
+        }
+        return out;
+    }
     T* find(Handle h) const {
         const uint64_t k = to_key(h);
         if (k == 0) return nullptr;
@@ -45,6 +63,8 @@ public:
         }
         return nullptr;
     }
+    // Lock-free: a value another thread erases meanwhile may be passed to `f` as it is freed, so
+    // `f` may read only values whose erasure the caller excludes (the OpenXR rule for its handles).
     template <typename F>
     void for_each(F&& f) const {
         for (const auto& e : entries_)
