@@ -36,6 +36,9 @@ void layer_grip_bindings(InstanceState& inst, XrActionSuggestedBinding out[2]) {
 // then: suggesting a profile the app did not could make a runtime pick that profile, leaving
 // the app's actions unbound.
 void suggest_common_profiles(InstanceState& inst) {
+    // Under the instance's lock: sessions of one instance may attach on different threads at once,
+    // and the app may suggest bindings meanwhile (app_profiles).
+    std::lock_guard<std::mutex> lock(inst.actions_mutex);
     if (inst.common_profiles_suggested || !inst.app_profiles.empty()) return;
     inst.common_profiles_suggested = true;
     XrActionSuggestedBinding b[2];

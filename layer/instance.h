@@ -3,6 +3,7 @@
 #pragma once
 #include <openxr/openxr.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -29,7 +30,8 @@ struct InstanceState {
     std::vector<std::string> layer_extensions;
     Config config;
 
-    // The layer's tracking actions (created lazily, on first need).
+    // The layer's tracking actions (created lazily, on first need). actions_mutex also guards
+    // app_profiles and common_profiles_suggested.
     std::mutex actions_mutex;
     XrActionSet action_set = XR_NULL_HANDLE;
     XrAction grip_action = XR_NULL_HANDLE;
@@ -38,7 +40,9 @@ struct InstanceState {
     std::set<XrPath> app_profiles;
 
     bool common_profiles_suggested = false;
-    int sessions_created = 0;  // numbers each session's recording file
+    // Numbers each session's recording file. Atomic: the app may create sessions of one instance
+    // on several threads at once (xrCreateSession does not synchronize on the instance).
+    std::atomic<int> sessions_created{0};
 
     HandleMap<XrSession, SessionState> sessions;
 
