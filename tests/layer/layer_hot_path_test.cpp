@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
 #include <thread>
@@ -106,7 +107,11 @@ int g_sync_calls = 0;
 uint32_t g_last_sync_count = 0;
 XrActiveActionSet g_last_sync_sets[8] = {};
 XrActionSet g_refuse_sync_with = XR_NULL_HANDLE;
+// The layer syncs from the app's frame thread (apps that do not sync) and in the app's own
+// xrSyncActions, which may run on another thread (WaitFrameAndSyncActionsOnTwoThreads).
+std::mutex g_sync_mutex;
 XrResult XRAPI_CALL f_sync(XrSession, const XrActionsSyncInfo* info) {
+    std::lock_guard<std::mutex> lock(g_sync_mutex);
     ++g_sync_calls;
     g_last_sync_count = info->countActiveActionSets;
     for (uint32_t i = 0; i < info->countActiveActionSets && i < 8; ++i) g_last_sync_sets[i] = info->activeActionSets[i];

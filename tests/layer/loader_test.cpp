@@ -600,9 +600,12 @@ int thread_count() {
 // That growth is the Khronos loader's (1.0.20): LeakSanitizer finds 1.69 MB leaked in 11000
 // allocations over 1000 cycles, every one allocated inside libopenxr_loader.so.1 during
 // xrCreateInstance, none by the layer or the mock runtime. Under AddressSanitizer (its quarantine
-// keeps freed memory resident) only the threads are checked.
+// keeps freed memory resident) and ThreadSanitizer only the threads are checked.
 TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
     constexpr int kCycles = 1000, kWarmup = 50;
+    // ThreadSanitizer starts a thread of its own with the process's second thread: start one first,
+    // so only the threads the layer starts are counted.
+    std::thread([] {}).join();
     const int threads_before = thread_count();
     long rss_warm = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -619,7 +622,7 @@ TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
     std::printf("%d cycles in %.1f s; resident %ld kB after %d cycles, %ld kB at the end; threads %d before, %d after\n",
                 kCycles, s, rss_warm, kWarmup, rss_end, threads_before, thread_count());
     EXPECT_EQ(thread_count(), threads_before);
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)  // TSan's shadow memory grows too
     EXPECT_LT(rss_end - rss_warm, 4 * 1024) << "resident memory grew by " << (rss_end - rss_warm) << " kB";
 #endif
 }
