@@ -13,13 +13,31 @@ function(intentbody_test_paths target)
     INTENTBODY_SHARED_DIR="${INTENTBODY_SOURCE_DIR}/../shared")
 endfunction()
 
-# One helper adds a GoogleTest target: intentbody_add_test(NAME SOURCES... [LIBS ...])
+# The tests whose code runs on several threads carry the ctest label "threads" (LABELS threads):
+# scripts/sanitize thread runs exactly those under ThreadSanitizer (ctest -L threads) and builds
+# only this target, which depends on every such test executable.
+add_custom_target(intentbody_threads_tests)
+
+# One helper adds a GoogleTest target: intentbody_add_test(NAME SOURCES... [LIBS ...] [LABELS ...])
 function(intentbody_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
   intentbody_test_paths(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # A sanitizer makes every test slower (TSan 5-15 times): more time before ctest gives up.
+  if(INTENTBODY_SANITIZER)
+    set(timeout 900)
+  else()
+    set(timeout 300)
+  endif()
+  set(properties TIMEOUT ${timeout})
+  if(T_LABELS)
+    list(APPEND properties LABELS ${T_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  if("threads" IN_LIST T_LABELS)
+    add_dependencies(intentbody_threads_tests ${name})
+  endif()
 endfunction()
 
 set(INTENTBODY_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support)

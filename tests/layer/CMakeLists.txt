@@ -6,7 +6,8 @@ intentbody_add_test(layer_unit_tests
   SOURCES config_test.cpp recording_test.cpp tracking_buffer_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
           ${INTENTBODY_LAYER_SRC}/config.cpp ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
           ${INTENTBODY_LAYER_SRC}/recorder.cpp
-  LIBS IntentBody::estimator IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
+  LIBS IntentBody::estimator IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS}
+  LABELS threads)  # the tracking buffer's readers, the recorder's thread
 target_compile_definitions(layer_unit_tests PRIVATE
   INTENTBODY_DEFAULT_CONFIG="${INTENTBODY_SOURCE_DIR}/manifest/intentbody.json"
   INTENTBODY_SOURCE_MODELS="${INTENTBODY_SOURCE_DIR}/models")
@@ -19,14 +20,22 @@ intentbody_add_test(layer_worker_tests
   SOURCES estimator_worker_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
           ${INTENTBODY_LAYER_SRC}/estimator_worker.cpp ${INTENTBODY_LAYER_SRC}/joint_map.cpp
           ${INTENTBODY_LAYER_SRC}/log.cpp ${INTENTBODY_LAYER_SRC}/platform.cpp
-  LIBS IntentBody::estimator IntentBody::training IntentBody::xr ${CMAKE_DL_LIBS})
+  LIBS IntentBody::estimator IntentBody::training IntentBody::xr ${CMAKE_DL_LIBS}
+  LABELS threads)  # the worker's thread, locate() from app threads
 
 # The layer's entry points called in process with hand-built loader structs (no loader).
 file(GLOB INTENTBODY_LAYER_ALL_SOURCES CONFIGURE_DEPENDS ${INTENTBODY_LAYER_SRC}/*.cpp)
 intentbody_add_test(layer_hot_path_tests
   SOURCES layer_hot_path_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
-  LIBS IntentBody::estimator IntentBody::training IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS})
+  LIBS IntentBody::estimator IntentBody::training IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS}
+  LABELS threads)  # xrWaitFrame and xrSyncActions on two threads
 target_compile_definitions(layer_hot_path_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
+# The same, four app threads at once for INTENTBODY_STRESS_SECONDS (threads_test.cpp).
+intentbody_add_test(layer_threads_tests
+  SOURCES threads_test.cpp ${INTENTBODY_LAYER_ALL_SOURCES}
+  LIBS IntentBody::estimator IntentBody::training IntentBody::xr intentbody_test_process Threads::Threads ${CMAKE_DL_LIBS}
+  LABELS threads)
+target_compile_definitions(layer_threads_tests PRIVATE INTENTBODY_DEFAULT_CONFIG="")
 
 # Through the real loader, in process: body tracking, its allocations.
 function(layer_through_loader target)
@@ -34,7 +43,8 @@ function(layer_through_loader target)
 endfunction()
 intentbody_add_test(layer_loader_tests
   SOURCES loader_test.cpp
-  LIBS intentbody_test_xr_app)
+  LIBS intentbody_test_xr_app
+  LABELS threads)  # trackers located from two threads, create/destroy churn with workers
 layer_through_loader(layer_loader_tests)
 intentbody_add_test(layer_loader_alloc_tests
   SOURCES loader_alloc_test.cpp ${INTENTBODY_TEST_SUPPORT}/heap_counter.cpp
