@@ -210,6 +210,9 @@ bool sanitized() {
 }
 
 bool installed() {
+    // In a sanitizer build the replacement is not compiled in: "malloc" is then the sanitizer's,
+    // which the comparison below would take for this one.
+    if (sanitized()) return false;
     // What the dynamic linker binds "malloc" to for every object, compared with this definition.
     return reinterpret_cast<void*>(dlsym(RTLD_DEFAULT, "malloc")) == reinterpret_cast<void*>(&malloc);
 }

@@ -83,7 +83,9 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::map<s
     std::vector<std::string> env_strings;
     for (char** e = environ; *e; ++e) {
         const std::string kv = *e;
-        if (!scrubbed(kv.substr(0, kv.find('=')))) env_strings.push_back(kv);
+        const std::string key = kv.substr(0, kv.find('='));
+        // A variable given in `env` replaces the inherited one (with both, getenv finds the first).
+        if (!scrubbed(key) && !env.count(key)) env_strings.push_back(kv);
     }
     for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
     std::vector<char*> envp, args;

@@ -37,6 +37,7 @@ long allocations_per_step(bool with_extras, RotationRep rep, int steps) {
 }
 
 TEST(TrainAlloc, NoAllocationPerFrameWithOrWithoutTheExtraTerms) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     if (!heap_counter::installed()) GTEST_SKIP() << "the counting C allocator is not in use on this platform";
     const long reference = allocations_per_step(false, RotationRep::kAxisAngle, 4);
     for (RotationRep rep : {RotationRep::kAxisAngle, RotationRep::kSixD})
@@ -51,6 +52,7 @@ TEST(TrainAlloc, NoAllocationPerFrameWithOrWithoutTheExtraTerms) {
 }
 
 TEST(TrainAlloc, CounterSeesAnAllocation) {
+    HEAP_COUNTER_SKIP_UNDER_SANITIZERS();
     if (!heap_counter::installed()) GTEST_SKIP() << "the counting C allocator is not in use on this platform";
     heap_counter::Region region;
     Eigen::VectorXf v(1000);
