@@ -8,6 +8,13 @@ target_include_directories(intentbody_test_process PUBLIC ${INTENTBODY_SOURCE_DI
 # The test app run through the real loader, its recording checks and the script harness.
 add_library(intentbody_test_app_harness STATIC app_harness.cpp script_check.cpp)
 target_link_libraries(intentbody_test_app_harness PUBLIC intentbody_test_process IntentBody::estimator)
+# An app the project does not build run under an ASan build gets the ASan runtime preloaded
+# (app_harness.cpp): GCC's own, the one the project's binaries are linked with.
+if(INTENTBODY_SANITIZER STREQUAL "address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE INTENTBODY_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  target_compile_definitions(intentbody_test_app_harness PRIVATE INTENTBODY_ASAN_RUNTIME="${INTENTBODY_ASAN_RUNTIME}")
+endif()
 
 # In-process OpenXR app helpers for the loader tests and their benchmark.
 add_library(intentbody_test_xr_app STATIC xr_app.cpp)

@@ -41,6 +41,18 @@ AppResult run_app(const AppRun& run, const std::string& tag, const std::vector<s
     }
     if (run.disable_layer) env["DISABLE_XR_APILAYER_INTENTBODY_full_body"] = "1";
     for (const auto& [k, v] : run.env) env[k] = v;
+#ifdef INTENTBODY_ASAN_RUNTIME
+    // An app the project does not build (Khronos' hello_xr) is not linked with the ASan runtime,
+    // which must come first in a process for the ASan-built layer to load in it: preloaded. The
+    // app's own leaks and Mesa's are not the project's, so leak checking is off in that process
+    // only (ASan's other checks stay on in the layer there); the layer's allocations are
+    // leak-checked in the in-process tests and in the test app, which the project builds.
+    if (!argv.empty()) {
+        env["LD_PRELOAD"] = INTENTBODY_ASAN_RUNTIME;
+        const char* options = std::getenv("ASAN_OPTIONS");
+        env["ASAN_OPTIONS"] = std::string(options ? options : "") + ":detect_leaks=0";
+    }
+#endif
     std::vector<std::string> args = argv;
     if (args.empty()) {
         args = {b + "/tests/support/intentbody_test_app", "--out", res.dir + "/app.txt"};
