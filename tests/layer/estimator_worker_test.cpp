@@ -442,11 +442,14 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
     EXPECT_LT(spine_rel(after).angularDistance(spine_rel(later)), 1e-3f);
     EXPECT_GT(spine_rel(before).angularDistance(spine_rel(later)), 1e-3f);
 
-    // A bad file (cut short) changes nothing; the body runs on.
+    // A bad file changes nothing; the body runs on. Written beside and renamed over, as
+    // save_adaptation does, so the worker never sees it half-written (an empty file would be a
+    // second bad file, logged again).
     {
-        std::ofstream f(path, std::ios::binary | std::ios::trunc);
+        std::ofstream f(path + ".tmp", std::ios::binary | std::ios::trunc);
         f << "not an adaptation";
     }
+    std::filesystem::rename(path + ".tmp", path);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the worker polls every 20 ms of wall time
     run_for(0.3);
     EXPECT_EQ(w.adaptation_changes(), 1u);
