@@ -13,13 +13,6 @@ EstimatorOptions with_mode(EstimatorOptions o, bool seated) {
     return o;
 }
 
-bool same_skeleton(const Skeleton& a, const Skeleton& b) {
-    if (a.parents != b.parents) return false;
-    for (int j = 0; j < a.size(); ++j)
-        if (!a.offsets[size_t(j)].isApprox(b.offsets[size_t(j)], 1e-5f)) return false;
-    return true;
-}
-
 }  // namespace
 
 void ModeDetector::set_heights(float standing_hmd_m, float seated_hmd_m) {

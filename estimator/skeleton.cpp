@@ -102,4 +102,11 @@ void forward_kinematics(const Skeleton& s, const Eigen::Quaternionf* local, cons
     }
 }
 
+bool same_skeleton(const Skeleton& a, const Skeleton& b) {
+    if (a.size() != b.size()) return false;
+    for (int j = 0; j < a.size(); ++j)
+        if (a.parents[size_t(j)] != b.parents[size_t(j)] || (a.offsets[size_t(j)] - b.offsets[size_t(j)]).norm() > 1e-5f) return false;
+    return true;
+}
+
 }  // namespace intentbody

@@ -45,6 +45,9 @@ void forward_kinematics(const Skeleton& skeleton, const Eigen::Quaternionf* loca
                         const Eigen::Vector3f& root_position, Eigen::Vector3f* out_positions,
                         Eigen::Quaternionf* out_orientations);
 
+// Same joints, parents and rest offsets (each within 1e-5 m).
+bool same_skeleton(const Skeleton& a, const Skeleton& b);
+
 // Rest-pose world positions (all local rotations identity, root at its rest offset).
 std::vector<Eigen::Vector3f> rest_positions(const Skeleton& skeleton);
 

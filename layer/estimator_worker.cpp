@@ -130,13 +130,6 @@ Quaternionf slerp_ext(const Quaternionf& a, Quaternionf b, float alpha) {
     return (Quaternionf(Eigen::AngleAxisf(delta.angle() * alpha, delta.axis())) * a).normalized();
 }
 
-bool same_skeleton(const Skeleton& x, const Skeleton& y) {
-    if (x.size() != y.size()) return false;
-    for (int j = 0; j < x.size(); ++j)
-        if (x.parents[j] != y.parents[j] || (x.offsets[j] - y.offsets[j]).norm() > 1e-5f) return false;
-    return true;
-}
-
 Skeleton initial_skeleton(float user_height_m) {
     const Skeleton& d = default_skeleton();
     return user_height_m > 0.f ? d.scaled_to_height(user_height_m) : d;

@@ -1,6 +1,8 @@
 // The table-driven option parser of cli.h (the reason it is ours and not CLI11 is at the top of cli.h).
 #include "cli.h"
 
+#include <ctime>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -393,6 +395,13 @@ std::string closest(const std::string& word, const std::vector<std::string>& kno
         if (d <= std::max<size_t>(2, c.size() / 3) && d < best_d) best_d = d, best = k;
     }
     return best;
+}
+
+std::string utc_now() {
+    const std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
 }
 
 }  // namespace intentbody::cli

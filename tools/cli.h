@@ -128,6 +128,8 @@ double parse_number(const std::string& value, const std::string& what, double lo
 
 // The closest of `known` to `word` by edit distance (for "did you mean"), "" when none is close.
 std::string closest(const std::string& word, const std::vector<std::string>& known);
+// Now, UTC, as "2026-12-18T10:37:00Z": the date commands write into what they make.
+std::string utc_now();
 
 using CommandFn = int (*)(const Parsed& args);
 

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 
 #include "cli.h"
@@ -38,13 +37,6 @@ const cli::Spec kSpec{
         "  adaptation that does not lower their MPJPE is refused (exit code 3, nothing written).\n",
 };
 
-std::string utc_now() {
-    const std::time_t t = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    return buf;
-}
-
 int run_adapt(const cli::Parsed& args) {
     const std::string model_path = args.text("--model"), data = args.text("--data"), out = args.text("--out"),
                       config = args.text("--config");
@@ -55,7 +47,7 @@ int run_adapt(const cli::Parsed& args) {
     });
     const nlohmann::ordered_json about = {{"model", model_path},
                                           {"data", data},
-                                          {"date", utc_now()},
+                                          {"date", cli::utc_now()},
                                           {"method", "readouts refit (ridge towards the base)"},
                                           {"pose_lambda", r.pose_lambda},
                                           {"root_lambda", r.root_lambda},

@@ -4,7 +4,6 @@
 // (target rotations -> target root steps), see training/train_model.h and docs/training.md.
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -34,13 +33,6 @@ const cli::Spec kSpec{
         "  root translation) on a dataset; the config's fields and defaults are in docs/training.md.\n",
 };
 
-std::string utc_now() {
-    const std::time_t t = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    return buf;
-}
-
 std::string duration(double s) {
     char buf[32];
     const int m = int(s) / 60, sec = int(s) % 60;
@@ -66,7 +58,7 @@ int run_train(const cli::Parsed& args) {
                            {"dataset_clips", clips.size()},
                            {"config_file", config_path},
                            {"seed", cfg.seed},
-                           {"date", utc_now()},
+                           {"date", cli::utc_now()},
                            {"trainer", "intentbody LstmTrainer (truncated BPTT, Adam)"}};
     auto progress = [&](const TrainProgress& p) {
         if (quiet && p.validation_loss < 0) return;

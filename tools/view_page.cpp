@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include "estimator/text_util.h"
@@ -24,13 +23,6 @@ double r4(float v) { return std::round(double(v) * 1e4) / 1e4; }  // 0.1 mm: wha
 [[noreturn]] void bad(const std::string& name, const std::string& field, const std::string& expected,
                       const std::string& found) {
     throw std::runtime_error(name + ": " + field + ": expected " + expected + ", found " + found);
-}
-
-std::string read(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
 }
 
 // Replaces the one `placeholder` of `page` by `text`.
@@ -184,9 +176,9 @@ std::string viewer_dir() {
 
 std::string page_html(const Replay& r) {
     const fs::path dir = viewer_dir();
-    std::string page = read(dir / "viewer.html");
-    fill(page, "@THREE@", read(dir / "three.module.min.js"));
-    fill(page, "@VIEWER@", read(dir / "viewer.js"));
+    std::string page = read_file((dir / "viewer.html").string(), "the viewer page");
+    fill(page, "@THREE@", read_file((dir / "three.module.min.js").string(), "three.js"));
+    fill(page, "@VIEWER@", read_file((dir / "viewer.js").string(), "the viewer script"));
     std::string data = to_json(r);
     for (size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 2)) data.replace(at, 2, "<\\/");
     fill(page, "@DATA@", data);
@@ -261,7 +253,7 @@ void render_png(const std::string& html, const std::string& png, int frame, int 
 std::string dump_dom(const std::string& html, const std::string& hash, int width, int height) {
     const fs::path out = fs::temp_directory_path() / ("intentbody-dom-" + std::to_string(std::random_device{}()) + ".html");
     const int rc = run_chromium(html, hash, "--dump-dom", out.string(), width, height);
-    const std::string dom = read(out);
+    const std::string dom = read_file(out.string(), "Chromium's DOM dump");
     std::error_code ec;
     fs::remove(out, ec);
     if (rc != 0 || dom.empty())
