@@ -46,17 +46,26 @@ const cli::Spec kSpec{
         cli::text("--model", "M.safetensors", "with a recording: also the body the estimator produces from it"),
         cli::choice("--mode", {"seated-intent", "standing-direct"}, "with --model").otherwise("the model's own"),
         cli::number("--height", "M", 0.5, 3.0, "with --model: the user's height in metres, as the layer's config").fallback(1.70),
-        cli::text("--out", "PAGE.html|PICTURE.png|SHEET.svg", "a 3D page, a PNG of one frame of it, or an SVG sheet"),
+        cli::text("--out", "PAGE.html|PICTURE.png|MOVIE.gif|MOVIE.mp4|SHEET.svg",
+                  "a 3D page, a PNG of one frame of it, a GIF or MP4 of a range of it, or an SVG sheet"),
         cli::integer("--frame", "N", 0, 100000000, "with a .png: the frame shown").otherwise("the middle one"),
+        cli::integer("--from", "N", 0, 100000000, "with a .gif or .mp4: the first frame").fallback(0),
+        cli::integer("--to", "N", 0, 100000000, "with a .gif or .mp4: the last frame").otherwise("the last one"),
+        cli::number("--fps", "F", 1, 120, "with a .gif or .mp4: at most F pictures a second (every k-th frame, so it\n"
+                                          "plays in real time)").otherwise("15 for a .gif, 30 for a .mp4"),
+        cli::integer("--width", "W", 64, 3840, "with a .png, .gif or .mp4: the picture's width").otherwise("1280, 640 for a .gif"),
+        cli::integer("--pixels-high", "H", 64, 2160, "with a .png, .gif or .mp4: its height").otherwise("720, 360 for a .gif"),
         cli::integer("--frames", "N", 1, 100, "with a .svg: evenly spaced frames drawn").fallback(8),
     },
     .about = "  --live: the avatars of running apps whose layer config has \"live_view\": true, one stream each,\n"
              "  at the app's rate, on a page served at 127.0.0.1 (printed).\n"
              "  Otherwise shows a motion, a recording (and a model's body) or an evaluation's replay: a 3D page to open in\n"
              "  a browser (orbit, scrub, play; the error per joint for a replay), a PNG of one frame of it\n"
-             "  (headless Chromium), or an SVG sheet of frames, front view above side view.\n",
+             "  (headless Chromium), a GIF or MP4 of a range of frames (Chromium draws, ffmpeg encodes), or an\n"
+             "  SVG sheet of frames, front view above side view.\n",
     .forms = {"view --live [--port N] [--http-port N] [--seconds S]",
               "view --open FILE --out PAGE.html|PICTURE.png|SHEET.svg [--frame N] [--frames N]",
+              "view --open FILE --out MOVIE.gif|MOVIE.mp4 [--from N] [--to N] [--fps F] [--width W] [--pixels-high H]",
               "view --bvh FILE.bvh --out ... ",
               "view --recording REC.csv [--model M.safetensors [--mode MODE] [--height M]] --out ..."},
 };
@@ -216,7 +225,12 @@ int run_view(const cli::Parsed& args) {
     if (rec.empty() && (!model.empty() || !mode.empty())) cli::usage_error("--model and --mode go with a recording");
     if (model.empty() && (!mode.empty() || args.given("--height"))) cli::usage_error("--mode and --height go with --model");
     const bool svg = ends_with(out, ".svg"), png = ends_with(out, ".png"), html = ends_with(out, ".html");
-    if (!svg && !png && !html) cli::usage_error("--out must end in .html, .png or .svg, not " + out);
+    const bool gif = ends_with(out, ".gif"), movie = gif || ends_with(out, ".mp4");
+    if (!svg && !png && !html && !movie) cli::usage_error("--out must end in .html, .png, .gif, .mp4 or .svg, not " + out);
+    for (const char* o : {"--from", "--to", "--fps"})
+        if (!movie && args.given(o)) cli::usage_error(std::string(o) + " goes with a .gif or .mp4");
+    if (!png && !movie && (args.given("--width") || args.given("--pixels-high")))
+        cli::usage_error("--width and --pixels-high go with a .png, .gif or .mp4");
     const view::Replay r = !bvh.empty() ? bvh_replay(bvh)
                            : !rec.empty() ? recording_replay(rec, model, mode, float(args.number("--height")))
                                           : view::from_json(read_file(open, "a replay file"), open);
@@ -225,18 +239,37 @@ int run_view(const cli::Parsed& args) {
         const sheet::Sheet s = replay_sheet(r, int(args.integer("--frames")));
         sheet::write_svg(out, s);
         std::printf("%s: %zu frames of %s\n", out.c_str(), s.frames.size(), source.c_str());
-    } else if (html) {
+        return 0;
+    }
+    if (html) {
         view::write_page(out, r);
         std::printf("%s: %d frames of %s; open it in a browser\n", out.c_str(), r.frames(), source.c_str());
-    } else {
-        const int frame = args.given("--frame") ? std::min(int(args.integer("--frame")), std::max(0, r.frames() - 1)) : r.frames() / 2;
-        const std::string page = (fs::temp_directory_path() / (fs::path(out).stem().string() + "-page.html")).string();
-        view::write_page(page, r);
-        view::render_png(page, out, frame);
-        std::error_code ec;
-        fs::remove(page, ec);
-        std::printf("%s: frame %d of %s\n", out.c_str(), frame, source.c_str());
+        return 0;
     }
+    const int last = std::max(0, r.frames() - 1);
+    const int width = args.given("--width") ? int(args.integer("--width")) : gif ? 640 : 1280;
+    const int height = args.given("--pixels-high") ? int(args.integer("--pixels-high")) : gif ? 360 : 720;
+    const std::string page = (fs::temp_directory_path() / (fs::path(out).stem().string() + "-page.html")).string();
+    view::write_page(page, r);
+    struct RemovePage {
+        std::string path;
+        ~RemovePage() { std::error_code ec; fs::remove(path, ec); }
+    } remove_page{page};
+    if (png) {
+        const int frame = args.given("--frame") ? std::min(int(args.integer("--frame")), last) : r.frames() / 2;
+        view::render_png(page, out, frame, width, height);
+        std::printf("%s: frame %d of %s\n", out.c_str(), frame, source.c_str());
+        return 0;
+    }
+    const int from = std::min(int(args.integer("--from")), last);
+    const int to = args.given("--to") ? std::min(int(args.integer("--to")), last) : last;
+    if (to < from) cli::usage_error("--to is before --from");
+    const double fps = args.given("--fps") ? args.number("--fps") : gif ? 15.0 : 30.0;
+    const int step = std::max(1, int(std::ceil(r.fps / fps - 1e-6)));
+    const std::vector<std::string> frames = view::render_frames(page, from, to, step, width, height);
+    view::encode_video(frames, r.fps / step, out);
+    std::printf("%s: frames %d to %d of %s, %zu pictures at %.4g a second (%dx%d)\n", out.c_str(), from, to, source.c_str(),
+                frames.size(), r.fps / step, width, height);
     return 0;
 }
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <random>
 #include <stdexcept>
 
@@ -193,13 +195,16 @@ void write_page(const std::string& path, const Replay& r) {
     if (!f) throw std::runtime_error(path + ": write failed");
 }
 
-std::string find_chromium() {
-    if (const char* e = std::getenv("INTENTBODY_CHROMIUM"); e && *e) return e;
+namespace {
+
+// $`env` when set, else the first of `names` on PATH, else "".
+std::string find_program(const char* env, std::initializer_list<const char*> names) {
+    if (const char* e = std::getenv(env); e && *e) return e;
     const char* path = std::getenv("PATH");
     std::string p = path ? path : "/usr/bin:/bin";
     for (size_t at = 0; at <= p.size();) {
         const size_t end = std::min(p.find(':', at), p.size());
-        for (const char* exe : {"chromium", "chromium-browser"}) {
+        for (const char* exe : names) {
             const fs::path c = fs::path(p.substr(at, end - at)) / exe;
             std::error_code ec;
             if (end > at && fs::is_regular_file(c, ec)) return c.string();
@@ -208,6 +213,11 @@ std::string find_chromium() {
     }
     return {};
 }
+
+}  // namespace
+
+std::string find_chromium() { return find_program("INTENTBODY_CHROMIUM", {"chromium", "chromium-browser"}); }
+std::string find_ffmpeg() { return find_program("INTENTBODY_FFMPEG", {"ffmpeg"}); }
 
 namespace {
 
@@ -260,6 +270,84 @@ std::string dump_dom(const std::string& html, const std::string& hash, int width
         throw std::runtime_error(html + ": headless Chromium (" + find_chromium() + ") gave no DOM (exit status " +
                                  std::to_string(rc) + ")");
     return dom;
+}
+
+namespace {
+
+// The bytes of base64 `text` (RFC 4648, padded); throws naming `what` at the first bad character.
+std::string base64_decode(const std::string& text, size_t begin, size_t end, const std::string& what) {
+    std::string out;
+    out.reserve((end - begin) / 4 * 3);
+    unsigned acc = 0;
+    int bits = 0;
+    for (size_t i = begin; i < end && text[i] != '='; ++i) {
+        const char c = text[i];
+        const int v = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
+                      : c == '+' ? 62 : c == '/' ? 63 : -1;
+        if (v < 0) throw std::runtime_error(what + ": not base64 at character " + std::to_string(i - begin));
+        acc = (acc << 6) | unsigned(v);
+        if ((bits += 6) >= 8) {
+            bits -= 8;
+            out += char((acc >> bits) & 0xff);
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::string> render_frames(const std::string& html, int from, int to, int step, int width, int height) {
+    const std::string dom = dump_dom(html, "export=" + std::to_string(from) + "," + std::to_string(to) + "," + std::to_string(step) + "," +
+                                         std::to_string(width) + "," + std::to_string(height),
+                                     width, height);
+    const std::string tag = "<pre id=\"export\">", prefix = "data:image/png;base64,";
+    const size_t a = dom.find(tag), b = a == std::string::npos ? a : dom.find("</pre>", a);
+    if (b == std::string::npos) throw std::runtime_error(html + ": the page wrote no <pre id=\"export\"> (is it a viewer page?)");
+    std::vector<std::string> frames;
+    for (size_t at = a + tag.size(); at < b;) {
+        const size_t end = std::min(dom.find('\n', at), b);
+        if (dom.compare(at, prefix.size(), prefix) != 0)
+            throw std::runtime_error(html + ": export line " + std::to_string(frames.size() + 1) + ": expected a PNG data URL");
+        frames.push_back(base64_decode(dom, at + prefix.size(), end, html + ": export frame " + std::to_string(frames.size())));
+        at = end + 1;
+    }
+    if (frames.empty()) throw std::runtime_error(html + ": no frames in " + std::to_string(from) + ".." + std::to_string(to));
+    return frames;
+}
+
+void encode_video(const std::vector<std::string>& frames, double fps, const std::string& out) {
+    const std::string ffmpeg = find_ffmpeg();
+    if (ffmpeg.empty()) throw std::runtime_error(out + ": no ffmpeg to encode with (apt-get install ffmpeg, or set INTENTBODY_FFMPEG)");
+    const bool gif = out.size() >= 4 && out.compare(out.size() - 4, 4, ".gif") == 0;
+    const fs::path dir = fs::temp_directory_path() / ("intentbody-frames-" + std::to_string(std::random_device{}()));
+    fs::create_directories(dir);
+    for (size_t i = 0; i < frames.size(); ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "f%05zu.png", i);
+        std::ofstream f(dir / name, std::ios::binary);
+        f << frames[i];
+        if (!f) throw std::runtime_error((dir / name).string() + ": write failed");
+    }
+    // GIF: one palette made for the whole clip (few colours: background, grid, avatar), looping.
+    // MP4: H.264 in yuv420p, which every player takes (so even sizes), index at the front.
+    const std::string codec = gif ? " -filter_complex '[0:v]split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none' -loop 0"
+                                  : " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p -crf 20 -movflags +faststart";
+    const std::string log = (dir / "ffmpeg.log").string();
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.6g", fps);
+    std::error_code ec;
+    fs::remove(out, ec);
+    const std::string cmd = quote(ffmpeg) + " -nostdin -y -loglevel error -framerate " + rate + " -i " +
+                            quote((dir / "f%05d.png").string()) + codec + " " + quote(out) + " > " + quote(log) + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    std::string why;
+    if (rc != 0 || !fs::exists(out)) {
+        std::ifstream l(log);
+        std::getline(l, why);
+    }
+    fs::remove_all(dir, ec);
+    if (rc != 0 || !fs::exists(out))
+        throw std::runtime_error(out + ": ffmpeg (" + ffmpeg + ") failed (exit status " + std::to_string(rc) + "): " + why);
 }
 
 }  // namespace intentbody::view

@@ -2,7 +2,8 @@
 // at one frame rate with the tracked headset and controllers and, for an evaluation, the error of
 // the estimate against the truth, written as one self-contained HTML file (tools/viewer/: three.js
 // from npm, viewer.js, viewer.html; no network when it is opened), and rendered to PNG by headless
-// Chromium. `eval --save` writes replays as JSON (docs/formats.md, "Replay file").
+// Chromium, or to a GIF or MP4 of a range (Chromium draws, ffmpeg encodes). `eval --save` writes
+// replays as JSON (docs/formats.md, "Replay file").
 #pragma once
 #include <Eigen/Core>
 
@@ -57,5 +58,15 @@ void render_png(const std::string& html, const std::string& png, int frame, int 
 // #..., e.g. "frame=10"): what the browser tests read (the page's <pre id="probe">). Throws as
 // render_png.
 std::string dump_dom(const std::string& html, const std::string& hash = "", int width = 1280, int height = 720);
+// Frames `from`..`to` (inclusive; clamped to the replay) every `step` of page `html`, drawn by
+// headless Chromium at width x height with the page's title, legend, time and error readout:
+// each the bytes of a PNG file (the page's #export). Throws as render_png.
+std::vector<std::string> render_frames(const std::string& html, int from, int to, int step, int width, int height);
+
+// ffmpeg's path ($INTENTBODY_FFMPEG, else ffmpeg on PATH), or "".
+std::string find_ffmpeg();
+// Encodes PNG `frames` shown at `fps` into `out`: .gif (one palette, looping) or else MP4 (H.264)
+// with ffmpeg. Throws std::runtime_error saying why (no ffmpeg, what it said).
+void encode_video(const std::vector<std::string>& frames, double fps, const std::string& out);
 
 }  // namespace intentbody::view

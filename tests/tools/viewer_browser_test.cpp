@@ -94,6 +94,59 @@ TEST(ViewerInBrowser, ReplayOfAnEvaluationIsDrawnMovesAndReadsTheEvaluatorsError
     EXPECT_EQ(ts::read_text(dir + "/frame.png").substr(1, 3), "PNG");
 }
 
+// Export: a GIF and an MP4 of a range of an evaluation's replay from the command line, headless.
+// Decoded back by ffmpeg: the right size and number of pictures, the avatar drawn (pixels unlike the
+// background in the 3D area: about 1700 of them) and moving (first and last picture differ there at
+// about 1700 pixels; none when the page draws one frame throughout).
+TEST(ViewerInBrowser, ExportsAGifAndAnMp4OfARangeThatShowTheAvatarMoving) {
+    if (view::find_chromium().empty()) GTEST_SKIP() << "Chromium is absent (apt-get install chromium): browser test skipped";
+    if (view::find_ffmpeg().empty()) GTEST_SKIP() << "ffmpeg is absent (apt-get install ffmpeg): export test skipped";
+    const std::string dir = ts::make_temp_dir("viewer-export");
+    const auto eval = cli({"eval", "--model", INTENTBODY_SOURCE_DIR "/models/seated-intent.safetensors", "--data",
+                           "builtin:seated:1:7:W1", "--save", dir + "/replays"}, dir);
+    ASSERT_EQ(eval.exit_code, 0) << eval.err;
+    const std::string replay = dir + "/replays/W1_seated_raise_both_hands_0.json";
+    constexpr int kW = 480, kH = 270;
+    struct Case {
+        std::string out, fps;
+        int pictures;  // frames 10..50 every 30/fps-th
+    };
+    for (const Case& c : {Case{"range.gif", "15", 21}, Case{"range.mp4", "30", 41}}) {
+        SCOPED_TRACE(c.out);
+        const auto made = cli({"view", "--open", replay, "--out", dir + "/" + c.out, "--from", "10", "--to", "50", "--fps", c.fps,
+                               "--width", std::to_string(kW), "--pixels-high", std::to_string(kH)},
+                              dir);
+        ASSERT_EQ(made.exit_code, 0) << made.err << made.out;
+        EXPECT_NE(made.out.find(std::to_string(c.pictures) + " pictures"), std::string::npos) << made.out;
+        const auto raw = ts::run_process({view::find_ffmpeg(), "-v", "error", "-i", dir + "/" + c.out, "-f", "rawvideo",
+                                          "-pix_fmt", "rgb24", "-"},
+                                         {}, dir);
+        ASSERT_EQ(raw.exit_code, 0) << raw.err;
+        constexpr size_t kPicture = size_t(kW) * kH * 3;
+        ASSERT_EQ(raw.out.size(), kPicture * size_t(c.pictures)) << "pictures of " << kW << "x" << kH;
+        // The 3D area: below the title, legend and error readout (to y = 60), above the error curve
+        // and the time (from 70 px above the bottom).
+        auto px = [&](int picture, int x, int y, int k) { return int(uint8_t(raw.out[picture * kPicture + (size_t(y) * kW + x) * 3 + k])); };
+        int drawn = 0, changed = 0;
+        for (int y = 62; y < kH - 72; ++y)
+            for (int x = 0; x < kW; ++x) {
+                int off_bg = 0, diff = 0;
+                for (int k = 0; k < 3; ++k) {
+                    off_bg += std::abs(px(0, x, y, k) - (k == 0 ? 0x20 : k == 1 ? 0x23 : 0x2a));
+                    diff += std::abs(px(0, x, y, k) - px(c.pictures - 1, x, y, k));
+                }
+                drawn += off_bg > 90 ? 1 : 0;  // brighter than the background and the grid
+                changed += diff > 60 ? 1 : 0;
+            }
+        EXPECT_GE(drawn, 500) << "pixels of the avatar in the first picture";
+        EXPECT_GE(changed, 300) << "pixels that changed from the first picture to the last (both hands go up)";
+    }
+    // Out of range and misplaced options are refused, saying which.
+    const auto bad = cli({"view", "--open", replay, "--out", dir + "/x.png", "--from", "3"}, dir);
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("--from goes with a .gif or .mp4"), std::string::npos) << bad.err;
+}
+
 // Live: the demo app runs through loader + layer + mock runtime with "live_view" on, `intentbody
 // view --live` serves the page, and Chromium on that page draws the demo's avatar and sees it move
 // (the 5th body received against the 40th).

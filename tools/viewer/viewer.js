@@ -3,7 +3,10 @@
 //   data: {title, fps, t0, names[J], parents[J], tracks: [{name, color, frames: [[x,y,z]*J per frame]}],
 //          markers: [[hx,hy,hz, lx,ly,lz, rx,ry,rz, flags] per frame] | null,
 //          error_cm: [per frame] | null (the first track against the second), mpjpe_cm: number | null}
-// URL hash: #frame=N shows frame N paused (for headless renders); #play=0 starts paused.
+// URL hash: #frame=N shows frame N paused (for headless renders); #play=0 starts paused;
+// #export=FROM,TO,STEP,W,H draws frames FROM..TO (inclusive) every STEP at W x H pixels (whatever
+// the window's size), each with the title, legend, time and error readout drawn in, and writes them as PNG data URLs, one a line, into
+// <pre id="export"> (intentbody view --out X.gif|X.mp4 reads them with --dump-dom).
 // When rendered, document.body gets data-ready="1" and a <pre id="probe"> with what the tests
 // check: each joint's screen position and whether a drawn (non-background) pixel is there. Live,
 // "probe" is written at the 5th body received and "probe-later" at the 40th.
@@ -150,6 +153,7 @@ export async function start(THREE, data) {
   window.addEventListener('resize', resize);
 
   const hash = new URLSearchParams(location.hash.slice(1));
+  if (hash.has('export')) document.getElementById('bar').style.display = 'none';
   let frame = Math.min(nFrames - 1, Math.max(0, parseInt(hash.get('frame') || '0', 10) || 0));
   let playing = !hash.has('frame') && hash.get('play') !== '0';
   let speed = 1, clock = 0, last = performance.now(), fpsCount = 0, fpsT = last;
@@ -173,6 +177,7 @@ export async function start(THREE, data) {
   show(frame);
   renderer.render(scene, camera);
   writeProbe();
+  if (hash.has('export')) exportFrames(...hash.get('export').split(',').map((v) => parseInt(v, 10)));
   document.body.dataset.ready = '1';
 
   // Live: every event updates its stream; the chosen one is drawn.
@@ -233,6 +238,42 @@ export async function start(THREE, data) {
     requestAnimationFrame(loop);
   }
   requestAnimationFrame(loop);
+
+  // Export: every frame of the range drawn and composed with the page's readouts into one picture.
+  function exportFrames(from, to, step, width, height) {
+    if (width > 0 && height > 0) {
+      renderer.setSize(width, height, false);
+      camera.aspect = width / height;
+      camera.updateProjectionMatrix();
+    }
+    const w = canvas.width, h = canvas.height, out = document.createElement('canvas');
+    out.width = w;
+    out.height = h;
+    const c = out.getContext('2d'), text = (id) => document.getElementById(id).textContent, urls = [];
+    const lo = Math.max(0, from || 0), hi = Math.min(nFrames - 1, Number.isFinite(to) ? to : nFrames - 1);
+    for (let f = lo; f <= hi; f += Math.max(1, step || 1)) {
+      frame = f;
+      show(f);
+      renderer.render(scene, camera);
+      c.drawImage(canvas, 0, 0);
+      c.font = 'bold 15px sans-serif';
+      c.fillStyle = '#e8e8e8';
+      c.fillText(data.title, 10, 20);
+      c.font = '13px sans-serif';
+      let x = 10;
+      for (const t of data.tracks) {
+        c.fillStyle = t.color;
+        c.fillText(`\u25cf ${t.name}`, x, 38);
+        x += c.measureText(`\u25cf ${t.name}`).width + 12;
+      }
+      c.fillStyle = '#e8e8e8';
+      c.fillText(text('err'), 10, 56);
+      c.fillText(text('time'), 10, h - 10);
+      if (data.error_cm) c.drawImage(curve, 0, h - 70, w, 48);
+      urls.push(out.toDataURL('image/png'));
+    }
+    document.getElementById('export').textContent = urls.join('\n');
+  }
 
   // What the browser tests read (--dump-dom): per joint of every track, its pixel and whether
   // that pixel differs from the background (the avatar is drawn there).
