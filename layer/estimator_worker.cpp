@@ -110,8 +110,12 @@ public:
         std::memcpy(packet_.p, body.p, sizeof packet_.p);
         std::memcpy(packet_.q, body.q, sizeof packet_.q);
         const Pose* parts[3] = {&input.head, &input.left, &input.right};
-        for (int k = 0; k < 3; ++k)
+        for (int k = 0; k < 3; ++k) {
             for (int c = 0; c < 3; ++c) packet_.tracked[k][c] = parts[k]->position[c];
+            const Eigen::Quaternionf& q = parts[k]->orientation;
+            packet_.tracked_q[k][0] = q.x(), packet_.tracked_q[k][1] = q.y(), packet_.tracked_q[k][2] = q.z(), packet_.tracked_q[k][3] = q.w();
+        }
+        packet_.tracked_t = input.t;
         platform::udp_send_loopback(socket_, port_, &packet_, sizeof packet_);  // nobody listening: dropped
     }
 

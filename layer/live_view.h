@@ -12,7 +12,7 @@
 namespace intentbody::layer {
 
 inline constexpr uint32_t kLiveMagic = 0x564C4249;  // "IBLV" in the first four bytes
-inline constexpr uint16_t kLiveVersion = 1;
+inline constexpr uint16_t kLiveVersion = 2;  // 2: the tracked poses' time and orientations
 inline constexpr unsigned short kLiveDefaultPort = 47800;
 
 struct LivePacket {
@@ -31,6 +31,8 @@ struct LivePacket {
     float p[kNumAvatarJoints][3] = {};     // joint positions, the session's base space, metres
     float q[kNumAvatarJoints][4] = {};     // joint orientations x, y, z, w
     float tracked[3][3] = {};              // headset, left and right controller positions
+    float tracked_q[3][4] = {};            // and their orientations x, y, z, w
+    double tracked_t = 0.0;                // their time, runtime clock, seconds (`calibrate --guide` records them)
 };
 static_assert(std::is_trivially_copyable_v<LivePacket>);
 

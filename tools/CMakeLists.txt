@@ -21,16 +21,21 @@ endif()
 install(DIRECTORY ${INTENTBODY_VIEWER_OUT}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/intentbody/viewer)
 add_library(intentbody_view_page STATIC view_page.cpp live_server.cpp)
 target_include_directories(intentbody_view_page PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(intentbody_view_page PUBLIC IntentBody::estimator)
-target_include_directories(intentbody_view_page PRIVATE ${INTENTBODY_SOURCE_DIR})  # layer/live_view.h
+target_link_libraries(intentbody_view_page PUBLIC IntentBody::motion)
+target_include_directories(intentbody_view_page PUBLIC ${INTENTBODY_SOURCE_DIR})  # layer/live_view.h (live_server.h)
 target_compile_definitions(intentbody_view_page PRIVATE
   INTENTBODY_VIEWER_BUILD_DIR="${INTENTBODY_VIEWER_OUT}"
   INTENTBODY_VIEWER_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/intentbody/viewer")
 
+# guide.{h,cpp}: the plan and capture of `calibrate --guide` (a library for its tests).
+add_library(intentbody_guide STATIC guide.cpp)
+target_include_directories(intentbody_guide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${INTENTBODY_SOURCE_DIR})  # layer/live_view.h
+target_link_libraries(intentbody_guide PUBLIC IntentBody::motion)
+
 file(GLOB INTENTBODY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(intentbody main.cpp cli.cpp ${INTENTBODY_CLI_SOURCES})
+add_executable(intentbody main.cpp cli.cpp adapt_run.cpp ${INTENTBODY_CLI_SOURCES})
 target_link_libraries(intentbody PRIVATE IntentBody::evaluation IntentBody::training IntentBody::motion intentbody_sheet
-  intentbody_view_page intentbody_layer_config OpenXR::openxr_loader)  # cmd_doctor.cpp: the layer's config reading, the loader
+  intentbody_view_page intentbody_guide intentbody_layer_config OpenXR::openxr_loader)  # cmd_doctor.cpp: the layer's config reading, the loader
 target_compile_definitions(intentbody PRIVATE INTENTBODY_SOURCE_DIR="${INTENTBODY_SOURCE_DIR}")
 install(TARGETS intentbody RUNTIME DESTINATION bin)
 foreach(sub demo_client)

@@ -85,14 +85,7 @@ view::Replay bvh_replay(const std::string& path) {
               std::to_string(clip.num_frames()) + strprintf(" frames at %.1f fps) on the 25-joint avatar", clip.fps);
     r.fps = clip.fps;
     set_skeleton(clip.skeleton, &r);
-    view::Track t{"motion", "#c8ccd4", {}};
-    std::vector<Eigen::Vector3f> p(size_t(clip.num_joints()));
-    std::vector<Eigen::Quaternionf> q(size_t(clip.num_joints()));
-    for (int f = 0; f < clip.num_frames(); ++f) {
-        clip_pose(clip, f, p.data(), q.data());
-        t.positions.insert(t.positions.end(), p.begin(), p.end());
-    }
-    r.tracks.push_back(std::move(t));
+    r.tracks.push_back(view::clip_track(clip, "motion", "#c8ccd4"));
     return r;
 }
 

@@ -17,8 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "layer/live_view.h"
-
 namespace intentbody::view {
 
 namespace {
@@ -82,7 +80,8 @@ std::string event_of(const layer::LivePacket& k) {
 }  // namespace
 
 void serve_live(unsigned short udp_port, unsigned short http_port, const std::string& page,
-                const std::function<void(const std::string&)>& ready, const std::function<bool()>& stop) {
+                const std::function<void(const std::string&)>& ready, const std::function<bool()>& stop,
+                const LiveHooks& hooks) {
     const int udp = bound_socket(SOCK_DGRAM, udp_port), http = bound_socket(SOCK_STREAM, http_port);
     ready("http://127.0.0.1:" + std::to_string(http_port) + "/");
     struct Client {
@@ -94,8 +93,19 @@ void serve_live(unsigned short udp_port, unsigned short http_port, const std::st
         ::close(fd);
         clients.erase(fd);
     };
+    auto broadcast = [&](const std::string& ev) {
+        std::vector<int> gone;
+        for (const auto& [fd, c] : clients)
+            if (c.events && !send_all(fd, ev)) gone.push_back(fd);
+        for (int fd : gone) drop(fd);
+    };
     layer::LivePacket packet;
+    auto last_extra = std::chrono::steady_clock::now();
     while (!stop()) {
+        if (hooks.extra_event && std::chrono::steady_clock::now() - last_extra >= std::chrono::milliseconds(200)) {
+            last_extra = std::chrono::steady_clock::now();
+            if (const std::string ev = hooks.extra_event(); !ev.empty()) broadcast("data: " + ev + "\n\n");
+        }
         std::vector<pollfd> fds = {{udp, POLLIN, 0}, {http, POLLIN, 0}};
         for (const auto& [fd, c] : clients) fds.push_back({fd, short(c.events ? 0 : POLLIN), 0});
         if (::poll(fds.data(), nfds_t(fds.size()), 200) <= 0) continue;
@@ -104,11 +114,8 @@ void serve_live(unsigned short udp_port, unsigned short http_port, const std::st
                 const ssize_t n = ::recv(udp, &packet, sizeof packet, 0);
                 if (n < 0) break;
                 if (size_t(n) != sizeof packet || packet.magic != layer::kLiveMagic || packet.version != layer::kLiveVersion) continue;
-                const std::string ev = event_of(packet);
-                std::vector<int> gone;
-                for (const auto& [fd, c] : clients)
-                    if (c.events && !send_all(fd, ev)) gone.push_back(fd);
-                for (int fd : gone) drop(fd);
+                if (hooks.on_body) hooks.on_body(packet);
+                broadcast(event_of(packet));
             }
         }
         if (fds[1].revents & POLLIN)

@@ -7,12 +7,22 @@
 #include <functional>
 #include <string>
 
+#include "layer/live_view.h"
+
 namespace intentbody::view {
+
+// What a caller of serve_live adds (`calibrate --guide`): each body received, and an event of its
+// own sent to every page (a JSON object; "" for none), asked for every 0.2 s at most.
+struct LiveHooks {
+    std::function<void(const layer::LivePacket&)> on_body;
+    std::function<std::string()> extra_event;
+};
 
 // Serves `page` at / and the bodies at /events until stop() is true (checked every 0.2 s).
 // ready(url) is called once both sockets are bound. Throws std::runtime_error naming the port
 // when one cannot be bound.
 void serve_live(unsigned short udp_port, unsigned short http_port, const std::string& page,
-                const std::function<void(const std::string&)>& ready, const std::function<bool()>& stop);
+                const std::function<void(const std::string&)>& ready, const std::function<bool()>& stop,
+                const LiveHooks& hooks = {});
 
 }  // namespace intentbody::view

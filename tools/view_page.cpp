@@ -69,9 +69,26 @@ void Replay::compute_errors() {
     mpjpe_cm = F ? sum / F : 0.0;
 }
 
+Track clip_track(const MotionClip& clip, const std::string& name, const std::string& color) {
+    Track t{name, color, {}};
+    std::vector<Eigen::Vector3f> p(size_t(clip.num_joints()));
+    std::vector<Eigen::Quaternionf> q(size_t(clip.num_joints()));
+    for (int f = 0; f < clip.num_frames(); ++f) {
+        clip_pose(clip, f, p.data(), q.data());
+        t.positions.insert(t.positions.end(), p.begin(), p.end());
+    }
+    return t;
+}
+
 std::string to_json(const Replay& r) {
     json j = {{"format", "intentbody-replay"}, {"version", 1}, {"title", r.title}, {"fps", r.fps}, {"names", r.names},
               {"parents", r.parents}, {"live", r.live}};
+    if (r.guide) {
+        j["guide"] = true;
+        j["captions"] = json::array();
+        for (const Replay::Caption& c : r.captions)
+            j["captions"].push_back({{"from", c.from}, {"to", c.to}, {"text", c.text}, {"countdown", c.countdown}});
+    }
     const int J = r.joints(), F = r.frames();
     j["tracks"] = json::array();
     for (const Track& t : r.tracks) {

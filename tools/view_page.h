@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimator/tracking.h"
+#include "motion/motion.h"
 
 namespace intentbody::view {
 
@@ -31,11 +32,24 @@ struct Replay {
     std::vector<float> error_cm, joint_error_cm;
     double mpjpe_cm = 0.0;
     bool live = false;  // the page takes its bodies from /events (intentbody view --live), not from tracks
+    // calibrate --guide: the page plays the tracks from the start time its /events give, shows
+    // each caption over its frames [from, to) (a countdown to it when `countdown`) and the live
+    // bodies' tracked headset and controllers. Pages only: replay files leave them out.
+    struct Caption {
+        int from = 0, to = 0;
+        std::string text;
+        bool countdown = false;
+    };
+    std::vector<Caption> captions;
+    bool guide = false;
     int joints() const { return int(names.size()); }
     int frames() const;
     // Fills error_cm, joint_error_cm and mpjpe_cm from tracks[0] and tracks[1].
     void compute_errors();
 };
+
+// A motion's joint positions, frame by frame, as a track.
+Track clip_track(const MotionClip& clip, const std::string& name, const std::string& color);
 
 std::string to_json(const Replay& r);
 // Throws std::runtime_error "NAME: field: expected ..., found ..." for a file that is not a replay.

@@ -14,10 +14,10 @@ export async function start(THREE, data) {
   const J = data.names.length;
   // Live (intentbody view --live): one body at a time, from the server's event stream; the first
   // stream shown until another is chosen.
-  if (data.live) {
-    data.tracks = [{name: 'live', color: '#4aa3ff', frames: [new Array(3 * J).fill(0)]}];
-    data.markers = [[0, 0, 0, 0, 0, 0, 0, 0, 0, 0]];
-  }
+  // Guide (intentbody calibrate --guide): the target track plays from the start time the server's
+  // events give, with its captions; the markers are the user's tracked headset and controllers.
+  if (data.live && !data.guide) data.tracks = [{name: 'live', color: '#4aa3ff', frames: [new Array(3 * J).fill(0)]}];
+  if (data.live) data.markers = [[0, 0, 0, 0, 0, 0, 0, 0, 0, 0]];
   const nFrames = data.tracks.length ? data.tracks[0].frames.length : (data.markers || []).length;
   const canvas = document.getElementById('view');
   const renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
@@ -102,7 +102,7 @@ export async function start(THREE, data) {
       for (let j = 0; j < J; ++j) avatars[0].joints[j].material.color.copy(avatars[0].color).lerp(red, Math.min(1, e[j] / worst));
     }
     if (data.markers) {
-      const m = data.markers[f];
+      const m = data.markers[data.live ? 0 : f];
       for (let k = 0; k < 3; ++k) {
         markerMeshes[k].position.set(m[3 * k], m[3 * k + 1], m[3 * k + 2]);
         markerMeshes[k].visible = ((m[9] >> k) & 1) === 1;
@@ -192,6 +192,7 @@ export async function start(THREE, data) {
     const events = new EventSource('/events');
     events.onmessage = (m) => {
       const b = JSON.parse(m.data);
+      if (b.guide) { guide.state = b.guide; return; }
       if (!live.streams.has(b.stream)) {
         const o = document.createElement('option');
         o.value = o.textContent = b.stream;
@@ -203,9 +204,10 @@ export async function start(THREE, data) {
       ++live.received;
       ++live.rateN;
       live.latency = Date.now() / 1000 - b.sent;
-      data.tracks[0].frames[0] = b.p;
       data.markers[0] = [...b.tracked, b.flags];
-      if (live.received === 1) { orbit.target.set(b.p[0], Math.max(0.5, b.p[1]), b.p[2]); placeCamera(); }
+      if (data.guide) return;  // the loop draws the target and these markers
+      data.tracks[0].frames[0] = b.p;
+      if (live.received === 1 && !data.guide) { orbit.target.set(b.p[0], Math.max(0.5, b.p[1]), b.p[2]); placeCamera(); }
       show(0);
       const now = performance.now();
       if (now - live.rateT > 1000) { live.rate = live.rateN / ((now - live.rateT) / 1000); live.rateN = 0; live.rateT = now; }
@@ -221,9 +223,32 @@ export async function start(THREE, data) {
     };
   }
 
+  const guide = {state: null, caption: document.getElementById('caption')};
+  if (data.guide) playing = false;
+  function guideFrame() {
+    const g = guide.state;
+    if (!g || g.start === null) {
+      guide.caption.textContent = 'waiting for your app: start it with "live_view": true in the layer config';
+      return;
+    }
+    const f = Math.floor((Date.now() / 1000 - g.start) * data.fps);
+    if (f >= nFrames) {
+      guide.caption.textContent = 'done: the model is being adapted to you';
+      return;
+    }
+    frame = Math.max(0, f);
+    show(frame);
+    const c = data.captions.find((x) => frame >= x.from && frame < x.to);
+    const left = c ? Math.ceil((c.to - frame) / data.fps) : 0;
+    guide.caption.textContent = !c ? '' : c.countdown ? (c.from === 0 ? `${c.text} (${left})` : `next: ${c.text.replace(/_/g, ' ')} in ${left}`)
+                                                    : `now: ${c.text.replace(/_/g, ' ')}`;
+    document.getElementById('err').textContent = `${g.samples} samples from your app`;
+  }
+
   function loop(now) {
     const dt = (now - last) / 1000;
     last = now;
+    if (data.guide) guideFrame();
     if (playing && nFrames > 1) {
       clock = (clock + dt * speed) % (nFrames / data.fps);
       const f = Math.min(nFrames - 1, Math.floor(clock * data.fps));
