@@ -13,6 +13,12 @@
 #include <thread>
 #include <numbers>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "layer/live_view.h"
 #include "support/heap_counter.h"
 #include "estimator/estimator.h"
 #include "estimator/model_file.h"
@@ -517,4 +523,49 @@ TEST(EstimatorWorker, AutoModeFollowsTheHeadsetsHeight) {
     EXPECT_NE(stands, std::string::npos) << text;
     EXPECT_LT(sits, stands) << text;
     EXPECT_EQ(text.find("the user sits", sits + 1), std::string::npos) << text;  // once each
+}
+
+// The live view (config "live_view"): each published body goes out as one datagram with the
+// tracked head and hands that made it, their orientations and time (what `view --live` draws and
+// `calibrate --guide` records).
+TEST(EstimatorWorker, LiveViewSendsEachBodyWithTheInputThatMadeIt) {
+    constexpr unsigned short kPort = 47813;  // not the viewer tests' port
+    const int sock = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+    ASSERT_GE(sock, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(kPort);
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << "UDP 127.0.0.1:" << kPort << " is taken";
+    TrackingBuffer buf;
+    WorkerOptions o = random_model_options();
+    o.live_port = kPort;
+    o.live_app = "live-test";
+    {
+        EstimatorWorker w(buf, o);
+        ASSERT_TRUE(w.wait_until_idle(10.0));
+        feed_paced(buf, w, 0.0, 1.0);
+    }
+    int packets = 0;
+    uint32_t last_seq = 0;
+    for (LivePacket p; ::recv(sock, &p, sizeof p, 0) == ssize_t(sizeof p);) {
+        ++packets;
+        ASSERT_EQ(p.magic, kLiveMagic);
+        ASSERT_EQ(p.version, kLiveVersion);
+        EXPECT_STREQ(p.app, "live-test");
+        EXPECT_GT(p.seq, last_seq);
+        last_seq = p.seq;
+        // The input that made the body: one of the samples fed, at its own time.
+        const TrackingSample s = seated_sample(p.tracked_t, 0.f, 3);
+        EXPECT_LT(std::abs(p.tracked_t - p.t), 1.0 / 30.0 + 1e-6);  // the newest input at the body's model frame
+        const Pose* parts[3] = {&s.head, &s.left, &s.right};
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_LT((Vector3f(p.tracked[k][0], p.tracked[k][1], p.tracked[k][2]) - parts[k]->position).norm(), 1e-4f) << k;
+            const Quaternionf q(p.tracked_q[k][3], p.tracked_q[k][0], p.tracked_q[k][1], p.tracked_q[k][2]);
+            EXPECT_LT(q.angularDistance(parts[k]->orientation), 1e-4f) << k;
+        }
+        EXPECT_EQ(p.flags, kAllValid);
+    }
+    ::close(sock);
+    EXPECT_GE(packets, 25) << "bodies sent in 1 s at the model's 30 Hz";
 }

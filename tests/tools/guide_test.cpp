@@ -183,6 +183,17 @@ TEST(CalibrateGuide, RecordsTheUsersExpressionFromTheStreamKeepsItAndAdapts) {
     to.sin_family = AF_INET;
     to.sin_port = htons(kUdp);
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    // Meanwhile, where Chromium is, the page as the user sees it a few seconds in.
+    std::string dom;
+    std::thread browser([&] {
+        if (view::find_chromium().empty()) return;
+        std::this_thread::sleep_for(std::chrono::seconds(4));
+        try {
+            dom = view::dump_dom("http://127.0.0.1:" + std::to_string(kHttp) + "/", "", 960, 600);
+        } catch (const std::exception& e) {
+            dom = e.what();
+        }
+    });
     const double t0 = unix_now();
     for (const TrackingSample& s : user.samples) {
         const double due = t0 + s.t - user.samples.front().t;
@@ -198,8 +209,22 @@ TEST(CalibrateGuide, RecordsTheUsersExpressionFromTheStreamKeepsItAndAdapts) {
     }
     ::close(sock);
     command.join();
+    browser.join();
+    if (view::find_chromium().empty()) {
+        std::printf("Chromium is absent (apt-get install chromium): the guide page was not checked in a browser\n");
+    } else {
+        // The countdown or the motion shown, by name, and the samples the page heard of.
+        const size_t at = dom.find("<div id=\"caption\">");
+        ASSERT_NE(at, std::string::npos) << dom.substr(0, 3000);
+        const std::string caption = dom.substr(at + 18, dom.find("</div>", at) - at - 18);
+        EXPECT_TRUE(caption.rfind("now: ", 0) == 0 || caption.rfind("next: ", 0) == 0) << caption;
+        EXPECT_NE(dom.find("samples from your app"), std::string::npos);
+    }
     ASSERT_EQ(guide_run.exit_code, 0) << guide_run.err << guide_run.out;
     const nlohmann::json r = nlohmann::json::parse(guide_run.out);
+    std::printf("guided session: %d motions, %lld samples; check clips %.2f -> %.2f cm; adapted in %.2f s\n",
+                r["motions_shown"].get<int>(), r["samples"].get<long long>(), r["base_check_mpjpe_cm"].get<double>(),
+                r["adapted_check_mpjpe_cm"].get<double>(), r["seconds"].get<double>());
     EXPECT_TRUE(r["accepted"].get<bool>());
     EXPECT_LT(r["adapted_check_mpjpe_cm"].get<double>(), r["base_check_mpjpe_cm"].get<double>());
     EXPECT_EQ(r["motions_shown"].get<int>(), shown);
