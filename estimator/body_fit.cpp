@@ -81,6 +81,11 @@ bool two_bone_ik(const Vector3f& a, const Vector3f& b, const Vector3f& c, const 
     return true;
 }
 
+Vector3f knee_bend(const BodyFrame& body, int hip, int knee, float scale) {
+    const Vector3f forward = body.orientations[0] * Vector3f(0.f, 0.f, -1.f);  // the avatar faces -Z at rest
+    return body.positions[size_t(knee)] - body.positions[size_t(hip)] + 0.05f * scale * forward;
+}
+
 namespace {
 
 // Out of the arm's reach, the clavicle turns the shoulder joint towards the target, by the least
@@ -179,7 +184,7 @@ void FootLock::apply(const FitJoints& j, float scale, float dt, BodyFrame* body)
         // Thigh and shin bend so the ankle moves by d; the foot keeps its orientation and moves along.
         const int hip = j.up_leg[k], knee = j.leg[k], ankle = j.foot[k];
         TwoBoneResult r;
-        if (!two_bone_ik(P[size_t(hip)], P[size_t(knee)], P[size_t(ankle)], P[size_t(ankle)] + d, P[size_t(knee)] - P[size_t(hip)], &r))
+        if (!two_bone_ik(P[size_t(hip)], P[size_t(knee)], P[size_t(ankle)], P[size_t(ankle)] + d, knee_bend(*body, hip, knee, scale), &r))
             continue;
         const Vector3f moved = r.c - P[size_t(ankle)];
         Q[size_t(hip)] = (r.upper * Q[size_t(hip)]).normalized();
@@ -216,14 +221,18 @@ float OneEuro::filter(float x, float dt) {
 }
 
 BodySmoother::BodySmoother(float strength) : enabled_(strength > 0.f) {
-    const float min_cutoff = 8.f * std::pow(0.05f, std::min(strength, 1.f));
-    for (auto& f : p_) f.configure(min_cutoff, 0.5f, 1.f);
-    for (auto& f : q_) f.configure(min_cutoff, 0.5f, 1.f);
+    const float min_cutoff = 24.f * std::pow(0.05f, std::min(strength, 1.f));
+    for (int k = 0; k < kStages; ++k) {
+        for (auto& f : p_[size_t(k)]) f.configure(min_cutoff, 0.5f, 1.f);
+        for (auto& f : q_[size_t(k)]) f.configure(min_cutoff, 0.5f, 1.f);
+    }
 }
 
 void BodySmoother::reset() {
-    for (auto& f : p_) f.reset();
-    for (auto& f : q_) f.reset();
+    for (int k = 0; k < kStages; ++k) {
+        for (auto& f : p_[size_t(k)]) f.reset();
+        for (auto& f : q_[size_t(k)]) f.reset();
+    }
     have_prev_ = false;
 }
 
@@ -232,10 +241,12 @@ void BodySmoother::apply(BodyFrame* body, float dt) {
     for (int j = 0; j < body->joint_count; ++j) {
         const size_t J = size_t(j);
         Vector3f& p = body->positions[J];
-        for (int c = 0; c < 3; ++c) p[c] = p_[3 * J + size_t(c)].filter(p[c], dt);
+        for (auto& stage : p_)
+            for (int c = 0; c < 3; ++c) p[c] = stage[3 * J + size_t(c)].filter(p[c], dt);
         Quaternionf q = body->orientations[J];
         if (have_prev_ && q.dot(prev_q_[J]) < 0.f) q.coeffs() = -q.coeffs();
-        for (int c = 0; c < 4; ++c) q.coeffs()[c] = q_[4 * J + size_t(c)].filter(q.coeffs()[c], dt);
+        for (auto& stage : q_)
+            for (int c = 0; c < 4; ++c) q.coeffs()[c] = stage[4 * J + size_t(c)].filter(q.coeffs()[c], dt);
         const float n = q.norm();
         q = n > 1e-6f ? Quaternionf(q.coeffs() / n) : Quaternionf::Identity();
         body->orientations[J] = prev_q_[J] = q;

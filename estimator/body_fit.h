@@ -56,6 +56,10 @@ struct TwoBoneResult {
 };
 bool two_bone_ik(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
                  const Eigen::Vector3f& target, const Eigen::Vector3f& bend, TwoBoneResult* out);
+// The bend for a leg's IK: the thigh as the estimate has it plus 5 cm (scaled) of the hips' forward
+// direction, so a knee the estimate put on the hip-ankle line (a straight leg, or one folded flat
+// under low hips) still bends forward instead of flipping sideways from one frame to the next.
+Eigen::Vector3f knee_bend(const BodyFrame& body, int hip, int knee, float scale);
 
 // Two-bone IK on each arm with a valid controller: the wrist onto wrist_target, keeping the bone
 // lengths and the elbow in the plane the estimator chose. Out of reach, the clavicle first turns
@@ -104,9 +108,11 @@ private:
     float x_ = 0.f, dx_ = 0.f;
 };
 
-// One-Euro on a whole body: 3 channels per joint position, 4 per orientation (sign-aligned to the
-// previous output, renormalised). strength s in (0, 1] maps to a minimum cutoff of 8 Hz * 0.05^s
-// (s = 0.5: 1.8 Hz, s = 1: 0.4 Hz) with speed coefficient beta = 0.5 (per m/s); s <= 0: off.
+// One-Euro on a whole body, two stages in a row: 3 channels per joint position, 4 per orientation
+// (sign-aligned to the previous output, renormalised). Strength s in (0, 1] maps to each stage's
+// minimum cutoff 24 Hz * 0.05^s (s = 0.5: 5.4 Hz, s = 1: 1.2 Hz), speed coefficient beta = 0.5
+// (per m/s); s <= 0: off. Two stages at three times the cutoff of one lag the motion less and damp
+// frame-to-frame noise more (it falls off as frequency squared): docs/results.md, "Smoothing".
 class BodySmoother {
 public:
     explicit BodySmoother(float strength = 0.f);
@@ -116,8 +122,9 @@ public:
 
 private:
     bool enabled_ = false;
-    std::array<OneEuro, 3 * kMaxBodyJoints> p_;
-    std::array<OneEuro, 4 * kMaxBodyJoints> q_;
+    static constexpr int kStages = 2;
+    std::array<std::array<OneEuro, 3 * kMaxBodyJoints>, kStages> p_;
+    std::array<std::array<OneEuro, 4 * kMaxBodyJoints>, kStages> q_;
     std::array<Eigen::Quaternionf, kMaxBodyJoints> prev_q_;
     bool have_prev_ = false;
 };

@@ -292,7 +292,7 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
         if (hip < 0 || j.toe[k] >= body->joint_count) continue;
         const Vector3f ankle = P[size_t(an)];
         const Quaternionf foot_q = Q[size_t(an)];
-        const Vector3f bend = P[size_t(knee)] - P[size_t(hip)];
+        const Vector3f bend = knee_bend(*body, hip, knee, scale);
         const float reach = (P[size_t(knee)] - P[size_t(hip)]).norm() + (ankle - P[size_t(knee)]).norm();
         if (f.state == State::kFree) {
             // The first pin after a restart is where the IK peer stands (under the hip as the
