@@ -28,6 +28,9 @@ set(INTENTBODY_SANITIZE "" CACHE STRING "Sanitizer build: \"\" (none), address (
 set_property(CACHE INTENTBODY_SANITIZE PROPERTY STRINGS "" address thread)
 # Only the estimator library and the layer: no tools, tests or benchmarks (scripts/check-windows).
 option(INTENTBODY_LIBRARIES_ONLY "Build only the estimator library and the layer" OFF)
+# Windows cross builds (scripts/check-wine): with the libraries, the mock runtime as a DLL and the
+# programs that run under Wine (tests/windows: the test client in the loader's role, the platform check).
+option(INTENTBODY_WINE_CHECK "Windows cross builds: also the mock runtime DLL and tests/windows" OFF)
 option(INTENTBODY_WERROR "Treat compiler warnings in the project's code as errors (CI)" OFF)
 # Cross builds: Eigen, nlohmann/json and the OpenXR headers (all header-only) from this one folder
 # instead of find_package, so the host's /usr/include never reaches the cross compiler.
@@ -88,6 +91,10 @@ add_subdirectory(estimator)
 add_subdirectory(xr)
 add_subdirectory(layer)
 if(INTENTBODY_LIBRARIES_ONLY)
+  if(WIN32 AND INTENTBODY_WINE_CHECK)
+    add_subdirectory(tests/mock_runtime)
+    add_subdirectory(tests/windows)
+  endif()
   return()
 endif()
 add_subdirectory(motion)

@@ -15,6 +15,7 @@
 #include "estimator/features.h"
 #include "estimator/network.h"
 #include "estimator/pose_codec.h"
+#include "estimator/file_path.h"
 #include "estimator/text_util.h"
 
 namespace intentbody {
@@ -478,7 +479,7 @@ Model load_model(const std::string& path) {
 void save_model(const std::string& path, const Model& m) {
     const std::string bytes = serialize_model(m);
     (void)parse_model(bytes, path);  // never write a file that would not load
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    std::ofstream f(path_from_utf8(path), std::ios::binary | std::ios::trunc);
     if (!f) throw ModelError(path + ": file: expected a writable path, found it cannot be created");
     f.write(bytes.data(), std::streamsize(bytes.size()));
     if (!f) throw ModelError(path + ": file: expected to write " + std::to_string(bytes.size()) + " bytes, found a write error");
@@ -577,13 +578,13 @@ void save_adaptation(const std::string& path, const Adaptation& a) {
     const std::string bytes = write_safetensors(blobs, {{kAdaptationKey, desc.dump()}});
     const std::string tmp = path + ".tmp";
     {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+        std::ofstream f(path_from_utf8(tmp), std::ios::binary | std::ios::trunc);
         if (!f) throw ModelError(path + ": file: expected a writable path, found " + tmp + " cannot be created");
         f.write(bytes.data(), std::streamsize(bytes.size()));
         if (!f) throw ModelError(path + ": file: expected to write " + std::to_string(bytes.size()) + " bytes, found a write error");
     }
     std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
+    std::filesystem::rename(path_from_utf8(tmp), path_from_utf8(path), ec);
     if (ec) throw ModelError(path + ": file: expected to replace it, found " + ec.message());
 }
 

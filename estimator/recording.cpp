@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimator/file_path.h"
 #include "estimator/text_util.h"
 
 namespace intentbody {
@@ -146,7 +147,7 @@ RecordingWriter::~RecordingWriter() { close(); }
 
 bool RecordingWriter::open(const std::string& path, const std::vector<std::string>& comments, std::string* out_error) {
     close();
-    file_ = std::fopen(path.c_str(), "wb");
+    file_ = open_file(path, "wb");
     if (!file_) {
         if (out_error) *out_error = path + ": cannot create (" + std::strerror(errno) + ")";
         return false;

@@ -8,15 +8,18 @@
 #include <stdexcept>
 #include <vector>
 
+#include "estimator/file_path.h"
+
 namespace intentbody {
 
 std::string read_file(const std::string& path, const std::string& what) {
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory, not " + what);
-    std::FILE* f = std::fopen(path.c_str(), "rb");
+    const std::filesystem::path native = path_from_utf8(path);
+    if (std::filesystem::is_directory(native, ec)) throw std::runtime_error(path + ": is a directory, not " + what);
+    std::FILE* f = open_file(path, "rb");
     if (!f) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
     std::string out;
-    const auto size = std::filesystem::file_size(path, ec);
+    const auto size = std::filesystem::file_size(native, ec);
     if (!ec) out.reserve(size_t(size));
     char buf[1 << 16];
     size_t n;

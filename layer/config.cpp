@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "estimator/file_path.h"
 #include "layer/platform.h"
 
 #ifndef INTENTBODY_DEFAULT_CONFIG
@@ -203,7 +204,7 @@ Config parse_config(const std::string& text, const std::string& name, const std:
 }
 
 Config load_config_file(const std::string& path, std::vector<std::string>* out_messages) {
-    std::ifstream f(path, std::ios::binary);
+    std::ifstream f(path_from_utf8(path), std::ios::binary);
     if (!f) {
         if (out_messages) out_messages->push_back(path + ": cannot open the config file; using all defaults");
         Config cfg;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <mutex>
 
+#include "estimator/file_path.h"
+
 namespace intentbody::layer {
 namespace {
 
@@ -39,7 +41,7 @@ bool log_set_file(const std::string& path) {
     if (g_file) std::fclose(g_file);
     g_file = nullptr;
     if (path.empty()) return true;
-    g_file = std::fopen(path.c_str(), "a");
+    g_file = open_file(path, "a");
     if (!g_file) {
         std::fprintf(stderr, "[intentbody] error: log_file '%s' cannot be opened for appending; logging to stderr only\n",
                      path.c_str());

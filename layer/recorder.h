@@ -6,6 +6,7 @@
 #pragma once
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -47,7 +48,7 @@ private:
     std::condition_variable cv_;
     bool stopping_ = false;
     bool origin_written_ = false;
-    int lock_ = -1;  // the lock on the file while recording (platform::lock_file)
+    std::intptr_t lock_ = -1;  // the lock on the file while recording (platform::lock_file)
     uint64_t next_index_ = 0;
     std::atomic<uint64_t> written_{0}, lost_{0};
 };

@@ -44,6 +44,6 @@ set(INTENTBODY_TEST_SUPPORT ${CMAKE_CURRENT_SOURCE_DIR}/support)
 set(INTENTBODY_LAYER_SRC ${INTENTBODY_SOURCE_DIR}/layer)
 
 # Every area has its own folder with its own CMakeLists.txt.
-foreach(area support estimator motion training evaluation layer tools mock_runtime layout package)
+foreach(area support estimator motion training evaluation layer tools mock_runtime layout package windows)
   add_subdirectory(${area})
 endforeach()

@@ -30,6 +30,13 @@
 #define MOCK_EXTENSION_FUNCTIONS(_)
 #endif
 
+// The runtime's one export, xrNegotiateLoaderRuntimeInterface (ELF: with mock_runtime.map).
+#if defined(_WIN32)
+#define MOCK_EXPORT __declspec(dllexport)
+#else
+#define MOCK_EXPORT __attribute__((visibility("default")))
+#endif
+
 namespace mock {
 
 XrResult XRAPI_CALL mock_xrGetInstanceProcAddr(XrInstance, const char*, PFN_xrVoidFunction*);

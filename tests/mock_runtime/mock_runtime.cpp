@@ -495,7 +495,7 @@ XrResult XRAPI_CALL mock_xrEnumerateApiLayerProperties(uint32_t capacity, uint32
 
 }  // namespace mock
 
-extern "C" __attribute__((visibility("default"))) XrResult XRAPI_CALL
+extern "C" MOCK_EXPORT XrResult XRAPI_CALL
 xrNegotiateLoaderRuntimeInterface(const XrNegotiateLoaderInfo* info, XrNegotiateRuntimeRequest* request) {
     using namespace mock;
     if (!info || info->structType != XR_LOADER_INTERFACE_STRUCT_LOADER_INFO ||
