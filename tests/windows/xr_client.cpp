@@ -161,8 +161,8 @@ int run(const Options& o) {
             frames.emplace_back();
             return;
         }
-        if (o.settle_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(o.settle_ms));
         body_client::FBJoints l(joint_count, stage, time);
+        if (o.settle_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(o.settle_ms));
         if (XR_FAILED(l.locate(fns.locate_fb, tracker))) {
             ++failures;
             frames.emplace_back();
