@@ -479,10 +479,15 @@ TEST_F(BodyTrackingLoader, ConfigWithoutAModelUsesTheModesShippedModel) {
     env.layer_config = layer_config("");
     ASSERT_TRUE(start("no-model-key", {kFB}));
     XrBodyTrackerFB t = create_fb(f, app);
+    // The worker loads both shipped models (auto mode) off the app's thread while the app renders:
+    // frames at about 90 Hz for up to 20 s, not a count of unpaced frames that a loaded machine
+    // finishes before the models are in.
     int active = 0;
-    ASSERT_TRUE(app.run_frames(120, [&](XrTime time) {
+    ASSERT_TRUE(app.run_frames(1800, [&](XrTime time) {
+        if (active >= 10) return;
         FBLocate l(XR_BODY_JOINT_COUNT_FB, app.stage, time);
         if (f.locate_fb(t, &l.info, &l.out) == XR_SUCCESS && l.out.isActive) ++active;
+        std::this_thread::sleep_for(std::chrono::milliseconds(11));
     }));
     EXPECT_GT(active, 0);
     EXPECT_EQ(f.destroy_fb(t), XR_SUCCESS);
