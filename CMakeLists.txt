@@ -29,6 +29,10 @@ set_property(CACHE INTENTBODY_SANITIZE PROPERTY STRINGS "" address thread)
 # Only the estimator library and the layer: no tools, tests or benchmarks (scripts/check-windows).
 option(INTENTBODY_LIBRARIES_ONLY "Build only the estimator library and the layer" OFF)
 option(INTENTBODY_WERROR "Treat compiler warnings in the project's code as errors (CI)" OFF)
+# libFuzzer targets (tests/fuzz/, scripts/fuzz): clang only, every project library built with
+# ASan + UBSan and the fuzzer's coverage; only the libraries the targets need, no tools, tests or
+# benchmarks.
+option(INTENTBODY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 # Cross builds: Eigen, nlohmann/json and the OpenXR headers (all header-only) from this one folder
 # instead of find_package, so the host's /usr/include never reaches the cross compiler.
 set(INTENTBODY_DEPS_INCLUDE_DIR "" CACHE PATH "Folder holding Eigen/, nlohmann/ and openxr/ (cross builds)")
@@ -68,6 +72,21 @@ else()
   set(INTENTBODY_SANITIZER "")
 endif()
 
+if(INTENTBODY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "INTENTBODY_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(INTENTBODY_SANITIZER)
+    message(FATAL_ERROR "INTENTBODY_FUZZ brings its own sanitizers: leave INTENTBODY_SANITIZE empty")
+  endif()
+  # The libraries get the coverage instrumentation without libFuzzer's main (fuzzer-no-link); the
+  # targets link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt). A UBSan report aborts, as in the
+  # address build, so libFuzzer stops on it and keeps the input.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  set(INTENTBODY_SANITIZER address)
+endif()
+
 if(INTENTBODY_DEPS_INCLUDE_DIR)
   foreach(dep Eigen3::Eigen nlohmann_json::nlohmann_json OpenXR::headers)
     add_library(${dep} INTERFACE IMPORTED)
@@ -92,6 +111,11 @@ if(INTENTBODY_LIBRARIES_ONLY)
 endif()
 add_subdirectory(motion)
 add_subdirectory(training)
+if(INTENTBODY_FUZZ)
+  # The fuzz build is the targets and what they link: nothing below (scripts/fuzz builds only them).
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(evaluation)
 add_subdirectory(tools)
 
