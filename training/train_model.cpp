@@ -235,7 +235,8 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     json j;
     try {
         j = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // parse_error, and out_of_range for a number beyond double's range ("1e400"): both a bad file.
         throw std::invalid_argument(name + ": not valid JSON: " + e.what());
     }
     if (!j.is_object()) bad(name, "(top level)", "a JSON object", j.type_name());

@@ -154,6 +154,17 @@ TEST(TrainEval, ConfigErrorsNameTheField) {
     EXPECT_EQ(message(R"({"hidden": 1000, "batch": 32, "steps": 64})"), "no error");  // the published size
 }
 
+// A number beyond double's range made nlohmann::json throw out_of_range, which escaped from_json
+// instead of its documented std::invalid_argument (found by fuzz_train_config).
+TEST(TrainEval, ConfigWithANumberOutOfDoubleRangeIsInvalidJson) {
+    try {
+        TrainConfig::from_json(R"({"learning_rate": 21e400})", "cfg.json");
+        FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("cfg.json: not valid JSON"), std::string::npos) << e.what();
+    }
+}
+
 // builtin:MODE:N:SEED took "1x" as 1 and "-1" as seed 4294967295.
 TEST(TrainClips, BuiltinSpecNumbersAreWholeAndInRange) {
     auto message = [](const std::string& spec) {
