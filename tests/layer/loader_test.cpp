@@ -2,6 +2,7 @@
 // flow for each extension, every validation error, sessions in sequence, several trackers, two
 // locating threads, the runtime with/without the extension, missing/corrupt models, and the core
 // validation layer stacked below ours reporting nothing.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -19,6 +20,7 @@
 #include "estimator/skeleton.h"
 #include "estimator/tracking.h"
 #include "support/loader_fixture.h"
+#include "xr/loader_interfaces.h"
 
 using namespace bt_test;
 
@@ -625,4 +627,28 @@ TEST_F(BodyTrackingLoader, CreateAndDestroyChurnLeavesNoThreadsAndNoGrowth) {
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)  // TSan's shadow memory grows too
     EXPECT_LT(rss_end - rss_warm, 4 * 1024) << "resident memory grew by " << (rss_end - rss_warm) << " kB";
 #endif
+}
+
+// The mock runtime called directly, as the layer reaches it when it passes an app's
+// xrEnumerateInstanceExtensionProperties for another layer name down: a capacity with a null
+// array is a validation error (the mock wrote through the null array; found by fuzz_layer).
+TEST(MockRuntime, ExtensionPropertiesWithACapacityAndNoArrayAreRefused) {
+    if (!layer_built()) GTEST_SKIP() << "mock runtime not built";
+    void* lib = dlopen(INTENTBODY_BINARY_DIR "/tests/mock_runtime/libintentbody_mock_runtime.so", RTLD_NOW | RTLD_LOCAL);
+    ASSERT_NE(lib, nullptr) << dlerror();
+    auto negotiate = reinterpret_cast<PFN_xrNegotiateLoaderRuntimeInterface>(dlsym(lib, "xrNegotiateLoaderRuntimeInterface"));
+    ASSERT_NE(negotiate, nullptr);
+    const XrNegotiateLoaderInfo li{XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION,
+                                   sizeof(XrNegotiateLoaderInfo), 1, 1, XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
+    XrNegotiateRuntimeRequest rr{XR_LOADER_INTERFACE_STRUCT_RUNTIME_REQUEST, XR_RUNTIME_INFO_STRUCT_VERSION,
+                                 sizeof(XrNegotiateRuntimeRequest)};
+    ASSERT_EQ(negotiate(&li, &rr), XR_SUCCESS);
+    PFN_xrEnumerateInstanceExtensionProperties enumerate = nullptr;
+    ASSERT_EQ(rr.getInstanceProcAddr(XR_NULL_HANDLE, "xrEnumerateInstanceExtensionProperties",
+                                     reinterpret_cast<PFN_xrVoidFunction*>(&enumerate)),
+              XR_SUCCESS);
+    uint32_t n = 0;
+    ASSERT_EQ(enumerate(nullptr, 0, &n, nullptr), XR_SUCCESS);
+    ASSERT_GT(n, 0u);
+    EXPECT_EQ(enumerate(nullptr, n, &n, nullptr), XR_ERROR_VALIDATION_FAILURE);
 }

@@ -157,6 +157,7 @@ XrResult XRAPI_CALL mock_xrEnumerateInstanceExtensionProperties(const char* laye
     *count = static_cast<uint32_t>(all.size());
     if (capacity == 0) return XR_SUCCESS;
     if (capacity < all.size()) return reject(__func__, XR_ERROR_SIZE_INSUFFICIENT, "capacity too small");
+    if (!props) return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "properties is null with a capacity");
     for (size_t i = 0; i < all.size(); ++i) {
         if (props[i].type != XR_TYPE_EXTENSION_PROPERTIES)
             return reject(__func__, XR_ERROR_VALIDATION_FAILURE, "properties[i].type is not XR_TYPE_EXTENSION_PROPERTIES");
