@@ -425,6 +425,7 @@ private:
         if (bones_.empty()) return skel_;
         if (!hier_done_) fail(name_, last_line_, "no :hierarchy section; expected ':hierarchy' with begin ... end");
         parent_of_.resize(bones_.size(), -2);
+        children_.resize(bones_.size() + 1);  // a :hierarchy of only 'begin' and 'end' listed none
         // Depth-first from the root, children in the listed order.
         std::vector<int> new_index(bones_.size(), -1);
         std::vector<std::pair<int, int>> stack;  // (old bone index, depth)

@@ -279,6 +279,13 @@ TEST(AsfAmc, BadAsfNamesFileLineAndExpectation) {
     expect_asf_error(replace(kAsf, ":root\n   order", ":rooot\n   order"), "t.asf:", "no :root section");
 }
 
+// A :hierarchy of only 'begin' and 'end' left the children list empty, and finish() read its first
+// entry (found by fuzz_asf_amc): now the bones are named as in no line of :hierarchy.
+TEST(AsfAmc, EmptyHierarchyNamesTheBonesOutsideIt) {
+    expect_asf_error(replace(kAsf, "  begin\n    root a d\n    a b\n    b c\n  end\n", "  begin\n  end\n"), "t.asf:",
+                     "bone 'a' is in no line of :hierarchy");
+}
+
 TEST(AsfAmc, BadAmcNamesFileLineAndExpectation) {
     const std::string ok = ":FULLY-SPECIFIED\n:DEGREES\n" + amc_frame(1, "0 0 0 0 0 0", "0", "0 0");
     expect_amc_error(replace(ok, "b 0 0", "b 0"), "t.amc:6:", "bone 'b': 1 values; expected 2 (rz ry)");
