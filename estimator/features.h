@@ -83,7 +83,6 @@ private:
     Eigen::Vector3f hist_[3][3];  // [point][age 0..2] room positions
     SeatFrame seat_;  // the feature frame
     SeatFrame slow_;  // the seat-following frame of "body", kept for every frame ("+seat" features)
-    float last_heading_ = 0.f;
 };
 
 // Whole recording -> [T x dims] row-major features at the model rate (resampled as the

@@ -46,9 +46,6 @@ IB_AVX2 inline __m256 tanh256(__m256 x) {  // 2 sigmoid(2x) - 1
     return _mm256_fmsub_ps(s, _mm256_set1_ps(2.f), _mm256_set1_ps(1.f));
 }
 IB_AVX2 inline __m256 load_weights(const float* w) { return _mm256_load_ps(w); }
-IB_AVX2 inline __m256 load_weights(const int8_t* w) {
-    return _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(w))));
-}
 IB_AVX2 inline __m256 load_weights(const uint16_t* w) {
     const __m128i raw = _mm_load_si128(reinterpret_cast<const __m128i*>(w));
     return _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_cvtepu16_epi32(raw), 16));
