@@ -22,15 +22,9 @@ void append(MotionClip& to, const MotionClip& clip, int first, int frames) {
 
 }  // namespace
 
-double GuidePlan::motion_start_s(int k) const {
+const Segment& GuidePlan::motion_segment(int k) const {
     for (const Segment& s : segments)
-        if (s.motion && s.clip == k) return s.from / fps;
-    throw std::out_of_range("guide plan: no motion " + std::to_string(k));
-}
-
-double GuidePlan::motion_end_s(int k) const {
-    for (const Segment& s : segments)
-        if (s.motion && s.clip == k) return s.to / fps;
+        if (s.motion && s.clip == k) return s;
     throw std::out_of_range("guide plan: no motion " + std::to_string(k));
 }
 

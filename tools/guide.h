@@ -42,9 +42,11 @@ struct GuidePlan {
     MotionClip timeline;            // the whole session as the page plays it
     std::vector<Segment> segments;
     double duration_s() const { return timeline.num_frames() / fps; }
-    // The interval of motion k (seconds from the plan's start).
-    double motion_start_s(int k) const;
-    double motion_end_s(int k) const;
+    // Motion k's segment (std::out_of_range when there is none) and its interval in seconds from
+    // the plan's start.
+    const Segment& motion_segment(int k) const;
+    double motion_start_s(int k) const { return motion_segment(k).from / fps; }
+    double motion_end_s(int k) const { return motion_segment(k).to / fps; }
 };
 
 // Throws std::invalid_argument for no motions, repeats < 1, or negative times.
