@@ -95,6 +95,8 @@ const Key kKeys[] = {
          else r.bad("live_view_port", "an integer in [1024, 65535]", v);
      },
      [](const Config& c) { return num(c.live_view_port); }},
+    {"deterministic", [](const Reader& r, const json& v, Config* c) { r.boolean("deterministic", v, &c->deterministic); },
+     [](const Config& c) { return yes(c.deterministic); }},
     {"adaptation", [](const Reader& r, const json& v, Config* c) { r.string("adaptation", v, &c->adaptation); },
      [](const Config& c) { return or_none(c.adaptation, "(none)"); }},
     {"mode",
@@ -265,6 +267,11 @@ Config load_layer_config(const std::string& layer_library, std::vector<std::stri
         find_shipped(&cfg.model, cfg.estimator.seated, "model");
     }
     if (auto rec = platform::get_env("INTENTBODY_RECORD"); rec && !rec->empty()) cfg.record = *rec;
+    if (auto det = platform::get_env("INTENTBODY_DETERMINISTIC"); det && !det->empty()) {
+        if (*det == "1" || *det == "0") cfg.deterministic = *det == "1";
+        else if (out_messages)
+            out_messages->push_back("INTENTBODY_DETERMINISTIC is \"" + *det + "\", expected 1 or 0; ignored");
+    }
     if (auto lvl = platform::get_env("INTENTBODY_LOG"); lvl && !lvl->empty()) {
         if (auto level = parse_log_level(*lvl)) cfg.log_level = *level;
         else if (out_messages)

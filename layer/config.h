@@ -27,6 +27,11 @@ struct Config {
     // The live view (layer/live_view.h): every served body also sent to 127.0.0.1:live_view_port.
     bool live_view = false;
     float live_view_port = 47800;
+    // Replays and an app's own tests: every xrLocateBodyJoints* waits (up to 0.1 s) until the
+    // estimator has read all input sampled so far and the estimator never skips input, so the same
+    // input gives the same joints on any machine, however busy. It puts the estimator's time into the
+    // app's frame: never for live use. Also set by INTENTBODY_DETERMINISTIC=1.
+    bool deterministic = false;
     std::string adaptation;           // a user's adaptation of the model (`intentbody adapt`); "" = none.
                                       // Watched: a new one is picked up while the app runs.
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
@@ -54,7 +59,7 @@ Config load_config_file(const std::string& path, std::vector<std::string>* out_m
 // (build-tree runs), else "" (defaults).
 std::string find_config_path(const std::string& layer_library);
 // find_config_path + load + the mode's shipped model (found from the library's folder) when no
-// "model" is set + environment overrides (INTENTBODY_RECORD, INTENTBODY_LOG). The layer passes
+// "model" is set + environment overrides (INTENTBODY_RECORD, INTENTBODY_DETERMINISTIC, INTENTBODY_LOG). The layer passes
 // platform::this_library_path(); `intentbody doctor` the library its manifest names.
 Config load_layer_config(const std::string& layer_library, std::vector<std::string>* out_messages);
 // Every key with its value in `cfg`, in the order of the key table (what `intentbody doctor` shows).

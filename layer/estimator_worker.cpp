@@ -183,6 +183,7 @@ bool EstimatorWorker::read_published(Published* out) const {
 }
 
 bool EstimatorWorker::locate(double t, AvatarPose* out) const {
+    if (opt_.wait_for_input_s > 0.0) wait_until_idle(opt_.wait_for_input_s);
     Published pub;
     out->active = false;
     out->confidence = 0.f;
@@ -310,7 +311,9 @@ void EstimatorWorker::run() {
             }
             // Behind (the machine was busy) or overwritten: jump to the newest input instead of queueing.
             TrackingSample first, last;
-            if (n - cursor > TrackingBuffer::kCapacity / 2 ||
+            if (opt_.wait_for_input_s > 0.0) {
+                // Deterministic: nothing skipped (the input overwritten meanwhile aside).
+            } else if (n - cursor > TrackingBuffer::kCapacity / 2 ||
                 (input_.read(cursor, &first) && input_.latest(&last) && last.t - first.t > opt_.max_backlog_s)) {
                 const uint64_t keep = std::min<uint64_t>(n - cursor, 4);
                 skipped_.fetch_add(n - keep - cursor, std::memory_order_relaxed);

@@ -38,6 +38,9 @@ struct WorkerOptions {
     double max_extrapolation_s = 0.05;
     double stale_after_s = 0.5;       // no input newer than this before the requested time: inactive
     double max_backlog_s = 0.2;       // behind by more than this: skip to the newest input
+    // > 0 (config "deterministic"): locate() first waits up to this long for the worker to read all
+    // input so far (wait_until_idle), and no input is skipped.
+    double wait_for_input_s = 0.0;
     // Tests and tools may hand the model over directly instead of a path (auto mode: the seated
     // one; standing_model_source the standing one).
     std::function<Model()> model_source, standing_model_source;

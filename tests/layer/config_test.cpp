@@ -224,6 +224,15 @@ TEST(LayerConfig, EnvironmentOverridesAndMissingFile) {
     EXPECT_EQ(c.source, dir + "/c.json");
     EXPECT_EQ(c.record, "/tmp/override.csv");
     EXPECT_EQ(c.log_level, LogLevel::Debug);
+    EXPECT_FALSE(c.deterministic);
+    setenv("INTENTBODY_DETERMINISTIC", "1", 1);
+    EXPECT_TRUE(intentbody::layer::load_layer_config("", &msgs).deterministic);
+    setenv("INTENTBODY_DETERMINISTIC", "yes", 1);
+    EXPECT_FALSE(intentbody::layer::load_layer_config("", &msgs).deterministic);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("INTENTBODY_DETERMINISTIC is \"yes\", expected 1 or 0"), std::string::npos) << msgs[0];
+    unsetenv("INTENTBODY_DETERMINISTIC");
+    msgs.clear();
     // A log level the layer does not know is reported and the file's level kept.
     setenv("INTENTBODY_LOG", "verbose", 1);
     msgs.clear();

@@ -232,6 +232,36 @@ TEST(EstimatorWorker, SkipsToTheNewestInputWhenBehind) {
     EXPECT_TRUE(p.active);
 }
 
+// Config "deterministic": the same backlog is read whole (nothing skipped), and a locate right after
+// each push, without waiting for the worker, serves what an idle worker would have served.
+TEST(EstimatorWorker, DeterministicLocateWaitsForTheInputAndSkipsNothing) {
+    WorkerOptions det = random_model_options();
+    det.wait_for_input_s = 1.0;
+    TrackingBuffer backlog;
+    feed(backlog, 0.0, 3.0);
+    EstimatorWorker behind(backlog, det);
+    AvatarPose p;
+    ASSERT_TRUE(behind.locate(2.99, &p));
+    EXPECT_EQ(behind.samples_skipped(), 0u);
+    EXPECT_GE(behind.frames_published(), 80u);  // all 3 s at ~30 Hz
+    EXPECT_TRUE(p.active);
+
+    TrackingBuffer a, b;
+    EstimatorWorker reference(a, random_model_options()), at_once(b, det);
+    ASSERT_TRUE(reference.wait_until_idle(10.0));
+    ASSERT_TRUE(at_once.wait_until_idle(10.0));
+    for (double t = 0.0; t < 1.0; t += 1.0 / 90.0) {
+        a.push(seated_sample(t));
+        b.push(seated_sample(t));
+        ASSERT_TRUE(reference.wait_until_idle(10.0));
+        AvatarPose want, got;
+        reference.locate(t, &want);
+        at_once.locate(t, &got);  // no wait here: the worker's own
+        ASSERT_EQ(want.frame_time, got.frame_time) << "at " << t;
+        for (int j = 0; j < kNumAvatarJoints; ++j) ASSERT_EQ(want.p[j], got.p[j]) << "joint " << j << " at " << t;
+    }
+}
+
 TEST(EstimatorWorker, SmoothingReducesJitter) {
     auto jitter = [](float smoothing) {
         TrackingBuffer buf;

@@ -5,14 +5,14 @@
 // Khronos loader; on Windows it links loader_role.cpp: the loader's role played from the registry,
 // or with --khronos-loader a Khronos openxr_loader.dll.
 //
-//   intentbody-xr-client --joints OUT.csv [--frames N] [--record REC.csv] [--settle-ms MS]
+//   intentbody-xr-client --joints OUT.csv [--frames N] [--record REC.csv]
 //       [--config CONFIG.json --model M [--mode MODE] [--log-file LOG]]
 //       [--expect body|none] [--thread-names] [--khronos-loader openxr_loader.dll]
 // --config writes a layer config there and points INTENTBODY_CONFIG at it; without it the layer
-// finds its own (on Windows beside its DLL). --settle-ms (default 4) waits before each locate so
-// the layer's worker has estimated the frame's input, and the first frame waits for the body to
-// be active: the located joints are then a function of the replayed recording alone, the same
-// run after run and OS after OS (0: locate at once, as an app does). --expect none: the layer must be off
+// finds its own (on Windows beside its DLL). Run with INTENTBODY_DETERMINISTIC=1 (the layer's
+// config key "deterministic": each locate waits for the worker to have read the input so far) and
+// with the first frame waiting for the body to be active (the model loaded), the located joints are
+// a function of the replayed recording alone, the same run after run and OS after OS. --expect none: the layer must be off
 // (no body-tracking extension, no recording written). --thread-names (Windows): the layer's
 // worker and recorder threads must carry their names (SetThreadDescription).
 // Every path is UTF-8 (on Windows the wide command line converted).
@@ -41,7 +41,6 @@ namespace {
 struct Options {
     int frames = 600;
     std::string joints, record, config, model, mode, log_file, expect = "body", khronos;
-    int settle_ms = 4;
     bool thread_names = false;
 };
 
@@ -162,15 +161,14 @@ int run(const Options& o) {
             return;
         }
         body_client::FBJoints l(joint_count, stage, time);
-        if (o.settle_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(o.settle_ms));
         if (XR_FAILED(l.locate(fns.locate_fb, tracker))) {
             ++failures;
             frames.emplace_back();
             return;
         }
-        // The first frame waits (up to 10 s) for the layer's model to load, so that its worker
-        // estimates every frame's input from the first on (one that starts late skips what piled up).
-        for (int waited = 0; o.settle_ms > 0 && frames.empty() && l.out.isActive != XR_TRUE && waited < 1000; ++waited) {
+        // The first frame waits (up to 10 s) for the layer's model to load, so that the body is
+        // active from the first frame on, whatever the load took.
+        for (int waited = 0; frames.empty() && l.out.isActive != XR_TRUE && waited < 1000; ++waited) {
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
             if (XR_FAILED(l.locate(fns.locate_fb, tracker))) break;
         }
@@ -241,7 +239,7 @@ int run(const Options& o) {
 
 int usage() {
     std::fprintf(stderr,
-                 "usage: intentbody-xr-client --joints OUT.csv [--frames N] [--record REC.csv] [--settle-ms MS]\n"
+                 "usage: intentbody-xr-client --joints OUT.csv [--frames N] [--record REC.csv]\n"
                  "       [--config CONFIG.json --model M [--mode MODE] [--log-file LOG]] [--expect body|none]\n"
                  "       [--thread-names] [--khronos-loader openxr_loader.dll]\n");
     return 64;
@@ -255,7 +253,6 @@ int main_utf8(const std::vector<std::string>& args) {
         if (a == "--thread-names") o.thread_names = true;
         else if (!has_value) return usage();
         else if (a == "--frames") o.frames = std::atoi(args[++i].c_str());
-        else if (a == "--settle-ms") o.settle_ms = std::atoi(args[++i].c_str());
         else if (a == "--joints") o.joints = args[++i];
         else if (a == "--record") o.record = args[++i];
         else if (a == "--config") o.config = args[++i];
