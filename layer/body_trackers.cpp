@@ -33,7 +33,7 @@ EstimatorWorker* ensure_worker(SessionState& s) {
         o.live_port = cfg.live_view ? static_cast<unsigned short>(cfg.live_view_port) : 0;
         o.live_app = s.instance->app_name;
         o.estimator = cfg.estimator;
-        if (cfg.deterministic) o.wait_for_input_s = 0.1;
+        if (cfg.deterministic) o.wait_for_input_s = 2.0;
         body->worker = std::make_unique<EstimatorWorker>(s.buffer, std::move(o));
         body->ready.store(body->worker.get(), std::memory_order_release);
     }

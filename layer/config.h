@@ -27,7 +27,7 @@ struct Config {
     // The live view (layer/live_view.h): every served body also sent to 127.0.0.1:live_view_port.
     bool live_view = false;
     float live_view_port = 47800;
-    // Replays and an app's own tests: every xrLocateBodyJoints* waits (up to 0.1 s) until the
+    // Replays and an app's own tests: every xrLocateBodyJoints* waits (up to 2 s) until the
     // estimator has read all input sampled so far and the estimator never skips input, so the same
     // input gives the same joints on any machine, however busy. It puts the estimator's time into the
     // app's frame: never for live use. Also set by INTENTBODY_DETERMINISTIC=1.

@@ -183,7 +183,14 @@ bool EstimatorWorker::read_published(Published* out) const {
 }
 
 bool EstimatorWorker::locate(double t, AvatarPose* out) const {
-    if (opt_.wait_for_input_s > 0.0) wait_until_idle(opt_.wait_for_input_s);
+    // Deterministic: wait for the worker to read the input so far (not for a model still loading).
+    if (opt_.wait_for_input_s > 0.0 && status() == Status::kActive && !wait_until_idle(opt_.wait_for_input_s)) {
+        static LogLimiter late_log(3);
+        IB_LOG_LIMITED(late_log, LogLevel::Warn,
+                       "body tracking (deterministic): the estimator did not read the input within %.0f ms; "
+                       "this locate serves the estimate it has",
+                       opt_.wait_for_input_s * 1e3);
+    }
     Published pub;
     out->active = false;
     out->confidence = 0.f;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <chrono>
 #include <thread>
 #include <numbers>
 
@@ -240,6 +241,7 @@ TEST(EstimatorWorker, DeterministicLocateWaitsForTheInputAndSkipsNothing) {
     TrackingBuffer backlog;
     feed(backlog, 0.0, 3.0);
     EstimatorWorker behind(backlog, det);
+    while (behind.status() == EstimatorWorker::Status::kLoading) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     AvatarPose p;
     ASSERT_TRUE(behind.locate(2.99, &p));
     EXPECT_EQ(behind.samples_skipped(), 0u);
