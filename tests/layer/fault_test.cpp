@@ -20,6 +20,7 @@ using namespace bt_test;
 namespace {
 
 const char* kFB = XR_FB_BODY_TRACKING_EXTENSION_NAME;
+const char* kMETA = XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME;
 const char* kHTC = XR_HTC_BODY_TRACKING_EXTENSION_NAME;
 
 // The fault covers the mock's frames kFrom .. kFrom + kFrames - 1 (0.67 s at 90 Hz); the body is
@@ -67,11 +68,11 @@ struct Guarded {
 struct Frame {
     int number = 0;  // the mock's frame number (its instance's xrWaitFrame calls so far)
     XrTime time = 0;
-    XrResult wait = XR_SUCCESS, sync = XR_SUCCESS, view = XR_SUCCESS, fb = XR_SUCCESS, htc = XR_SUCCESS;
+    XrResult wait = XR_SUCCESS, sync = XR_SUCCESS, view = XR_SUCCESS, fb = XR_SUCCESS, meta = XR_SUCCESS, htc = XR_SUCCESS;
     XrResult fb_skeleton = XR_SUCCESS, htc_skeleton = XR_SUCCESS;  // htc: once a generation was returned
     XrSpaceLocationFlags view_flags = 0;
-    bool fb_active = false, htc_active = false;
-    bool fb_flags_consistent = true;  // every joint flagged kValid when active, 0 when not
+    bool fb_active = false, meta_active = false, htc_active = false;
+    bool fb_flags_consistent = true;  // every joint (FB and META) flagged kValid when active, 0 when not
     XrTime fb_time = 0;
     XrPosef fb_head{};
     bool guards_intact = true;
@@ -82,13 +83,13 @@ struct Frame {
 class Faults : public LoaderTest {
 protected:
     // The app with `faults` (the JSON array of the mock's config), its grip actions attached and
-    // an FB and an HTC tracker; the layer logs to a file of its own.
+    // an FB, a META full-body and an HTC tracker; the layer logs to a file of its own.
     ::testing::AssertionResult start_faulty(const std::string& tag, const std::string& faults) {
         log_path_ = temp_dir(tag) + "/layer.log";
         std::remove(log_path_.c_str());
         env.layer_config = layer_config(random_model_file(), "\"log_file\": \"" + log_path_ + "\"");
         env.mock_config = R"({"paced": false, "faults": )" + faults + "}";
-        auto r = start(tag, {kFB, kHTC});
+        auto r = start(tag, {kFB, kMETA, kHTC});
         if (!r) return r;
         if (!app.attach_grip_actions()) return ::testing::AssertionFailure() << "grip actions";
         return create_trackers();
@@ -107,22 +108,27 @@ protected:
         XrBodyTrackerCreateInfoFB ci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
         ci.bodyJointSet = XR_BODY_JOINT_SET_DEFAULT_FB;
         XrBodyTrackerCreateInfoHTC hci{XR_TYPE_BODY_TRACKER_CREATE_INFO_HTC};
-        if (f.create_fb(app.session, &ci, &fb_) != XR_SUCCESS || f.create_htc(app.session, &hci, &htc_) != XR_SUCCESS)
+        XrBodyTrackerCreateInfoFB mci{XR_TYPE_BODY_TRACKER_CREATE_INFO_FB};
+        mci.bodyJointSet = XR_BODY_JOINT_SET_FULL_BODY_META;
+        if (f.create_fb(app.session, &ci, &fb_) != XR_SUCCESS || f.create_fb(app.session, &mci, &meta_) != XR_SUCCESS ||
+            f.create_htc(app.session, &hci, &htc_) != XR_SUCCESS)
             return ::testing::AssertionFailure() << "trackers";
         return ::testing::AssertionSuccess();
     }
 
     void destroy_trackers() {
         EXPECT_EQ(f.destroy_fb(fb_), XR_SUCCESS);
+        EXPECT_EQ(f.destroy_fb(meta_), XR_SUCCESS);
         EXPECT_EQ(f.destroy_htc(htc_), XR_SUCCESS);
     }
 
     // Runs `frames` frames as an app would: poll events, wait, begin, sync its actions, locate its
-    // VIEW space and both bodies at the frame's display time, end. Failed calls are recorded and
+    // VIEW space and the three bodies at the frame's display time, end. Failed calls are recorded and
     // the frame goes on (the app keeps running). `first` is the mock's number of the first frame.
     std::vector<Frame> run(int frames, int first = 1, bool sync = true) {
         std::vector<Frame> out;
         Guarded<XrBodyJointLocationFB> fb_joints(XR_BODY_JOINT_COUNT_FB);
+        Guarded<XrBodyJointLocationFB> meta_joints(XR_FULL_BODY_JOINT_COUNT_META);
         Guarded<XrBodyJointLocationHTC> htc_joints(XR_BODY_JOINT_COUNT_HTC);
         Guarded<XrBodySkeletonJointFB> fb_skeleton(XR_BODY_JOINT_COUNT_FB);
         Guarded<XrBodySkeletonJointHTC> htc_skeleton(XR_BODY_JOINT_COUNT_HTC);
@@ -165,6 +171,19 @@ protected:
                 fr.untouched_on_failure = false;
             }
 
+            meta_joints.refill();
+            XrBodyJointLocationsFB ml{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
+            ml.jointCount = XR_FULL_BODY_JOINT_COUNT_META;
+            ml.jointLocations = meta_joints.data();
+            fr.meta = f.locate_fb(meta_, &li, &ml);
+            if (XR_SUCCEEDED(fr.meta)) {
+                fr.meta_active = ml.isActive;
+                for (uint32_t j = 0; j < XR_FULL_BODY_JOINT_COUNT_META; ++j)
+                    if (meta_joints.data()[j].locationFlags != (ml.isActive ? kValid : 0)) fr.fb_flags_consistent = false;
+            } else if (!meta_joints.untouched()) {
+                fr.untouched_on_failure = false;
+            }
+
             htc_joints.refill();
             XrBodyJointsLocateInfoHTC hli{XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC};
             hli.baseSpace = app.local;
@@ -198,7 +217,7 @@ protected:
                 fr.htc_skeleton = f.skeleton_htc(htc_, app.local, generation_, &hsk);
                 if (XR_FAILED(fr.htc_skeleton) && !htc_skeleton.untouched()) fr.untouched_on_failure = false;
             }
-            fr.guards_intact = fb_joints.guards_intact() && htc_joints.guards_intact() && fb_skeleton.guards_intact() &&
+            fr.guards_intact = fb_joints.guards_intact() && meta_joints.guards_intact() && htc_joints.guards_intact() && fb_skeleton.guards_intact() &&
                                htc_skeleton.guards_intact();
 
             if (XR_SUCCEEDED(begun)) {
@@ -227,7 +246,7 @@ protected:
         return n;
     }
 
-    XrBodyTrackerFB fb_ = XR_NULL_HANDLE;
+    XrBodyTrackerFB fb_ = XR_NULL_HANDLE, meta_ = XR_NULL_HANDLE;
     XrBodyTrackerHTC htc_ = XR_NULL_HANDLE;
     uint32_t generation_ = 0;  // the latest skeletonGenerationId xrLocateBodyJointsHTC returned
     std::string log_path_;
@@ -242,6 +261,8 @@ void expect_every_frame_sound(const std::vector<Frame>& frames) {
         EXPECT_TRUE(fr.guards_intact) << "frame " << fr.number;
         EXPECT_TRUE(fr.untouched_on_failure) << "frame " << fr.number;
         EXPECT_TRUE(locate_result_allowed(fr.fb)) << "frame " << fr.number << ": " << fr.fb;
+        EXPECT_TRUE(locate_result_allowed(fr.meta)) << "frame " << fr.number << ": " << fr.meta;
+        EXPECT_EQ(fr.meta, fr.fb) << "frame " << fr.number << ": the joint sets answer alike";
         EXPECT_TRUE(locate_result_allowed(fr.htc)) << "frame " << fr.number << ": " << fr.htc;
         EXPECT_TRUE(locate_result_allowed(fr.fb_skeleton)) << "frame " << fr.number << ": " << fr.fb_skeleton;
         EXPECT_TRUE(locate_result_allowed(fr.htc_skeleton)) << "frame " << fr.number << ": " << fr.htc_skeleton;
@@ -253,7 +274,7 @@ void expect_every_frame_sound(const std::vector<Frame>& frames) {
 void expect_active_before(const std::vector<Frame>& frames) {
     ASSERT_GE(int(frames.size()), kFrom);
     const Frame& before = frames[size_t(kFrom - 2)];
-    EXPECT_TRUE(before.fb_active && before.htc_active) << "frame " << before.number << ": no body before the fault";
+    EXPECT_TRUE(before.fb_active && before.meta_active && before.htc_active) << "frame " << before.number << ": no body before the fault";
 }
 
 // Inactive (or the call failed with the runtime's error) from kSettle frames into the fault to its end.
@@ -261,6 +282,7 @@ void expect_inactive_during(const std::vector<Frame>& frames) {
     for (const Frame& fr : frames)
         if (in_fault(fr) && fr.number >= kFrom + kSettle) {
             EXPECT_FALSE(fr.fb_active) << "frame " << fr.number;
+            EXPECT_FALSE(fr.meta_active) << "frame " << fr.number;
             EXPECT_FALSE(fr.htc_active) << "frame " << fr.number;
         }
 }
@@ -272,7 +294,7 @@ void expect_back_within(const std::vector<Frame>& frames, int good) {
     for (const Frame& fr : frames) {
         if (fr.number == good) good_time = fr.time;
         if (fr.number < good || back_time) continue;
-        if (XR_SUCCEEDED(fr.fb) && fr.fb_active && fr.htc_active && std::llabs(fr.fb_time - fr.time) <= 50'000'000)
+        if (XR_SUCCEEDED(fr.fb) && fr.fb_active && fr.meta_active && fr.htc_active && std::llabs(fr.fb_time - fr.time) <= 50'000'000)
             back_time = fr.time;
     }
     ASSERT_GT(good_time, 0) << "frame " << good << " did not run";
@@ -280,7 +302,7 @@ void expect_back_within(const std::vector<Frame>& frames, int good) {
     EXPECT_LE(back_time - good_time, kBackWithin) << "back after " << double(back_time - good_time) * 1e-9 << " s";
     for (const Frame& fr : frames)
         if (fr.time > back_time && fr.number > good) {
-            EXPECT_TRUE(fr.fb_active && fr.htc_active) << "frame " << fr.number << " inactive after the body came back";
+            EXPECT_TRUE(fr.fb_active && fr.meta_active && fr.htc_active) << "frame " << fr.number << " inactive after the body came back";
         }
 }
 
@@ -326,7 +348,7 @@ TEST_F(Faults, LocateSpaceUntracked) {
         if (in_fault(fr)) {
             EXPECT_EQ(fr.view_flags, 0u) << "frame " << fr.number;
             // The body cannot be placed in the app's space at all: inactive from the fault's first frame.
-            EXPECT_FALSE(fr.fb_active || fr.htc_active) << "frame " << fr.number;
+            EXPECT_FALSE(fr.fb_active || fr.meta_active || fr.htc_active) << "frame " << fr.number;
         }
     }
     expect_back_within(frames, kFrom + kFrames);
@@ -346,7 +368,7 @@ TEST_F(Faults, SyncActionsFailing) {
         // Head and hands are still tracked: the layer samples them at xrWaitFrame instead, and the
         // body stays active all through (without those samples it would go stale 0.5 s in).
         if (fr.number >= kFrom - 2) {
-            EXPECT_TRUE(fr.fb_active && fr.htc_active) << "frame " << fr.number;
+            EXPECT_TRUE(fr.fb_active && fr.meta_active && fr.htc_active) << "frame " << fr.number;
         }
     }
     EXPECT_EQ(log_lines("xrSyncActions: the runtime returns XR_ERROR_RUNTIME_FAILURE"), 1) << layer_log();
@@ -411,7 +433,7 @@ TEST_F(Faults, DisplayTimeFreezes) {
         EXPECT_EQ(fr.time, last_moving.time) << "frame " << fr.number;
         // The runtime's poses at the frozen time do not change, nor does the body at it: active,
         // at that time, every frame the same (no drift, no extrapolation past the input).
-        EXPECT_TRUE(fr.fb_active) << "frame " << fr.number;
+        EXPECT_TRUE(fr.fb_active && fr.meta_active) << "frame " << fr.number;
         EXPECT_LE(std::llabs(fr.fb_time - fr.time), 1000) << "frame " << fr.number;
         if (fr.number >= kFrom + kSettle) {
             const Frame& first = frames[size_t(kFrom + kSettle - 2)];
@@ -523,7 +545,7 @@ TEST_F(Faults, RuntimeFlagsValidWithoutTracked) {
             EXPECT_EQ(fr.view_flags, kValid) << "frame " << fr.number;
         }
         if (fr.number >= kFrom - 2) {
-            EXPECT_TRUE(fr.fb_active && fr.htc_active) << "frame " << fr.number;
+            EXPECT_TRUE(fr.fb_active && fr.meta_active && fr.htc_active) << "frame " << fr.number;
         }
     }
     EXPECT_EQ(log_lines("head not tracked"), 0) << layer_log();
