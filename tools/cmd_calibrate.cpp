@@ -6,10 +6,8 @@
 // from the layer's live stream, kept as a dataset, then adapt (adapt_run.h).
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -67,8 +65,6 @@ const cli::Spec kSpec{
               "           [--session DIR] [--motions A,B,...] [--repeats N] [--countdown S] [--lead-in S] [--wait S]\n"
               "           [--port N] [--http-port N] [--json]"},
 };
-
-std::atomic<bool> g_interrupted{false};
 
 std::vector<MotionClass> motions_of(const std::string& list) {
     if (list.empty()) return paper_motion_classes();
@@ -133,7 +129,7 @@ int run_guide(const cli::Parsed& args) {
     double start = 0, last_flush = 0;
     const double opened = unix_now();
     bool timed_out = false;
-    std::signal(SIGINT, [](int) { g_interrupted = true; });
+    view::interrupt_on_ctrl_c();
     view::LiveHooks hooks;
     hooks.on_body = [&](const layer::LivePacket& p) {
         if (!capture.add(p)) return;
@@ -165,7 +161,7 @@ int run_guide(const cli::Parsed& args) {
         [&] {
             const double now = unix_now();
             if (start == 0 && now - opened > args.number("--wait")) timed_out = true;
-            return g_interrupted.load() || timed_out || (start > 0 && now > start + plan.duration_s() + 0.5);
+            return view::interrupted() || timed_out || (start > 0 && now > start + plan.duration_s() + 0.5);
         },
         hooks);
     writer.close();
@@ -173,7 +169,7 @@ int run_guide(const cli::Parsed& args) {
         throw std::runtime_error("no body from the layer in " + std::to_string(int(args.number("--wait"))) +
                                  " s on UDP 127.0.0.1:" + std::to_string(args.integer("--port")) +
                                  ": is \"live_view\": true in the layer config and the app running?");
-    if (g_interrupted)
+    if (view::interrupted())
         throw std::runtime_error("stopped before the session ended; what was recorded is kept in " + rec_path);
     const std::vector<DatasetClip> clips = guide::session_clips(plan, capture, start);
     write_dataset(session, clips);

@@ -8,9 +8,7 @@
 // rendered by headless Chromium, or the SVG sheet of evenly spaced frames (sheet_svg.h, the picture
 // intentbody-demo draws).
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -180,8 +178,6 @@ bool ends_with(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-std::atomic<bool> g_interrupted{false};
-
 int run_live(const cli::Parsed& args) {
     view::Replay r;
     r.title = "IntentBody live view";
@@ -189,7 +185,7 @@ int run_live(const cli::Parsed& args) {
     r.names = default_skeleton().names;
     r.parents = default_skeleton().parents;
     const std::string page = view::page_html(r);
-    std::signal(SIGINT, [](int) { g_interrupted = true; });
+    view::interrupt_on_ctrl_c();
     const auto seconds = args.integer("--seconds");
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
     view::serve_live(
@@ -199,7 +195,7 @@ int run_live(const cli::Parsed& args) {
                         static_cast<long long>(args.integer("--port")));
             std::fflush(stdout);
         },
-        [&] { return g_interrupted.load() || (seconds > 0 && std::chrono::steady_clock::now() >= until); });
+        [&] { return view::interrupted() || (seconds > 0 && std::chrono::steady_clock::now() >= until); });
     return 0;
 }
 

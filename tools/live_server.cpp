@@ -9,7 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -20,6 +22,8 @@
 namespace intentbody::view {
 
 namespace {
+
+std::atomic<bool> g_interrupted{false};
 
 int bound_socket(int type, unsigned short port) {
     const int s = ::socket(AF_INET, type | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
@@ -78,6 +82,11 @@ std::string event_of(const layer::LivePacket& k) {
 }
 
 }  // namespace
+
+void interrupt_on_ctrl_c() {
+    std::signal(SIGINT, [](int) { g_interrupted = true; });
+}
+bool interrupted() { return g_interrupted.load(); }
 
 void serve_live(unsigned short udp_port, unsigned short http_port, const std::string& page,
                 const std::function<void(const std::string&)>& ready, const std::function<bool()>& stop,

@@ -18,6 +18,11 @@ struct LiveHooks {
     std::function<std::string()> extra_event;
 };
 
+// Ctrl-C ends a serve_live of these commands: after interrupt_on_ctrl_c(), interrupted() is true
+// once SIGINT has come (the process is not killed, so a recording in progress is closed).
+void interrupt_on_ctrl_c();
+bool interrupted();
+
 // Serves `page` at / and the bodies at /events until stop() is true (checked every 0.2 s).
 // ready(url) is called once both sockets are bound. Throws std::runtime_error naming the port
 // when one cannot be bound.
