@@ -271,6 +271,7 @@ void FootPlant::configure(const Skeleton& skeleton, const FitJoints& j) {
 
 void FootPlant::reset() {
     for (Foot& f : feet_) f = Foot{};
+    frames_ = 0;
 }
 
 void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body) {
@@ -286,6 +287,8 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
     const bool moving = head_ok && speed > opt_.move_speed_m_s;
     const Vector3f hips = P[0];
     const float heading = heading_of_frame(Q[0]);
+    if (frames_ < opt_.first_check_frames) ++frames_;
+    const bool check_now = frames_ >= opt_.first_check_frames;
     for (int k = 0; k < 2; ++k) {
         Foot& f = feet_[k];
         const int hip = j.up_leg[k], knee = j.leg[k], an = j.foot[k];
@@ -313,6 +316,7 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
                 f.hips_at_pin = hips;
                 f.heading_at_pin = heading;
                 if (first) place_foot(j, k, f.pin, f.pin_q, bend, body);
+                f.check_first = first;
             }
             continue;  // free: the network's foot
         }
@@ -323,7 +327,12 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
             const bool pelvis_away = horizontal(hips - f.hips_at_pin).norm() > opt_.step.threshold_m * scale ||
                                      std::fabs(wrap_angle(heading - f.heading_at_pin)) > opt_.step.angle_rad;
             const bool head_moves = head_ok && !still;
-            const bool step = moving || (head_moves && pelvis_away) || (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
+            // The first pin, once the network has settled: a stance of the user's own (the
+            // network's foot far from the IK peer's) is stepped to.
+            const bool own_stance = f.check_first && check_now && horizontal(ankle - f.pin).norm() > opt_.first_check_m * scale;
+            if (check_now) f.check_first = false;
+            const bool step = moving || (head_moves && pelvis_away) || own_stance ||
+                              (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
             if (!step) {
                 place_foot(j, k, f.pin, f.pin_q, bend, body);
                 continue;

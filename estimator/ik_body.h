@@ -143,7 +143,10 @@ void blend_toward(const Skeleton& skeleton, const FitJoints& j, const BodyFrame&
 // leg. A pinned foot is let go only when a step is needed: the head moves fast (the user walks or
 // jumps), the head moves at all and the pelvis has moved (or turned) away from where it was when
 // the foot was pinned, or the hip can no longer reach it; then it steps to the network's foot as the IK peer steps (FootStep), and
-// follows the network until the user stands still again.
+// follows the network until the user stands still again. The first pin after a restart stands
+// where the IK peer would (the network's first frames put the feet anywhere); once the network has
+// run first_check_frames, a first pin farther than first_check_m from the network's foot steps
+// there (a user who starts in a wide or staggered stance keeps it; a still user's feet stay).
 class FootPlant {
 public:
     struct Options {
@@ -151,6 +154,8 @@ public:
         float move_speed_m_s = 0.35f;   // above which pinned feet step (the user walks or lunges)
         float plant_height_m = 0.08f;   // a foot may be pinned while its ankle is this far above its rest height (x scale)
         StepOptions step{0.15f, 1.0f, 0.25f, 0.03f};  // threshold = how far the pelvis may move; angle = how far it may turn
+        int first_check_frames = 5;     // model frames after a restart (1/6 s at 30 Hz)
+        float first_check_m = 0.13f;    // horizontal (x scale)
     };
     FootPlant() = default;
     explicit FootPlant(Options o) : opt_(o) {}
@@ -166,6 +171,7 @@ public:
 private:
     enum class State { kFree, kPinned, kStepping };
     Options opt_;
+    int frames_ = 0;  // apply() calls since the last reset, up to first_check_frames
     float ankle_rest_y_[2] = {0.f, 0.f};
     Eigen::Vector3f ankle_from_head_[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};  // horizontal, heading 0
     struct Foot {
@@ -174,7 +180,8 @@ private:
         Eigen::Quaternionf pin_q = Eigen::Quaternionf::Identity();
         Eigen::Vector3f hips_at_pin = Eigen::Vector3f::Zero();
         float heading_at_pin = 0.f;
-        bool first = true;  // no pin since the last reset
+        bool first = true;         // no pin since the last reset
+        bool check_first = false;  // pinned by the first rule, not yet checked against the network
         FootStep step;
     } feet_[2];
 };

@@ -241,9 +241,11 @@ TEST(Estimator, AbsurdTrackedPositionDoesNotPoisonLaterFrames) {
             EXPECT_GT(frames, 85);
             // 2 s later the body is the one the same input without that sample gives, but for where
             // a foot happened to be pinned (the seat frame did not follow the garbage either; a
-            // standing user's still feet stay where they were pinned: EstimatorOptions::still_feet).
+            // standing user's still feet stay where they were pinned: EstimatorOptions::still_feet;
+            // after the restart the first pin steps to this random network's foot of that moment,
+            // ik_body.h FootPlant, up to 17.5 cm from where the clean run's pinned).
             for (int j = 0; j < 25; ++j)
-                EXPECT_LT((f.positions[size_t(j)] - c.positions[size_t(j)]).norm(), !seated && j >= kLeftUpLeg ? 0.10f : 0.05f)
+                EXPECT_LT((f.positions[size_t(j)] - c.positions[size_t(j)]).norm(), !seated && j >= kLeftUpLeg ? 0.20f : 0.05f)
                     << "seated " << seated << " part " << part << " joint " << j;
         }
 }

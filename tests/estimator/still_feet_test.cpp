@@ -193,6 +193,48 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
     }
 }
 
+// The first pin stands where the IK peer would; once the network has run first_check_frames, a
+// user whose own stance is wider (the network's foot 20 cm out) gets it, stepped to and pinned
+// there, and one whose network foot is only a little off (5 cm) keeps the first pin, unmoved.
+TEST(FootPlant, FirstPinStepsToTheUsersOwnStanceOnlyWhenFarFromIt) {
+    const Skeleton& sk = default_skeleton();
+    const FitJoints fj(sk);
+    const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
+    const float dt = 1.f / 30.f;
+    for (const float out : {0.20f, 0.05f}) {
+        FootPlant plant;
+        HeadSpeed speed;
+        plant.configure(sk, fj);
+        TrackingSample s;
+        s.head.orientation = Eigen::Quaternionf::Identity();
+        s.head.position = rest[kHead] + hmd_offset();
+        s.flags = kHeadValid;
+        const Eigen::Vector3f wide(-out, 0.f, 0.f);  // the left foot further to the left
+        Eigen::Vector3f left, right;
+        for (int f = 0; f < 30; ++f) {  // 1 s standing still
+            BodyFrame b;
+            b.valid = true;
+            b.joint_count = sk.size();
+            for (int j = 0; j < sk.size(); ++j) {
+                b.positions[size_t(j)] = rest[size_t(j)];
+                b.orientations[size_t(j)] = Eigen::Quaternionf::Identity();
+            }
+            for (int j : {kLeftLeg, kLeftFoot, kLeftToeBase, kLeftToeEnd}) b.positions[size_t(j)] += wide;
+            s.t = f * dt;
+            speed.update(s, 1.f, dt);
+            plant.apply(s, speed, fj, 1.f, dt, &b);
+            left = b.positions[kLeftFoot];
+            right = b.positions[kRightFoot];
+            EXPECT_LT((right - rest[kRightFoot]).norm(), 0.005f) << "out " << out << ", frame " << f;
+            if (out < 0.1f) {
+                EXPECT_LT((left - rest[kLeftFoot]).norm(), 0.005f) << "out " << out << ", frame " << f;
+            }
+        }
+        EXPECT_TRUE(plant.pinned(0)) << "out " << out;
+        const Eigen::Vector3f want = out < 0.1f ? rest[kLeftFoot] : Eigen::Vector3f(rest[kLeftFoot] + wide);
+        EXPECT_LT((left - want).norm(), 0.01f) << "out " << out << ": the left foot at " << left.transpose();
+    }
+}
 
 // ik_body.h StillShare: full below the still speed, none above the moving speed, linear between,
 // times the head's height share (full when standing, none when crouched), ramped (at most
