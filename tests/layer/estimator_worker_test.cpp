@@ -466,12 +466,15 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
     a.pose.bias.setZero();
     a.base_fingerprint = model_fingerprint(base);
     save_adaptation(path, a);
-    AvatarPose after = run_for(0.3);
+    run_for(0.3);
     for (int i = 0; i < 20 && w.adaptation_changes() < 1; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(30));
-        after = run_for(0.05);
+        run_for(0.05);
     }
     ASSERT_EQ(w.adaptation_changes(), 1u);
+    // A pose wholly after the change (the last run may have been estimated partly before it: a
+    // busy machine's worker polls late).
+    const AvatarPose after = run_for(0.1);
     EXPECT_EQ(w.status(), EstimatorWorker::Status::kActive);
     EXPECT_GT(w.frames_published(), frames_before);
     const AvatarPose later = run_for(0.3);
