@@ -51,6 +51,20 @@ Drift feet_drift(const Model& model, const DatasetClip& clip, bool still_feet) {
     return d;
 }
 
+// The default skeleton's rest pose as an estimated body.
+BodyFrame rest_body() {
+    const Skeleton& sk = default_skeleton();
+    const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
+    BodyFrame b;
+    b.valid = true;
+    b.joint_count = sk.size();
+    for (int j = 0; j < sk.size(); ++j) {
+        b.positions[size_t(j)] = rest[size_t(j)];
+        b.orientations[size_t(j)] = Eigen::Quaternionf::Identity();
+    }
+    return b;
+}
+
 TEST(StillFeet, ShippedStandingDirectModelKeepsStillFeetStill) {
     const std::string path = std::string(INTENTBODY_SOURCE_DIR) + "/models/standing-direct.safetensors";
     ASSERT_TRUE(std::filesystem::exists(path)) << path << " is not in the tree";
@@ -153,16 +167,6 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
     HeadSpeed speed;
     plant.configure(sk, fj);
     const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
-    auto rest_body = [&] {
-        BodyFrame b;
-        b.valid = true;
-        b.joint_count = sk.size();
-        for (int j = 0; j < sk.size(); ++j) {
-            b.positions[size_t(j)] = rest[size_t(j)];
-            b.orientations[size_t(j)] = Eigen::Quaternionf::Identity();
-        }
-        return b;
-    };
     TrackingSample s;
     s.head.orientation = Eigen::Quaternionf::Identity();
     s.head.position = rest[kHead] + hmd_offset();  // the head joint exactly where the rest body has it
@@ -212,13 +216,7 @@ TEST(FootPlant, FirstPinStepsToTheUsersOwnStanceOnlyWhenFarFromIt) {
         const Eigen::Vector3f wide(-out, 0.f, 0.f);  // the left foot further to the left
         Eigen::Vector3f left, right;
         for (int f = 0; f < 30; ++f) {  // 1 s standing still
-            BodyFrame b;
-            b.valid = true;
-            b.joint_count = sk.size();
-            for (int j = 0; j < sk.size(); ++j) {
-                b.positions[size_t(j)] = rest[size_t(j)];
-                b.orientations[size_t(j)] = Eigen::Quaternionf::Identity();
-            }
+            BodyFrame b = rest_body();
             for (int j : {kLeftLeg, kLeftFoot, kLeftToeBase, kLeftToeEnd}) b.positions[size_t(j)] += wide;
             s.t = f * dt;
             speed.update(s, 1.f, dt);

@@ -153,36 +153,32 @@ protected:
             fr.view = xrLocateSpace(app.view, app.stage, fr.time, &loc);
             fr.view_flags = XR_SUCCEEDED(fr.view) ? loc.locationFlags : 0;
 
-            fb_joints.refill();
+            // FB and META: the same call on a tracker of either joint set.
             XrBodyJointsLocateInfoFB li{XR_TYPE_BODY_JOINTS_LOCATE_INFO_FB};
             li.baseSpace = app.stage;
             li.time = fr.time;
-            XrBodyJointLocationsFB fbl{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
-            fbl.jointCount = XR_BODY_JOINT_COUNT_FB;
-            fbl.jointLocations = fb_joints.data();
-            fr.fb = f.locate_fb(fb_, &li, &fbl);
+            auto locate_set = [&](XrBodyTrackerFB tracker, Guarded<XrBodyJointLocationFB>& joints, bool* active,
+                                  XrBodyJointLocationsFB* out) {
+                joints.refill();
+                out->jointCount = joints.n;
+                out->jointLocations = joints.data();
+                const XrResult r = f.locate_fb(tracker, &li, out);
+                if (XR_SUCCEEDED(r)) {
+                    *active = out->isActive;
+                    for (uint32_t j = 0; j < joints.n; ++j)
+                        if (joints.data()[j].locationFlags != (out->isActive ? kValid : 0)) fr.fb_flags_consistent = false;
+                } else if (!joints.untouched()) {
+                    fr.untouched_on_failure = false;
+                }
+                return r;
+            };
+            XrBodyJointLocationsFB fbl{XR_TYPE_BODY_JOINT_LOCATIONS_FB}, ml{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
+            fr.fb = locate_set(fb_, fb_joints, &fr.fb_active, &fbl);
             if (XR_SUCCEEDED(fr.fb)) {
-                fr.fb_active = fbl.isActive;
                 fr.fb_time = fbl.time;
                 fr.fb_head = fb_joints.data()[XR_BODY_JOINT_HEAD_FB].pose;
-                for (uint32_t j = 0; j < XR_BODY_JOINT_COUNT_FB; ++j)
-                    if (fb_joints.data()[j].locationFlags != (fbl.isActive ? kValid : 0)) fr.fb_flags_consistent = false;
-            } else if (!fb_joints.untouched()) {
-                fr.untouched_on_failure = false;
             }
-
-            meta_joints.refill();
-            XrBodyJointLocationsFB ml{XR_TYPE_BODY_JOINT_LOCATIONS_FB};
-            ml.jointCount = XR_FULL_BODY_JOINT_COUNT_META;
-            ml.jointLocations = meta_joints.data();
-            fr.meta = f.locate_fb(meta_, &li, &ml);
-            if (XR_SUCCEEDED(fr.meta)) {
-                fr.meta_active = ml.isActive;
-                for (uint32_t j = 0; j < XR_FULL_BODY_JOINT_COUNT_META; ++j)
-                    if (meta_joints.data()[j].locationFlags != (ml.isActive ? kValid : 0)) fr.fb_flags_consistent = false;
-            } else if (!meta_joints.untouched()) {
-                fr.untouched_on_failure = false;
-            }
+            fr.meta = locate_set(meta_, meta_joints, &fr.meta_active, &ml);
 
             htc_joints.refill();
             XrBodyJointsLocateInfoHTC hli{XR_TYPE_BODY_JOINTS_LOCATE_INFO_HTC};
