@@ -37,10 +37,9 @@
 #include "estimator/model.h"
 #include "training/random_model.h"
 #include "xr/body_tracking_ext.h"
+#include "support/layer_in_process.h"
 #include "xr/loader_interfaces.h"
 
-extern "C" XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderInfo*, const char*,
-                                                                  XrNegotiateApiLayerRequest*);
 extern "C" XrResult XRAPI_CALL xrNegotiateLoaderRuntimeInterface(const XrNegotiateLoaderInfo*, XrNegotiateRuntimeRequest*);
 
 namespace {
@@ -137,26 +136,15 @@ World* make_world() {
     unsetenv("INTENTBODY_RECORD");
     unsetenv("INTENTBODY_LOG");
 
-    const XrNegotiateLoaderInfo li{XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION,
-                                   sizeof(XrNegotiateLoaderInfo), 1, 1, XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
+    const XrNegotiateLoaderInfo li = testing_support::loader_info();
     XrNegotiateRuntimeRequest rr{XR_LOADER_INTERFACE_STRUCT_RUNTIME_REQUEST, XR_RUNTIME_INFO_STRUCT_VERSION,
                                  sizeof(XrNegotiateRuntimeRequest)};
     if (xrNegotiateLoaderRuntimeInterface(&li, &rr) != XR_SUCCESS) broken("set-up: the mock runtime did not negotiate");
     g_mock_gipa = rr.getInstanceProcAddr;
     g_mock_create_instance = must_get<PFN_xrCreateInstance>(g_mock_gipa, XR_NULL_HANDLE, "xrCreateInstance");
-    XrNegotiateApiLayerRequest lr{XR_LOADER_INTERFACE_STRUCT_API_LAYER_REQUEST, XR_API_LAYER_INFO_STRUCT_VERSION,
-                                  sizeof(XrNegotiateApiLayerRequest)};
-    if (xrNegotiateLoaderApiLayerInterface(&li, "XR_APILAYER_INTENTBODY_full_body", &lr) != XR_SUCCESS)
-        broken("set-up: the layer did not negotiate");
-
-    XrApiLayerNextInfo next{XR_LOADER_INTERFACE_STRUCT_API_LAYER_NEXT_INFO, XR_API_LAYER_NEXT_INFO_STRUCT_VERSION,
-                            sizeof(XrApiLayerNextInfo)};
-    std::strcpy(next.layerName, "XR_APILAYER_INTENTBODY_full_body");
-    next.nextGetInstanceProcAddr = g_mock_gipa;
-    next.nextCreateApiLayerInstance = terminator_create;
-    XrApiLayerCreateInfo lci{XR_LOADER_INTERFACE_STRUCT_API_LAYER_CREATE_INFO, XR_API_LAYER_CREATE_INFO_STRUCT_VERSION,
-                             sizeof(XrApiLayerCreateInfo)};
-    lci.nextInfo = &next;
+    XrNegotiateApiLayerRequest lr;
+    if (testing_support::negotiate_layer(&lr) != XR_SUCCESS) broken("set-up: the layer did not negotiate");
+    const testing_support::LayerCreateChain chain(g_mock_gipa, terminator_create);
     const char* extensions[] = {XR_MND_HEADLESS_EXTENSION_NAME, XR_FB_BODY_TRACKING_EXTENSION_NAME,
                                 XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME, XR_HTC_BODY_TRACKING_EXTENSION_NAME};
     XrInstanceCreateInfo ci{XR_TYPE_INSTANCE_CREATE_INFO};
@@ -167,7 +155,7 @@ World* make_world() {
 
     auto w = std::make_unique<World>();
     w->gipa = lr.getInstanceProcAddr;
-    if (lr.createApiLayerInstance(&ci, &lci, &w->instance) != XR_SUCCESS) broken("set-up: xrCreateInstance failed");
+    if (lr.createApiLayerInstance(&ci, &chain.info, &w->instance) != XR_SUCCESS) broken("set-up: xrCreateInstance failed");
     const XrInstance inst = w->instance;
     auto get = [&](const char* name) { return must_get<PFN_xrVoidFunction>(w->gipa, inst, name); };
 #define FUZZ_GET(member, name) w->member = reinterpret_cast<decltype(w->member)>(get(name))

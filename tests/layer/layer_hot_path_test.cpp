@@ -28,6 +28,7 @@
 #include "layer/session.h"
 #include "training/random_model.h"
 #include "support/heap_counter.h"
+#include "support/layer_in_process.h"
 #include "support/process.h"
 
 namespace {
@@ -162,9 +163,6 @@ XrResult XRAPI_CALL fake_create(const XrInstanceCreateInfo*, const XrApiLayerCre
 
 }  // namespace
 
-extern "C" XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderInfo*, const char*,
-                                                                  XrNegotiateApiLayerRequest*);
-
 namespace {
 
 template <typename F>
@@ -181,21 +179,12 @@ TEST(LayerHotPath, FrameLoopDoesNotAllocateAndNeverRecordsNaN) {
     setenv("INTENTBODY_CONFIG", (dir + "/layer.json").c_str(), 1);
     unsetenv("INTENTBODY_RECORD");
 
-    XrNegotiateLoaderInfo li{XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION,
-                             sizeof(XrNegotiateLoaderInfo), 1, 1, XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
-    XrNegotiateApiLayerRequest req{XR_LOADER_INTERFACE_STRUCT_API_LAYER_REQUEST, XR_API_LAYER_INFO_STRUCT_VERSION,
-                                   sizeof(XrNegotiateApiLayerRequest)};
-    ASSERT_EQ(xrNegotiateLoaderApiLayerInterface(&li, "XR_APILAYER_INTENTBODY_full_body", &req), XR_SUCCESS);
-    EXPECT_EQ(xrNegotiateLoaderApiLayerInterface(&li, "XR_APILAYER_OTHER", &req), XR_ERROR_INITIALIZATION_FAILED);
+    XrNegotiateApiLayerRequest req, other;
+    ASSERT_EQ(testing_support::negotiate_layer(&req), XR_SUCCESS);
+    EXPECT_EQ(testing_support::negotiate_layer(&other, "XR_APILAYER_OTHER"), XR_ERROR_INITIALIZATION_FAILED);
 
-    XrApiLayerNextInfo next{XR_LOADER_INTERFACE_STRUCT_API_LAYER_NEXT_INFO, XR_API_LAYER_NEXT_INFO_STRUCT_VERSION,
-                            sizeof(XrApiLayerNextInfo)};
-    std::strcpy(next.layerName, "XR_APILAYER_INTENTBODY_full_body");
-    next.nextGetInstanceProcAddr = fake_gipa;
-    next.nextCreateApiLayerInstance = fake_create;
-    XrApiLayerCreateInfo lci{XR_LOADER_INTERFACE_STRUCT_API_LAYER_CREATE_INFO, XR_API_LAYER_CREATE_INFO_STRUCT_VERSION,
-                             sizeof(XrApiLayerCreateInfo)};
-    lci.nextInfo = &next;
+    const testing_support::LayerCreateChain chain(fake_gipa, fake_create);
+    const XrApiLayerCreateInfo& lci = chain.info;
     XrInstanceCreateInfo ci{XR_TYPE_INSTANCE_CREATE_INFO};
     std::strcpy(ci.applicationInfo.applicationName, "hot_path");
     ci.applicationInfo.apiVersion = XR_MAKE_VERSION(1, 0, 0);
@@ -274,24 +263,14 @@ struct InProcess {
         testing_support::write_text(dir + "/layer.json", config);
         setenv("INTENTBODY_CONFIG", (dir + "/layer.json").c_str(), 1);
         unsetenv("INTENTBODY_RECORD");
-        XrNegotiateLoaderInfo li{XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION,
-                                 sizeof(XrNegotiateLoaderInfo), 1, 1, XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
-        if (xrNegotiateLoaderApiLayerInterface(&li, "XR_APILAYER_INTENTBODY_full_body", &req) != XR_SUCCESS)
-            return XR_ERROR_INITIALIZATION_FAILED;
-        XrApiLayerNextInfo next{XR_LOADER_INTERFACE_STRUCT_API_LAYER_NEXT_INFO, XR_API_LAYER_NEXT_INFO_STRUCT_VERSION,
-                                sizeof(XrApiLayerNextInfo)};
-        std::strcpy(next.layerName, "XR_APILAYER_INTENTBODY_full_body");
-        next.nextGetInstanceProcAddr = fake_gipa;
-        next.nextCreateApiLayerInstance = fake_create;
-        XrApiLayerCreateInfo lci{XR_LOADER_INTERFACE_STRUCT_API_LAYER_CREATE_INFO, XR_API_LAYER_CREATE_INFO_STRUCT_VERSION,
-                                 sizeof(XrApiLayerCreateInfo)};
-        lci.nextInfo = &next;
+        if (testing_support::negotiate_layer(&req) != XR_SUCCESS) return XR_ERROR_INITIALIZATION_FAILED;
+        const testing_support::LayerCreateChain chain(fake_gipa, fake_create);
         XrInstanceCreateInfo ci{XR_TYPE_INSTANCE_CREATE_INFO};
         std::strcpy(ci.applicationInfo.applicationName, "in_process");
         ci.applicationInfo.apiVersion = XR_MAKE_VERSION(1, 0, 0);
         ci.enabledExtensionCount = uint32_t(extensions.size());
         ci.enabledExtensionNames = extensions.empty() ? nullptr : extensions.data();
-        const XrResult r = req.createApiLayerInstance(&ci, &lci, &inst);
+        const XrResult r = req.createApiLayerInstance(&ci, &chain.info, &inst);
         unsetenv("INTENTBODY_CONFIG");
         return r;
     }

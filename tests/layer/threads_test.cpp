@@ -32,10 +32,8 @@
 #include "training/random_model.h"
 #include "xr/body_tracking_ext.h"
 #include "xr/loader_interfaces.h"
+#include "support/layer_in_process.h"
 #include "support/process.h"
-
-extern "C" XrResult XRAPI_CALL xrNegotiateLoaderApiLayerInterface(const XrNegotiateLoaderInfo*, const char*,
-                                                                  XrNegotiateApiLayerRequest*);
 
 namespace {
 
@@ -253,18 +251,8 @@ struct Layer {
     PFN_xrGetBodySkeletonHTC skeleton_htc = nullptr;
 
     XrResult create_instance(const std::string& config_path) {
-        XrNegotiateLoaderInfo li{XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION,
-                                 sizeof(XrNegotiateLoaderInfo), 1, 1, XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
-        if (xrNegotiateLoaderApiLayerInterface(&li, "XR_APILAYER_INTENTBODY_full_body", &req) != XR_SUCCESS)
-            return XR_ERROR_INITIALIZATION_FAILED;
-        XrApiLayerNextInfo next{XR_LOADER_INTERFACE_STRUCT_API_LAYER_NEXT_INFO, XR_API_LAYER_NEXT_INFO_STRUCT_VERSION,
-                                sizeof(XrApiLayerNextInfo)};
-        std::strcpy(next.layerName, "XR_APILAYER_INTENTBODY_full_body");
-        next.nextGetInstanceProcAddr = fake_gipa;
-        next.nextCreateApiLayerInstance = fake_create;
-        XrApiLayerCreateInfo lci{XR_LOADER_INTERFACE_STRUCT_API_LAYER_CREATE_INFO, XR_API_LAYER_CREATE_INFO_STRUCT_VERSION,
-                                 sizeof(XrApiLayerCreateInfo)};
-        lci.nextInfo = &next;
+        if (testing_support::negotiate_layer(&req) != XR_SUCCESS) return XR_ERROR_INITIALIZATION_FAILED;
+        const testing_support::LayerCreateChain chain(fake_gipa, fake_create);
         const char* extensions[] = {XR_FB_BODY_TRACKING_EXTENSION_NAME, XR_META_BODY_TRACKING_FULL_BODY_EXTENSION_NAME,
                                     XR_HTC_BODY_TRACKING_EXTENSION_NAME};
         XrInstanceCreateInfo ci{XR_TYPE_INSTANCE_CREATE_INFO};
@@ -274,7 +262,7 @@ struct Layer {
         ci.enabledExtensionNames = extensions;
         setenv("INTENTBODY_CONFIG", config_path.c_str(), 1);
         unsetenv("INTENTBODY_RECORD");
-        const XrResult r = req.createApiLayerInstance(&ci, &lci, &inst);
+        const XrResult r = req.createApiLayerInstance(&ci, &chain.info, &inst);
         unsetenv("INTENTBODY_CONFIG");
         if (XR_FAILED(r)) return r;
         create_session = fn<PFN_xrCreateSession>("xrCreateSession");
