@@ -19,6 +19,7 @@
 
 #include "estimator/skeleton.h"
 #include "estimator/tracking.h"
+#include "support/layer_in_process.h"
 #include "support/loader_fixture.h"
 #include "xr/loader_interfaces.h"
 
@@ -643,8 +644,7 @@ TEST(MockRuntime, ExtensionPropertiesWithACapacityAndNoArrayAreRefused) {
     ASSERT_NE(lib, nullptr) << dlerror();
     auto negotiate = reinterpret_cast<PFN_xrNegotiateLoaderRuntimeInterface>(dlsym(lib, "xrNegotiateLoaderRuntimeInterface"));
     ASSERT_NE(negotiate, nullptr);
-    const XrNegotiateLoaderInfo li{XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION,
-                                   sizeof(XrNegotiateLoaderInfo), 1, 1, XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
+    const XrNegotiateLoaderInfo li = testing_support::loader_info();
     XrNegotiateRuntimeRequest rr{XR_LOADER_INTERFACE_STRUCT_RUNTIME_REQUEST, XR_RUNTIME_INFO_STRUCT_VERSION,
                                  sizeof(XrNegotiateRuntimeRequest)};
     ASSERT_EQ(negotiate(&li, &rr), XR_SUCCESS);

@@ -17,7 +17,8 @@ namespace testing_support {
 
 inline constexpr const char* kLayerName = "XR_APILAYER_INTENTBODY_full_body";
 
-// What the loader of OpenXR 1.0 tells a layer or runtime it negotiates with.
+// What the loader of OpenXR 1.0 tells a layer or runtime it negotiates with (also for tests that
+// negotiate with the mock runtime directly).
 inline XrNegotiateLoaderInfo loader_info() {
     return {XR_LOADER_INTERFACE_STRUCT_LOADER_INFO, XR_LOADER_INFO_STRUCT_VERSION, sizeof(XrNegotiateLoaderInfo), 1, 1,
             XR_MAKE_VERSION(1, 0, 0), XR_CURRENT_API_VERSION};
