@@ -118,22 +118,27 @@ struct LstmTrainer::Worker {
     std::unique_ptr<PoseFk> fk;
     Eigen::VectorXf y_raw, e, gy;
     Eigen::VectorXf p_pred, p_target, g_pos;
+    Eigen::MatrixXf keep, top_kept;  // dropout: the mask (0 or 1 / (1 - p)) and the kept output
 
     struct Scales {
         double denom;           // MSE: weight sum * output dims
         double frame_weights;   // FK: weight sum over the chunk's frames
         double pair_weights;    // velocity: weight sum over the chunk's frame pairs
     };
+    struct Dropout {
+        float p;
+        uint64_t seed;  // already mixed with the optimisation step
+    };
     void run(const NetworkWeights& net, const SequenceChunk& chunk, StreamState& state, const ExtraLosses& extra,
-             const Scales& scales, bool need_grad);
-    void fk_term(const NetworkWeights& net, const SequenceChunk& chunk, float weight, double frame_weights,
-                 bool need_grad);
+             const Scales& scales, const Dropout& dropout, bool need_grad);
+    void fk_term(const NetworkWeights& net, const SequenceChunk& chunk, float weight, int anchor,
+                 double frame_weights, bool need_grad);
     void velocity_term(float weight, double pair_weights, bool need_grad);
 };
 
 // Columns are this worker's (t * Bw + b); targets are read raw from the chunk (t * B + b0 + b), so
 // the target positions come from the exact target vectors.
-void LstmTrainer::Worker::fk_term(const NetworkWeights& net, const SequenceChunk& chunk, float weight,
+void LstmTrainer::Worker::fk_term(const NetworkWeights& net, const SequenceChunk& chunk, float weight, int anchor,
                                   double frame_weights, bool need_grad) {
     const int Bw = b1 - b0, N = int(y.cols()), D = int(y.rows()), J = fk->joints();
     y_raw.resize(D);
@@ -150,7 +155,18 @@ void LstmTrainer::Worker::fk_term(const NetworkWeights& net, const SequenceChunk
         y_raw = y.col(i).cwiseProduct(net.out_std) + net.out_mean;
         fk->forward(y_raw.data(), p_pred.data());  // last: backward() uses this one
         g_pos = p_pred - p_target;
-        fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
+        if (anchor >= 0) {  // d_k = e_k - e_anchor; dL/dp_anchor = -sum_k d_k
+            const Eigen::Vector3f e_anchor = g_pos.segment<3>(3 * anchor);
+            Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+            for (int k = 0; k < J; ++k) {
+                g_pos.segment<3>(3 * k) -= e_anchor;
+                sum += g_pos.segment<3>(3 * k);
+            }
+            fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
+            g_pos.segment<3>(3 * anchor) -= sum;
+        } else {
+            fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
+        }
         if (!need_grad) continue;
         g_pos *= g_scale * w[i];
         gy.setZero();
@@ -177,7 +193,8 @@ void LstmTrainer::Worker::velocity_term(float weight, double pair_weights, bool 
 }
 
 void LstmTrainer::Worker::run(const NetworkWeights& net, const SequenceChunk& chunk, StreamState& state,
-                              const ExtraLosses& extra, const Scales& scales, bool need_grad) {
+                              const ExtraLosses& extra, const Scales& scales, const Dropout& dropout,
+                              bool need_grad) {
     const int T = chunk.steps, B = chunk.batch, Bw = b1 - b0, N = T * Bw;
     const int L = int(net.lstm.size());
     const double denom = scales.denom;
@@ -243,14 +260,27 @@ void LstmTrainer::Worker::run(const NetworkWeights& net, const SequenceChunk& ch
         state.c[l].middleCols(b0, Bw) = C.c.rightCols(Bw);
         input = &C.h;
     }
-    const Eigen::MatrixXf& top = layers.back().h;
+    const bool drop = need_grad && dropout.p > 0.f;
+    if (drop) {  // one draw per unit and frame, from (seed, stream column, time): any thread split
+        const Eigen::MatrixXf& h = layers.back().h;
+        keep.resize(h.rows(), N);
+        const float scale = 1.f / (1.f - dropout.p);
+        for (int t = 0; t < T; ++t)
+            for (int b = 0; b < Bw; ++b) {
+                TrainRng rng(dropout.seed ^ (uint64_t(t * B + b0 + b) * 0x9E3779B97F4A7C15ull));
+                for (Eigen::Index k = 0; k < h.rows(); ++k)
+                    keep(k, t * Bw + b) = rng.uniform() < dropout.p ? 0.f : scale;
+            }
+        top_kept = h.cwiseProduct(keep);
+    }
+    const Eigen::MatrixXf& top = drop ? top_kept : layers.back().h;
     y.noalias() = net.fc.weight * top;
     y.colwise() += net.fc.bias;
     dy = y - yt;
     loss_sum = (dy.colwise().squaredNorm().transpose().cast<double>().array() * w.cast<double>().array()).sum();
     // The extra terms add their gradients to dy once it holds the MSE's.
     if (need_grad) dy = dy * Eigen::DiagonalMatrix<float, Eigen::Dynamic>((w * float(2.0 / denom)).eval());
-    if (extra.fk_weight > 0.f) fk_term(net, chunk, extra.fk_weight, scales.frame_weights, need_grad);
+    if (extra.fk_weight > 0.f) fk_term(net, chunk, extra.fk_weight, extra.fk_anchor, scales.frame_weights, need_grad);
     if (extra.velocity_weight > 0.f) velocity_term(extra.velocity_weight, scales.pair_weights, need_grad);
     if (!need_grad) return;
 
@@ -258,6 +288,7 @@ void LstmTrainer::Worker::run(const NetworkWeights& net, const SequenceChunk& ch
     grad.fc.weight.noalias() = dy * top.transpose();
     grad.fc.bias = dy.rowwise().sum();
     dh.noalias() = net.fc.weight.transpose() * dy;
+    if (drop) dh = dh.cwiseProduct(keep);
     for (int l = L - 1; l >= 0; --l) {
         const LstmLayerWeights& W = net.lstm[l];
         const int H = W.hidden_size();
@@ -329,9 +360,19 @@ void LstmTrainer::set_extra_losses(const ExtraLosses& extra) {
                                         std::to_string(net_.output_size()) + " dimensions, a pose vector of " +
                                         std::to_string(extra.skeleton.size()) + " joints has " +
                                         std::to_string(dims));
+        if (extra.fk_anchor < -1 || extra.fk_anchor >= extra.skeleton.size())
+            throw std::invalid_argument("LstmTrainer: fk_anchor must be -1 or a joint of the skeleton (found " +
+                                        std::to_string(extra.fk_anchor) + ")");
         for (auto& w : workers_) w->fk = std::make_unique<PoseFk>(extra.skeleton, extra.rotation);
     }
     extra_ = extra;
+}
+
+void LstmTrainer::set_dropout(float p, uint64_t seed) {
+    if (!(p >= 0.f && p < 1.f))
+        throw std::invalid_argument("LstmTrainer: dropout must be in [0, 1) (found " + std::to_string(p) + ")");
+    dropout_ = p;
+    dropout_seed_ = seed;
 }
 
 double LstmTrainer::loss_and_gradient(const SequenceChunk& chunk, StreamState& state, NetworkWeights* out_grad) {
@@ -364,10 +405,11 @@ double LstmTrainer::loss_and_gradient(const SequenceChunk& chunk, StreamState& s
         workers_[i]->b1 = i < n ? B * (i + 1) / n : 0;
     }
     const bool need_grad = out_grad != nullptr;
+    const Worker::Dropout dropout{dropout_, dropout_seed_ ^ (uint64_t(step_ + 1) * 0xD1B54A32D192ED03ull)};
     std::vector<std::thread> threads;
     for (int i = 1; i < n; ++i)
-        threads.emplace_back([&, i] { workers_[i]->run(net_, chunk, state, extra_, scales, need_grad); });
-    workers_[0]->run(net_, chunk, state, extra_, scales, need_grad);
+        threads.emplace_back([&, i] { workers_[i]->run(net_, chunk, state, extra_, scales, dropout, need_grad); });
+    workers_[0]->run(net_, chunk, state, extra_, scales, dropout, need_grad);
     for (auto& t : threads) t.join();
 
     double loss = 0.0, fk = 0.0, velocity = 0.0;

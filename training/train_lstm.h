@@ -48,7 +48,9 @@ struct AdamOptions {
 //   fk_weight       x the mean over joints of the squared distance (m^2) between the joints placed
 //                   by forward kinematics of the de-normalised output and of the target, Hips at
 //                   the origin (fk_grad.h); for pose networks, whose output is a pose vector of
-//                   `rotation` on `skeleton`.
+//                   `rotation` on `skeleton`. With fk_anchor >= 0 the distances are between the
+//                   joints' offsets from that joint (the Head: the served standing body is
+//                   placed by its head, so an error in the spine moves every joint below it).
 //   velocity_weight x the mean squared error of frame-to-frame output differences (normalised
 //                   units) against the targets', over consecutive frames of a stream within one
 //                   chunk (not across a reset, nor across the chunk boundary); a pair weighs the
@@ -56,6 +58,7 @@ struct AdamOptions {
 struct ExtraLosses {
     float fk_weight = 0.f;
     float velocity_weight = 0.f;
+    int fk_anchor = -1;  // joint the FK positions are taken relative to; -1: the Hips (the origin)
     Skeleton skeleton;  // used when fk_weight > 0
     RotationRep rotation = RotationRep::kAxisAngle;
 };
@@ -86,6 +89,12 @@ public:
     // is not a pose vector of `rotation` on `skeleton`.
     void set_extra_losses(const ExtraLosses& extra);
 
+    // Dropout on the top layer's output before the Linear readout (inverted: kept units scaled by
+    // 1 / (1 - p)), in every loss_and_gradient with a gradient; forward-only calls (validation) use
+    // the whole layer. The mask is a function of `seed`, the optimisation step and the column, so
+    // repeating a call without a step repeats it. p in [0, 1); 0 (the default) runs none of it.
+    void set_dropout(float p, uint64_t seed);
+
     // Mean squared error (normalised units) over the chunk plus the extra terms (if set), and its
     // gradient into `out_grad` (same shapes as the network, overwritten). `state` is the state
     // before the chunk and is advanced to the state after it. `out_grad` may be null (forward
@@ -115,6 +124,8 @@ private:
     NetworkWeights grad_, m_, v_;
     Eigen::MatrixXf outputs_;
     ExtraLosses extra_;
+    float dropout_ = 0.f;
+    uint64_t dropout_seed_ = 0;
     LossTerms terms_;
     double grad_norm_ = 0.0;
     long long step_ = 0;

@@ -158,7 +158,7 @@ double validation_loss(LstmTrainer& trainer, const NetworkWeights& net, const st
 void train_network(const char* name, NetworkWeights& net, NetState& st, int iterations, const TrainConfig& cfg,
                    const std::vector<const Eigen::MatrixXf*>& tr_in, const std::vector<const Eigen::MatrixXf*>& tr_out,
                    const std::vector<const Eigen::MatrixXf*>& va_in, const std::vector<const Eigen::MatrixXf*>& va_out,
-                   const Eigen::VectorXf& input_noise, const ExtraLosses& extra, uint64_t seed,
+                   const Eigen::VectorXf& input_noise, const ExtraLosses& extra, float dropout, uint64_t seed,
                    const std::function<void(int)>& checkpoint,
                    const std::function<void(const TrainProgress&)>& progress) {
     AdamOptions opt;
@@ -166,6 +166,7 @@ void train_network(const char* name, NetworkWeights& net, NetState& st, int iter
     opt.clip_norm = cfg.clip_norm;
     LstmTrainer trainer(net, opt, cfg.threads);
     trainer.set_extra_losses(extra);
+    trainer.set_dropout(dropout, seed * 0x2545F4914F6CDD1Dull);
     trainer.adam_m() = st.m;
     trainer.adam_v() = st.v;
     trainer.set_adam_steps(st.adam_steps);
@@ -265,7 +266,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     static const char* known[] = {"hidden", "layers", "rotation", "feature_frame", "feature_set", "frame_rate_hz",
                                   "mode", "root_output", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
                                   "root_iterations", "learning_rate", "final_learning_rate", "clip_norm",
-                                  "warmup_frames", "root_input_noise", "input_noise", "fk_weight", "velocity_weight",
+                                  "warmup_frames", "root_input_noise", "input_noise", "dropout", "fk_weight", "fk_anchor", "velocity_weight",
                                   "validate_every", "threads", "seed"};
     for (auto it = j.begin(); it != j.end(); ++it)
         if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return it.key() == k; }) ==
@@ -307,8 +308,14 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     get_int("warmup_frames", c.warmup_frames, 0, 1000000);
     get_num("root_input_noise", c.root_input_noise, 0.0, 10.0);
     get_num("input_noise", c.input_noise, 0.0, 10.0);
+    get_num("dropout", c.dropout, 0.0, 0.9);
     get_num("fk_weight", c.fk_weight, 0.0, 1e6);
     get_num("velocity_weight", c.velocity_weight, 0.0, 1e6);
+    if (j.contains("fk_anchor")) {
+        c.fk_anchor = get_str("fk_anchor");
+        if (c.fk_anchor != "Hips" && c.fk_anchor != "Head")
+            bad(name, "fk_anchor", "\"Hips\" or \"Head\"", "\"" + c.fk_anchor + "\"");
+    }
     get_int("validate_every", c.validate_every, 1, 100000000);
     get_int("threads", c.threads, 1, 256);
     const long long activations = 4LL * c.hidden * c.layers * c.batch * c.steps;  // gate values kept for BPTT
@@ -355,7 +362,9 @@ std::string TrainConfig::to_json() const {
     // Written only when used, so configs without them keep their JSON (and their checkpoints).
     if (fk_weight != 0.f) j["fk_weight"] = f(fk_weight);
     if (velocity_weight != 0.f) j["velocity_weight"] = f(velocity_weight);
+    if (fk_anchor != "Hips") j["fk_anchor"] = fk_anchor;
     if (input_noise != 0.f) j["input_noise"] = f(input_noise);
+    if (dropout != 0.f) j["dropout"] = f(dropout);
     return j.dump();
 }
 
@@ -467,9 +476,13 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
         extra.velocity_weight = cfg.velocity_weight;
         extra.skeleton = model.skeleton;
         extra.rotation = cfg.rotation;
+        extra.fk_anchor = cfg.fk_anchor == "Hips" ? -1 : model.skeleton.index_of(cfg.fk_anchor);
+        if (cfg.fk_anchor != "Hips" && extra.fk_anchor < 0)
+            throw std::invalid_argument("training config: fk_anchor: expected a joint of the skeleton, found \"" +
+                                        cfg.fk_anchor + "\"");
         const Eigen::VectorXf noise = model.pose.in_std * cfg.input_noise;
         train_network("pose", model.pose, ps, cfg.pose_iterations, cfg, tr_f, tr_p, va_f, va_p,
-                      cfg.input_noise > 0 ? noise : Eigen::VectorXf(), extra,
+                      cfg.input_noise > 0 ? noise : Eigen::VectorXf(), extra, cfg.dropout,
                       cfg.seed * 7 + 1, [&](int) { save(0); }, progress);
         copy_tensors(ps.current, model.pose);
         phase = 1;
@@ -479,7 +492,7 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     }
     if (phase == 1) {
         const Eigen::VectorXf noise = model.root.in_std * cfg.root_input_noise;
-        train_network("root", model.root, rs, cfg.root_iterations, cfg, tr_p, tr_r, va_p, va_r, noise, ExtraLosses{},
+        train_network("root", model.root, rs, cfg.root_iterations, cfg, tr_p, tr_r, va_p, va_r, noise, ExtraLosses{}, 0.f,
                       cfg.seed * 7 + 2, [&](int) { save(1); }, progress);
         copy_tensors(rs.current, model.root);
         save(2);

@@ -37,9 +37,11 @@ struct TrainConfig {
     int warmup_frames = 8;           // frames after a reset that count with weight 0.25
     float root_input_noise = 0.1f;   // noise on the root network's pose input, in pose std units
     float input_noise = 0.f;         // noise on the pose network's feature input, in feature std units
+    float dropout = 0.f;             // pose network: dropout on the LSTM output before the readout
     // Optional pose-network loss terms (train_lstm.h ExtraLosses, docs/training.md); 0 = MSE only.
     float fk_weight = 0.f;           // x mean squared root-relative joint distance, m^2
     float velocity_weight = 0.f;     // x MSE of frame-to-frame pose-vector differences
+    std::string fk_anchor = "Hips";  // the FK term's positions relative to this joint ("Hips" | "Head")
     int validate_every = 250;
     int threads = 2;
     uint64_t seed = 1;

@@ -19,9 +19,10 @@ namespace {
 
 using namespace train_test;
 
-ExtraLosses extras(float fk, float velocity, RotationRep rep = RotationRep::kAxisAngle) {
+ExtraLosses extras(float fk, float velocity, RotationRep rep = RotationRep::kAxisAngle, int fk_anchor = -1) {
     ExtraLosses e;
     e.fk_weight = fk;
+    e.fk_anchor = fk_anchor;
     e.velocity_weight = velocity;
     e.skeleton = default_skeleton();
     e.rotation = rep;
@@ -111,6 +112,13 @@ TEST(TrainExtraLoss, FkGradientMatchesFiniteDifferences) {
     expect_gradient_matches(RotationRep::kSixD, extras(2.f, 0.f, RotationRep::kSixD), 110, false);
 }
 
+TEST(TrainExtraLoss, HeadAnchoredFkGradientMatchesFiniteDifferences) {
+    const int head = default_skeleton().index_of("Head");
+    ASSERT_GT(head, 0);
+    expect_gradient_matches(RotationRep::kAxisAngle, extras(2.f, 0.f, RotationRep::kAxisAngle, head), 150, true);
+    expect_gradient_matches(RotationRep::kSixD, extras(2.f, 0.f, RotationRep::kSixD, head), 160, false);
+}
+
 TEST(TrainExtraLoss, VelocityGradientMatchesFiniteDifferences) {
     expect_gradient_matches(RotationRep::kAxisAngle, extras(0.f, 1.5f), 120, false);
 }
@@ -120,9 +128,67 @@ TEST(TrainExtraLoss, CombinedGradientMatchesEveryParameter) {
     expect_gradient_matches(RotationRep::kSixD, extras(1.5f, 0.8f, RotationRep::kSixD), 140, true);
 }
 
+// Readout dropout: a call with a gradient drops units, one without does not; repeating a call
+// without a step repeats the mask (so the gradient can be checked against finite differences of
+// the same masked loss); p = 0 is exactly the plain trainer.
+TEST(TrainDropout, MasksOnlyTrainingCallsAndItsGradientIsExact) {
+    const RotationRep rep = RotationRep::kAxisAngle;
+    const int in = 4, T = 5, B = 3;
+    NetworkWeights net = pose_net(rep, in, 6, 1, 500);
+    const SequenceChunk chunk = random_chunk(in, pose_out(rep), T, B, 501, true);
+    const StreamState s0 = random_state(net, B, 502);
+    LstmTrainer plain(net, AdamOptions{}, 2), dropped(net, AdamOptions{}, 2);
+    dropped.set_dropout(0.4f, 7);
+    NetworkWeights g = zeros_like(net), scratch = zeros_like(net);
+    StreamState s = s0;
+    const double forward_plain = plain.loss_and_gradient(chunk, s, nullptr);
+    s = s0;
+    EXPECT_EQ(dropped.loss_and_gradient(chunk, s, nullptr), forward_plain);  // validation: no dropout
+    s = s0;
+    const double with_grad = dropped.loss_and_gradient(chunk, s, &g);
+    EXPECT_NE(with_grad, forward_plain);
+    auto masked_loss = [&] {
+        StreamState st = s0;
+        return dropped.loss_and_gradient(chunk, st, &scratch);
+    };
+    EXPECT_EQ(masked_loss(), with_grad);
+    // Directional derivative of the masked loss against the analytic gradient.
+    const NetworkWeights base = net;
+    NetworkWeights dir = zeros_like(net);
+    TrainRng rng(503);
+    double g_dot_d = 0.0;
+    auto d = trainable_tensors(dir), gr = trainable_tensors(g);
+    for (size_t k = 0; k < d.size(); ++k)
+        for (Eigen::Index i = 0; i < d[k].size; ++i) {
+            d[k].data[i] = rng.uniform(-1.f, 1.f);
+            g_dot_d += double(d[k].data[i]) * gr[k].data[i];
+        }
+    auto along = [&](float eps) {
+        net = base;
+        auto p = trainable_tensors(net);
+        for (size_t k = 0; k < p.size(); ++k)
+            for (Eigen::Index i = 0; i < p[k].size; ++i) p[k].data[i] += eps * d[k].data[i];
+        return masked_loss();
+    };
+    const double fd = (along(1e-3f) - along(-1e-3f)) / 2e-3;
+    net = base;
+    EXPECT_NEAR(fd, g_dot_d, 3e-3 * std::abs(g_dot_d)) << "analytic " << g_dot_d << ", numeric " << fd;
+    // p = 0 is the plain trainer, bit for bit.
+    LstmTrainer zero(net, AdamOptions{}, 2);
+    zero.set_dropout(0.f, 7);
+    NetworkWeights g0 = zeros_like(net), gp = zeros_like(net);
+    StreamState a = s0, b = s0;
+    EXPECT_EQ(zero.loss_and_gradient(chunk, a, &g0), plain.loss_and_gradient(chunk, b, &gp));
+    auto x = trainable_tensors(g0), y = trainable_tensors(gp);
+    for (size_t k = 0; k < x.size(); ++k)
+        for (Eigen::Index i = 0; i < x[k].size; ++i) ASSERT_EQ(x[k].data[i], y[k].data[i]);
+    EXPECT_THROW(zero.set_dropout(1.f, 1), std::invalid_argument);
+    EXPECT_THROW(zero.set_dropout(-0.1f, 1), std::invalid_argument);
+}
+
 // The terms' values, recomputed here from the outputs with decode_pose + forward_kinematics and
 // plain loops (pairs within a stream, not across a reset, weight = the smaller frame weight).
-TEST(TrainExtraLoss, TermsMatchAnIndependentComputation) {
+void expect_terms_match_an_independent_computation(int anchor) {
     const RotationRep rep = RotationRep::kAxisAngle;
     const int in = 3, T = 9, B = 4, D = pose_out(rep), J = default_skeleton().size();
     NetworkWeights net = pose_net(rep, in, 6, 1, 200);
@@ -130,7 +196,7 @@ TEST(TrainExtraLoss, TermsMatchAnIndependentComputation) {
     chunk.weight[5] = 0.f;
     StreamState s = zero_state(net, B);
     LstmTrainer trainer(net, AdamOptions{}, 2);
-    trainer.set_extra_losses(extras(0.7f, 1.3f));
+    trainer.set_extra_losses(extras(0.7f, 1.3f, rep, anchor));
     const double loss = trainer.loss_and_gradient(chunk, s, nullptr);
     const LossTerms t = trainer.last_loss_terms();
     const Eigen::MatrixXf& y = trainer.last_outputs();
@@ -144,7 +210,9 @@ TEST(TrainExtraLoss, TermsMatchAnIndependentComputation) {
         forward_kinematics(default_skeleton(), qa.data(), Eigen::Vector3f::Zero(), pa.data(), wq.data());
         forward_kinematics(default_skeleton(), qb.data(), Eigen::Vector3f::Zero(), pb.data(), wq.data());
         double d2 = 0.0;
-        for (int j = 0; j < J; ++j) d2 += (pa[size_t(j)] - pb[size_t(j)]).squaredNorm();
+        const Eigen::Vector3f oa = anchor < 0 ? Eigen::Vector3f::Zero() : pa[size_t(anchor)];
+        const Eigen::Vector3f ob = anchor < 0 ? Eigen::Vector3f::Zero() : pb[size_t(anchor)];
+        for (int j = 0; j < J; ++j) d2 += ((pa[size_t(j)] - oa) - (pb[size_t(j)] - ob)).squaredNorm();
         fk += chunk.weight[c] * d2 / J;
         wsum += chunk.weight[c];
         const Eigen::VectorXf yn = (y.col(c) - net.out_mean).cwiseQuotient(net.out_std);
@@ -161,7 +229,12 @@ TEST(TrainExtraLoss, TermsMatchAnIndependentComputation) {
     EXPECT_NEAR(t.velocity, vel / (psum * D), 1e-5 * vel / (psum * D));
     EXPECT_NEAR(t.mse, mse / (wsum * D), 1e-5 * t.mse);
     EXPECT_NEAR(loss, t.mse + double(0.7f) * t.fk_m2 + double(1.3f) * t.velocity, 1e-9 * loss);
-    std::printf("terms: mse %.4f, fk %.4f m^2, velocity %.4f\n", t.mse, t.fk_m2, t.velocity);
+    std::printf("terms (fk anchor %d): mse %.4f, fk %.4f m^2, velocity %.4f\n", anchor, t.mse, t.fk_m2, t.velocity);
+}
+
+TEST(TrainExtraLoss, TermsMatchAnIndependentComputation) {
+    expect_terms_match_an_independent_computation(-1);
+    expect_terms_match_an_independent_computation(default_skeleton().index_of("Head"));
 }
 
 TEST(TrainExtraLoss, ZeroWeightsAreExactlyTheMseTrainer) {
@@ -222,6 +295,8 @@ TEST(TrainExtraLoss, RejectsWhatCannotWork) {
     NetworkWeights aa = init_network(4, 4, 1, pose_out(RotationRep::kAxisAngle), 2);
     LstmTrainer t2(aa, AdamOptions{}, 1);
     EXPECT_THROW(t2.set_extra_losses(extras(1.f, 0.f, RotationRep::kSixD)), std::invalid_argument);
+    EXPECT_THROW(t2.set_extra_losses(extras(1.f, 0.f, RotationRep::kAxisAngle, default_skeleton().size())),
+                 std::invalid_argument);
 }
 
 std::string config_error(const std::string& json) {
@@ -251,6 +326,19 @@ TEST(TrainExtraLoss, ConfigKeys) {
     EXPECT_EQ(TrainConfig::from_json(noisy.to_json(), "n2").input_noise, 0.2f);
     EXPECT_EQ(TrainConfig::from_json(R"({"input_noise": 0})", "n0").to_json(), TrainConfig{}.to_json());
     EXPECT_NE(config_error(R"({"input_noise": 11})").find("input_noise: expected a number in [0"), std::string::npos);
+    const TrainConfig dropped = TrainConfig::from_json(R"({"dropout": 0.25})", "d");
+    EXPECT_EQ(dropped.dropout, 0.25f);
+    EXPECT_EQ(TrainConfig::from_json(dropped.to_json(), "d2").dropout, 0.25f);
+    EXPECT_EQ(TrainConfig::from_json(R"({"dropout": 0})", "d0").to_json(), TrainConfig{}.to_json());
+    EXPECT_NE(config_error(R"({"dropout": 0.95})").find("dropout: expected a number in [0"), std::string::npos);
+    // The FK term's anchor: written only when not the Hips, "Hips" or "Head" only.
+    const TrainConfig head = TrainConfig::from_json(R"({"fk_anchor": "Head"})", "h");
+    EXPECT_EQ(head.fk_anchor, "Head");
+    EXPECT_EQ(TrainConfig::from_json(head.to_json(), "h2").fk_anchor, "Head");
+    EXPECT_EQ(TrainConfig::from_json(R"({"fk_anchor": "Hips"})", "h0").to_json(), TrainConfig{}.to_json());
+    EXPECT_NE(config_error(R"({"fk_anchor": "Neck"})").find("cfg.json: fk_anchor: expected \"Hips\" or \"Head\", found \"Neck\""),
+              std::string::npos)
+        << config_error(R"({"fk_anchor": "Neck"})");
 
     std::string e = config_error(R"({"fk_weight": -1})");
     EXPECT_NE(e.find("cfg.json: fk_weight: expected a number in [0"), std::string::npos) << e;
