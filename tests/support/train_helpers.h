@@ -1,5 +1,9 @@
 // Small random networks, chunks and states for the trainer's tests.
 #pragma once
+#include <gtest/gtest.h>
+
+#include <cmath>
+
 #include "training/train_lstm.h"
 #include "training/train_rng.h"
 
@@ -44,6 +48,35 @@ inline NetworkWeights small_net(int in, int H, int layers, int out, uint64_t see
     for (auto& t : trainable_tensors(net))
         for (Eigen::Index i = 0; i < t.size; ++i) t.data[i] *= 2.5f;
     return net;
+}
+
+// The whole gradient `grad` of `loss()` (a function of `net`'s current parameters) checked along one
+// random direction (from `seed`) against a central difference with step 1e-3, within `rel_tol` of
+// the analytic value. `net` is restored afterwards.
+template <class Loss>
+void expect_directional_derivative(NetworkWeights& net, NetworkWeights& grad, uint64_t seed, Loss loss,
+                                   double rel_tol) {
+    const NetworkWeights base = net;
+    NetworkWeights dir = zeros_like(net);
+    TrainRng rng(seed);
+    double g_dot_d = 0.0;
+    auto d = trainable_tensors(dir), g = trainable_tensors(grad);
+    for (size_t k = 0; k < d.size(); ++k)
+        for (Eigen::Index i = 0; i < d[k].size; ++i) {
+            d[k].data[i] = rng.uniform(-1.f, 1.f);
+            g_dot_d += double(d[k].data[i]) * g[k].data[i];
+        }
+    auto along = [&](float eps) {
+        net = base;
+        auto p = trainable_tensors(net);
+        for (size_t k = 0; k < p.size(); ++k)
+            for (Eigen::Index i = 0; i < p[k].size; ++i) p[k].data[i] += eps * d[k].data[i];
+        return loss();
+    };
+    const float eps = 1e-3f;
+    const double fd = (along(eps) - along(-eps)) / (2.0 * eps);
+    net = base;
+    EXPECT_NEAR(fd, g_dot_d, rel_tol * std::abs(g_dot_d)) << "directional: analytic " << g_dot_d << ", numeric " << fd;
 }
 
 }  // namespace intentbody::train_test

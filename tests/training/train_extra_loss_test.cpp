@@ -85,26 +85,7 @@ void expect_gradient_matches(RotationRep rep, const ExtraLosses& ex, uint64_t se
                     rep == RotationRep::kSixD ? "6-D" : "axis-angle", ex.fk_weight, ex.velocity_weight, checked, worst);
     }
     // The whole gradient along a random direction, with a tight tolerance.
-    const NetworkWeights base = net;
-    NetworkWeights dir = zeros_like(net);
-    TrainRng rng(seed + 3);
-    double g_dot_d = 0.0;
-    auto d = trainable_tensors(dir);
-    for (size_t k = 0; k < d.size(); ++k)
-        for (Eigen::Index i = 0; i < d[k].size; ++i) {
-            d[k].data[i] = rng.uniform(-1.f, 1.f);
-            g_dot_d += double(d[k].data[i]) * grads[k].data[i];
-        }
-    auto along = [&](float eps) {
-        net = base;
-        auto p = trainable_tensors(net);
-        for (size_t k = 0; k < p.size(); ++k)
-            for (Eigen::Index i = 0; i < p[k].size; ++i) p[k].data[i] += eps * d[k].data[i];
-        return loss_at();
-    };
-    const double fd = (along(1e-3f) - along(-1e-3f)) / 2e-3;
-    net = base;
-    EXPECT_NEAR(fd, g_dot_d, 3e-3 * std::abs(g_dot_d)) << "directional: analytic " << g_dot_d << ", numeric " << fd;
+    expect_directional_derivative(net, grad, seed + 3, loss_at, 3e-3);
 }
 
 TEST(TrainExtraLoss, FkGradientMatchesFiniteDifferences) {
@@ -153,26 +134,7 @@ TEST(TrainDropout, MasksOnlyTrainingCallsAndItsGradientIsExact) {
     };
     EXPECT_EQ(masked_loss(), with_grad);
     // Directional derivative of the masked loss against the analytic gradient.
-    const NetworkWeights base = net;
-    NetworkWeights dir = zeros_like(net);
-    TrainRng rng(503);
-    double g_dot_d = 0.0;
-    auto d = trainable_tensors(dir), gr = trainable_tensors(g);
-    for (size_t k = 0; k < d.size(); ++k)
-        for (Eigen::Index i = 0; i < d[k].size; ++i) {
-            d[k].data[i] = rng.uniform(-1.f, 1.f);
-            g_dot_d += double(d[k].data[i]) * gr[k].data[i];
-        }
-    auto along = [&](float eps) {
-        net = base;
-        auto p = trainable_tensors(net);
-        for (size_t k = 0; k < p.size(); ++k)
-            for (Eigen::Index i = 0; i < p[k].size; ++i) p[k].data[i] += eps * d[k].data[i];
-        return masked_loss();
-    };
-    const double fd = (along(1e-3f) - along(-1e-3f)) / 2e-3;
-    net = base;
-    EXPECT_NEAR(fd, g_dot_d, 3e-3 * std::abs(g_dot_d)) << "analytic " << g_dot_d << ", numeric " << fd;
+    expect_directional_derivative(net, g, 503, masked_loss, 3e-3);
     // p = 0 is the plain trainer, bit for bit.
     LstmTrainer zero(net, AdamOptions{}, 2);
     zero.set_dropout(0.f, 7);

@@ -61,28 +61,10 @@ TEST(TrainLstm, DirectionalDerivativeMatches) {
     NetworkWeights grad = zeros_like(net);
     StreamState s = s0;
     trainer.loss_and_gradient(chunk, s, &grad);
-    const NetworkWeights base = net;
-    NetworkWeights dir = zeros_like(net);
-    TrainRng rng(54);
-    double g_dot_d = 0.0;
-    auto d = trainable_tensors(dir), g = trainable_tensors(grad);
-    for (size_t k = 0; k < d.size(); ++k)
-        for (Eigen::Index i = 0; i < d[k].size; ++i) {
-            d[k].data[i] = rng.uniform(-1.f, 1.f);
-            g_dot_d += double(d[k].data[i]) * g[k].data[i];
-        }
-    auto loss_at = [&](float eps) {
-        net = base;
-        auto p = trainable_tensors(net);
-        for (size_t k = 0; k < p.size(); ++k)
-            for (Eigen::Index i = 0; i < p[k].size; ++i) p[k].data[i] += eps * d[k].data[i];
+    expect_directional_derivative(net, grad, 54, [&] {
         StreamState st = s0;
         return trainer.loss_and_gradient(chunk, st, nullptr);
-    };
-    const float eps = 1e-3f;
-    const double fd = (loss_at(eps) - loss_at(-eps)) / (2.0 * eps);
-    net = base;
-    EXPECT_NEAR(fd, g_dot_d, 2e-3 * std::abs(g_dot_d)) << "analytic " << g_dot_d << ", numeric " << fd;
+    }, 2e-3);
 }
 
 TEST(TrainLstm, ChunksCarryStateExactlyAsOneLongChunk) {
