@@ -122,8 +122,17 @@ const std::vector<OperatorStyle>& unseen_operators() {
     return ops;
 }
 
+const std::vector<OperatorStyle>& more_creators() {
+    static const std::vector<OperatorStyle> ops = [] {
+        std::vector<OperatorStyle> v;
+        for (int i = 4; i <= kMaxCreators; ++i) v.push_back(make_style(operator_id('C', i), "creator", 1000u + i));
+        return v;
+    }();
+    return ops;
+}
+
 const OperatorStyle* find_operator(const std::string& id) {
-    for (const auto* list : {&default_operators(), &unseen_operators()})
+    for (const auto* list : {&default_operators(), &unseen_operators(), &more_creators()})
         for (const auto& o : *list)
             if (o.id == id) return &o;
     return nullptr;
@@ -142,16 +151,32 @@ std::vector<const OperatorStyle*> operators_named(const std::string& spec, const
     else if (spec == "strategy") take(unseen_operators(), 'S');
     else if (spec == "unseen") take(unseen_operators(), 0);
     if (!out.empty()) return out;
+    auto named = [&](const std::string& id) {
+        const OperatorStyle* o = find_operator(id);
+        if (!o)
+            throw std::invalid_argument(who + ": unknown operator '" + id + "' (known: C1-C" +
+                                        std::to_string(kMaxCreators) +
+                                        ", H1-H6, W1-W6, S1-S3, all, creator, heldout, wide, strategy, unseen)");
+        return o;
+    };
     size_t start = 0;
     while (start <= spec.size()) {
         const size_t end = std::min(spec.find(',', start), spec.size());
-        const std::string id = spec.substr(start, end - start);
-        const OperatorStyle* o = find_operator(id);
-        if (!o)
-            throw std::invalid_argument(who + ": unknown operator '" + id +
-                                        "' (known: C1-C3, H1-H6, W1-W6, S1-S3, all, creator, heldout, wide, strategy, unseen)");
-        out.push_back(o);
+        const std::string item = spec.substr(start, end - start);
         start = end + 1;
+        // A range "C1-C24": both ends of one letter, every id between them.
+        const size_t dash = item.find('-');
+        if (dash == std::string::npos) {
+            out.push_back(named(item));
+            continue;
+        }
+        const std::string first = item.substr(0, dash), last = item.substr(dash + 1);
+        const OperatorStyle* a = named(first);
+        const OperatorStyle* b = named(last);
+        const int from = std::stoi(a->id.substr(1)), to = std::stoi(b->id.substr(1));
+        if (a->id[0] != b->id[0] || from > to)
+            throw std::invalid_argument(who + ": '" + item + "' is not a range of one kind of operator (e.g. C1-C24)");
+        for (int i = from; i <= to; ++i) out.push_back(named(operator_id(a->id[0], i)));
     }
     return out;
 }

@@ -46,10 +46,14 @@ const std::vector<OperatorStyle>& default_operators();
 // body (they neither ride the torso nor move with the target's hips), S2's head barely moves
 // (the hands carry the lower body), S3 both.
 const std::vector<OperatorStyle>& unseen_operators();
-const OperatorStyle* find_operator(const std::string& id);  // either list; nullptr when unknown
+// More creators for training on many styles: C4..C64 (group "creator"), drawn from the default
+// ranges as C1..C3 are (seed 1000+i), so no held-out or unseen operator is among them.
+constexpr int kMaxCreators = 64;
+const std::vector<OperatorStyle>& more_creators();
+const OperatorStyle* find_operator(const std::string& id);  // any list; nullptr when unknown
 // The operators a name stands for: "all" (the 9 default ones), "creator", "heldout" (H1..H6),
-// "wide" (W1..W6), "strategy" (S1..S3), "unseen" (W and S), or ids "C1,H2,W3". Throws
-// std::invalid_argument "WHO: unknown operator 'ID' (known: ...)".
+// "wide" (W1..W6), "strategy" (S1..S3), "unseen" (W and S), or ids and id ranges "C1-C24,H2,W3".
+// Throws std::invalid_argument "WHO: unknown operator 'ID' (known: ...)".
 std::vector<const OperatorStyle*> operators_named(const std::string& spec, const std::string& who);
 // The operators named by `ids`, or all the default ones when `ids` is empty. Throws
 // std::invalid_argument "WHO: unknown operator 'ID'" for an id that is not one of them.

@@ -30,7 +30,8 @@ const cli::Spec kSpec{
             .fallback("paper"),
         cli::choice("--mode", {"direct", "seated", "both"}, "operator mode").fallback("both"),
         cli::text("--operators", "LIST",
-                  "all (C1-C3, H1-H6), creator, heldout, wide (W1-W6), strategy (S1-S3), unseen (W, S), or ids: C1,H2,W3")
+                  "all (C1-C3, H1-H6), creator, heldout, wide (W1-W6), strategy (S1-S3), unseen (W, S),\n"
+                  "or ids and ranges: C1-C24,H2,W3 (C4-C64: more creators, drawn as C1-C3 are)")
             .fallback("all"),
         cli::number("--fps", "F", 1, 1000, "target frame rate").fallback(kDefaults.fps),
         cli::number("--rate", "HZ", 1, 2000, "tracking rate").fallback(kDefaults.rate_hz),
@@ -62,6 +63,7 @@ void print_operators() {
                         o.id.c_str(), o.group.c_str(), o.height_m, o.seat_height_m, o.torso_gain,
                         o.torso_limit_rad * 57.2958f, o.head_gain, o.head_travel_m, o.arm_gain, o.hands_follow_body,
                         o.lean_follow_body, o.reaction_delay_s, o.tempo, o.latency_s * 1000.f, o.hands_ride_torso);
+    std::printf("C4-C%d: more creators, drawn from C1-C3's ranges (seed 1000+i)\n", kMaxCreators);
 }
 
 int run_synth(const cli::Parsed& args) {

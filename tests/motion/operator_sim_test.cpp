@@ -97,6 +97,27 @@ TEST(OperatorSim, WideOperatorsLieBeyondTheDefaultRanges) {
     EXPECT_EQ(below, 3);  // each side for half of them
     EXPECT_EQ(above, 3);
     EXPECT_EQ(short_ones, 3);
+    // More creators: a range of ids, drawn from the creators' ranges, none of them a held-out style.
+    const auto creators = operators_named("C1-C24,H2", "test");
+    ASSERT_EQ(creators.size(), 25u);
+    EXPECT_EQ(creators[0], find_operator("C1"));
+    EXPECT_EQ(creators[23]->id, "C24");
+    EXPECT_EQ(creators[24]->id, "H2");
+    for (int i = 0; i < 24; ++i) {
+        EXPECT_EQ(creators[i]->group, "creator");
+        EXPECT_GE(creators[i]->torso_gain, 0.3f);
+        EXPECT_LE(creators[i]->torso_gain, 0.9f);
+        EXPECT_GE(creators[i]->height_m, 1.55f);
+        EXPECT_LE(creators[i]->height_m, 1.90f);
+        for (int j = 0; j < i; ++j) EXPECT_NE(creators[i]->torso_gain, creators[j]->torso_gain);
+    }
+    for (const char* bad : {"C1-H3", "C5-C2", "C1-C65"}) {
+        try {
+            operators_named(bad, "--operators");
+            ADD_FAILURE() << bad << " accepted";
+        } catch (const std::invalid_argument&) {
+        }
+    }
     try {
         operators_named("C1,Z9", "--operators");
         ADD_FAILURE() << "Z9 accepted";
