@@ -10,6 +10,8 @@
 #   builtin:seated:2:7        the paper's classes, the default operators (the shipped figure)
 #   builtin:seated:2:7:unseen the paper's classes by the W and S operators
 # and a table per motion family (by_motion.py's names) and per operator kind is printed.
+# CLOCK=operator scores against the target on each operator's clock (eval --target-clock operator,
+# docs/metrics.md); the default is the target's own.
 # Usage: FOLD=bd,bk,dg,mm,tr models/seated_strangers.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR] [CONFIG]
 # DATA_DIR from: intentbody synth --out DATA_DIR --mode seated --builtin 30 --in-place 0.5 \
 #   --operators C1,C2,C3,H1,H2,H3,H4,H5,H6,W1,W2,W3,W4,W5,W6,S1,S2,S3
@@ -27,23 +29,25 @@ dir="$OUT/fold-${FOLD//,/-}"
 held_out_fold "$dir" "$DATA" "$FOLD" --operators
 [ -f "$dir/model.safetensors" ] ||
   "$BIN" train --data "$dir" --config "$CONFIG" --out "$dir/model.safetensors" --no-checkpoint --quiet | tail -1
+CLOCK=${CLOCK:-target}
+sfx=; [ "$CLOCK" = target ] || sfx=-$CLOCK
 run() {  # run OUTPUT.json MODEL DATA
-  [ -s "$dir/$1" ] || "$BIN" eval --model "$2" --data "$3" --json > "$dir/$1.tmp"
+  [ -s "$dir/$1" ] || "$BIN" eval --model "$2" --data "$3" --target-clock "$CLOCK" --json > "$dir/$1.tmp"
   [ -s "$dir/$1" ] || mv "$dir/$1.tmp" "$dir/$1"
 }
 for m in new shipped; do
   model="$dir/model.safetensors"; [ $m = shipped ] && model=$SHIPPED
-  run "$m-heldout.json" "$model" "$dir/heldout"
-  run "$m-classes.json" "$model" builtin:seated:2:7
-  run "$m-classes-unseen.json" "$model" builtin:seated:2:7:unseen
+  run "$m-heldout$sfx.json" "$model" "$dir/heldout"
+  run "$m-classes$sfx.json" "$model" builtin:seated:2:7
+  run "$m-classes-unseen$sfx.json" "$model" builtin:seated:2:7:unseen
 done
-/usr/bin/python3 - "$dir" "$ROOT/models" "${LISTING:-$ROOT/../shared/data/mocap/cmu_motion_listing.csv}" <<'PY'
+/usr/bin/python3 - "$dir" "$ROOT/models" "${LISTING:-$ROOT/../shared/data/mocap/cmu_motion_listing.csv}" "$sfx" <<'PY'
 import collections, json, sys
-fold, models, listing = sys.argv[1:4]
+fold, models, listing, sfx = sys.argv[1:5]
 sys.path.insert(0, models)
 from by_motion import clip_motion, listing_descriptions
 desc = listing_descriptions(listing)
-def load(f): return json.load(open("%s/%s" % (fold, f)))
+def load(f): return json.load(open("%s/%s" % (fold, f.replace(".json", sfx + ".json"))))
 def kind(op): return {"H": "held-out (H)", "W": "wide (W)", "S": "strategy (S)", "C": "creator (C)"}[op[0]]
 def table(title, key, files):
     rows = collections.defaultdict(lambda: collections.defaultdict(lambda: [0, 0.0, 0.0, 0.0]))

@@ -169,4 +169,11 @@ std::vector<DatasetClip> make_builtin_dataset(const BuiltinDatasetOptions& o) {
     return out;
 }
 
+bool put_on_operator_clock(DatasetClip* clip) {
+    const OperatorStyle* st = clip->mode == "seated" ? find_operator(clip->operator_id) : nullptr;
+    if (!st) return false;
+    clip->target = on_operator_clock(clip->target, *st);
+    return true;
+}
+
 }  // namespace intentbody

@@ -43,6 +43,11 @@ std::vector<DatasetEntry> read_dataset_index(const std::string& dir);
 // Writes DIR/dataset.json (entries as given).
 void write_dataset_index(const std::string& dir, const std::vector<DatasetEntry>& entries);
 
+// A seated clip of a simulated operator (operator_sim.h) gets its target on that operator's clock
+// (on_operator_clock); returns false and leaves the clip as it is otherwise (direct or recorded
+// clips, unknown operators).
+bool put_on_operator_clock(DatasetClip* clip);
+
 // Loads every clip (recording + target BVH retargeted to the avatar when it is not on the avatar
 // skeleton). Errors name the dataset.json entry and the file.
 std::vector<DatasetClip> load_dataset(const std::string& dir);

@@ -195,6 +195,14 @@ std::vector<const OperatorStyle*> operators_or_all(const std::vector<std::string
 
 const char* operator_mode_name(OperatorMode m) { return m == OperatorMode::kDirect ? "direct" : "seated"; }
 
+MotionClip on_operator_clock(const MotionClip& target, const OperatorStyle& st) {
+    MotionClip out = target;
+    for (int f = 0; f < target.num_frames(); ++f)
+        sample_clip(target, std::max(0.0, f / target.fps - st.reaction_delay_s) * st.tempo, out.frame_rotations(f),
+                    &out.root[size_t(f)]);
+    return out;
+}
+
 namespace {
 
 // The target's joints at one time (scratch reused over a clip).

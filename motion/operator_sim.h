@@ -62,6 +62,12 @@ std::vector<const OperatorStyle*> operators_or_all(const std::vector<std::string
 enum class OperatorMode { kDirect, kSeated };
 const char* operator_mode_name(OperatorMode m);  // "direct" / "seated"
 
+// The target on the seated operator's clock: frame f holds the target at (f / fps - reaction
+// delay) x tempo (clamped to the clip), the pose the operator is expressing at that moment rather
+// than the one they were watching. Tracking latency is left in: it is the runtime's, not the
+// person's. Same frame count and rate as `target`.
+MotionClip on_operator_clock(const MotionClip& target, const OperatorStyle& st);
+
 struct SimOptions {
     double rate_hz = 72.0;  // tracking sample rate (the headset's frame rate)
     unsigned seed = 1;      // noise and tremor

@@ -48,6 +48,9 @@ const cli::Spec kSpec{
         cli::text("--adaptation", "USER.adapt.safetensors", "a user's adaptation of the model (intentbody adapt)"),
         cli::text("--save", "DIR", "a replay per clip, DIR/CLIP.json: the estimate beside the truth (intentbody view --open)"),
         cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default int8, as the layer's)"),
+        cli::choice("--target-clock", {"target", "operator"},
+                    "operator: seated clips of simulated operators are scored against the target on the\n"
+                    "operator's clock (their reaction delay and tempo taken out; docs/metrics.md)"),
     },
     .about =
         "  Runs the streaming estimator on every clip as the layer does and prints MPJPE (creators vs\n"
@@ -99,7 +102,9 @@ int run_eval(const cli::Parsed& args) {
     Model model = load_model(model_path);
     if (const std::string a = args.text("--adaptation"); !a.empty()) apply_adaptation(load_adaptation(a, AdaptationBase(model)), &model);
     if (baseline == "mean") model = mean_pose_model(model);
-    const auto clips = load_clips(data);
+    auto clips = load_clips(data);
+    if (args.text("--target-clock") == "operator")
+        for (DatasetClip& c : clips) put_on_operator_clock(&c);
     if (const std::string dir = args.text("--save"); !dir.empty()) {
         std::filesystem::create_directories(dir);
         eo.keep_sequences = true;

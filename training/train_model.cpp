@@ -264,7 +264,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         return j[key].get<std::string>();
     };
     static const char* known[] = {"hidden", "layers", "rotation", "feature_frame", "feature_set", "frame_rate_hz",
-                                  "mode", "root_output", "groups", "validation_fraction", "batch", "steps", "pose_iterations",
+                                  "mode", "root_output", "groups", "target_clock", "validation_fraction", "batch", "steps", "pose_iterations",
                                   "root_iterations", "learning_rate", "final_learning_rate", "clip_norm",
                                   "warmup_frames", "root_input_noise", "input_noise", "dropout", "fk_weight", "fk_anchor", "velocity_weight",
                                   "validate_every", "threads", "seed"};
@@ -296,6 +296,11 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
             if (!g.is_string()) bad(name, "groups[]", "a string", g.dump());
             c.groups.push_back(g.get<std::string>());
         }
+    }
+    if (j.contains("target_clock")) {
+        c.target_clock = get_str("target_clock");
+        if (c.target_clock != "target" && c.target_clock != "operator")
+            bad(name, "target_clock", "\"target\" or \"operator\"", "\"" + c.target_clock + "\"");
     }
     get_num("validation_fraction", c.validation_fraction, 0.0, 0.9);
     get_int("batch", c.batch, 1, 4096);
@@ -363,9 +368,19 @@ std::string TrainConfig::to_json() const {
     if (fk_weight != 0.f) j["fk_weight"] = f(fk_weight);
     if (velocity_weight != 0.f) j["velocity_weight"] = f(velocity_weight);
     if (fk_anchor != "Hips") j["fk_anchor"] = fk_anchor;
+    if (target_clock != "target") j["target_clock"] = target_clock;
     if (input_noise != 0.f) j["input_noise"] = f(input_noise);
     if (dropout != 0.f) j["dropout"] = f(dropout);
     return j.dump();
+}
+
+std::string trained_target_clock(const Model& model) {
+    const json prov = json::parse(model.meta.provenance_json, nullptr, false);
+    if (prov.is_object() && prov.contains("config") && prov["config"].is_object()) {
+        const json& c = prov["config"];
+        if (c.contains("target_clock") && c["target_clock"] == "operator") return "operator";
+    }
+    return "target";
 }
 
 namespace {
@@ -402,7 +417,13 @@ ClipSplit split_clips(const std::vector<DatasetClip>& clips, const TrainConfig& 
     int n_val = int(std::lround(cfg.validation_fraction * double(eligible.size())));
     if (cfg.validation_fraction > 0 && n_val == 0 && eligible.size() >= 2) n_val = 1;
     ClipSplit d;
-    for (int i : eligible) d.seqs.push_back(make_training_sequence(meta, clips[size_t(i)]));
+    for (int i : eligible) {
+        const DatasetClip* c = &clips[size_t(i)];
+        DatasetClip retimed;
+        if (cfg.target_clock == "operator" && c->mode == "seated" && (retimed = *c, put_on_operator_clock(&retimed)))
+            c = &retimed;
+        d.seqs.push_back(make_training_sequence(meta, *c));
+    }
     for (size_t k = 0; k < d.seqs.size(); ++k) {
         const bool val = int(k) < n_val;
         (val ? d.va_f : d.tr_f).push_back(&d.seqs[k].features);

@@ -25,6 +25,9 @@ struct TrainConfig {
     RootOutput root_output = RootOutput::kStep;  // "root_output": "step" | "seat_offset" (pose_codec.h)
     // Data
     std::vector<std::string> groups = {"creator"};  // clips of these groups train; empty = all
+    // "target" | "operator": seated clips of simulated operators learn the target on the operator's
+    // clock (dataset.h put_on_operator_clock), in step with their expression, not with what they watched
+    std::string target_clock = "target";
     double validation_fraction = 0.1;
     // Optimisation (both networks)
     int batch = 32;
@@ -51,6 +54,10 @@ struct TrainConfig {
     static TrainConfig from_json(const std::string& json_text, const std::string& name);
     std::string to_json() const;
 };
+
+// The clock a model was trained against (TrainConfig::target_clock, as its provenance records
+// it): "operator" or "target" (also for models without that record).
+std::string trained_target_clock(const Model& model);
 
 struct TrainProgress {
     const char* network;  // "pose" | "root"

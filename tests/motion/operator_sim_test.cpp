@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "motion/dataset.h"
 #include "motion/motion_library.h"
 #include "motion/operator_sim.h"
 
@@ -144,4 +145,32 @@ TEST(OperatorSim, StrategyOperatorsExpressDifferently) {
     EXPECT_LT(travel(s1, false) + 0.05f, travel(riding, false));
     EXPECT_LT(travel(*find_operator("S2"), true), 0.05f);
     EXPECT_GT(travel(*find_operator("H2"), true), 0.08f);
+}
+
+// On the operator's clock, frame f holds the target at (f / fps - reaction delay) x tempo: a hips
+// path moving 1 m/s along x lands where the operator is expressing it; only seated clips of known
+// simulated operators are retimed.
+TEST(OperatorSim, TheTargetOnTheOperatorsClock) {
+    MotionClip target = generate_motion(MotionClass::kSquat, {});
+    for (int f = 0; f < target.num_frames(); ++f) target.root[size_t(f)].x() = float(f / target.fps);
+    OperatorStyle st = *find_operator("H2");
+    st.reaction_delay_s = 0.3f;
+    st.tempo = 0.9f;
+    const MotionClip on = on_operator_clock(target, st);
+    ASSERT_EQ(on.num_frames(), target.num_frames());
+    for (int f : {0, 5, 9, 30, target.num_frames() - 1})
+        EXPECT_NEAR(on.root[size_t(f)].x(), std::max(0.0, f / target.fps - 0.3) * 0.9, 1e-4) << f;
+    st.tempo = 1.2f;  // ahead of the target: held at its last frame
+    EXPECT_NEAR(on_operator_clock(target, st).root.back().x(), target.duration(), 1e-4);
+
+    DatasetClip clip{.name = "c", .operator_id = "H2", .label = "squat", .group = "heldout", .mode = "seated",
+                     .input = {}, .target = target};
+    ASSERT_TRUE(put_on_operator_clock(&clip));
+    EXPECT_LT(clip.target.root[30].x(), target.root[30].x() - 0.1f);  // H2's own delay and tempo
+    for (auto [mode, op] : {std::pair{"direct", "H2"}, {"seated", "someone"}, {"recorded", "H2"}}) {
+        DatasetClip other{.name = "c", .operator_id = op, .label = "squat", .group = "heldout", .mode = mode,
+                          .input = {}, .target = target};
+        EXPECT_FALSE(put_on_operator_clock(&other)) << mode << " " << op;
+        EXPECT_EQ(other.target.root[30].x(), target.root[30].x());
+    }
 }

@@ -293,6 +293,12 @@ TEST(TrainExtraLoss, ConfigKeys) {
     EXPECT_EQ(TrainConfig::from_json(dropped.to_json(), "d2").dropout, 0.25f);
     EXPECT_EQ(TrainConfig::from_json(R"({"dropout": 0})", "d0").to_json(), TrainConfig{}.to_json());
     EXPECT_NE(config_error(R"({"dropout": 0.95})").find("dropout: expected a number in [0"), std::string::npos);
+    // The target clock: written only when not the target's, "target" or "operator" only.
+    const TrainConfig clock = TrainConfig::from_json(R"({"target_clock": "operator"})", "c");
+    EXPECT_EQ(TrainConfig::from_json(clock.to_json(), "c2").target_clock, "operator");
+    EXPECT_EQ(TrainConfig::from_json(R"({"target_clock": "target"})", "c0").to_json(), TrainConfig{}.to_json());
+    EXPECT_NE(config_error(R"({"target_clock": "wall"})").find("target_clock: expected \"target\" or \"operator\""),
+              std::string::npos);
     // The FK term's anchor: written only when not the Hips, "Hips" or "Head" only.
     const TrainConfig head = TrainConfig::from_json(R"({"fk_anchor": "Head"})", "h");
     EXPECT_EQ(head.fk_anchor, "Head");
