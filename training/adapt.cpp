@@ -8,6 +8,7 @@
 
 #include "estimator/network.h"
 #include "training/train_data.h"
+#include "training/train_model.h"
 
 namespace intentbody {
 
@@ -110,9 +111,15 @@ Eigen::MatrixXf outputs(const Eigen::MatrixXd& w, const Eigen::MatrixXf& z, cons
 
 }  // namespace
 
-AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& session, const ModelScore& score,
+AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given, const ModelScore& score,
                         const AdaptOptions& opt) {
     const auto start = std::chrono::steady_clock::now();
+    std::vector<DatasetClip> retimed;
+    if (trained_target_clock(base) == "operator") {
+        retimed = given;
+        for (DatasetClip& c : retimed) put_on_operator_clock(&c);
+    }
+    const std::vector<DatasetClip>& session = retimed.empty() ? given : retimed;
     if (session.size() < 2)
         throw std::invalid_argument("adaptation: session: expected at least 2 clips (one to fit, one to check), found " +
                                     std::to_string(session.size()));

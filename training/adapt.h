@@ -44,6 +44,9 @@ struct AdaptResult {
 //   [](const Model& m, const std::vector<DatasetClip>& c) { return evaluate(m, c).overall.mpjpe_cm; }
 using ModelScore = std::function<double(const Model&, const std::vector<DatasetClip>&)>;
 
+// A base model trained on the operator's clock (train_model.h trained_target_clock) is adapted to
+// the session on that clock too: its seated clips of simulated operators are put on their
+// operator's clock first (dataset.h put_on_operator_clock); a person's recorded clips keep theirs.
 // Throws std::invalid_argument when the session has fewer than two clips or a clip does not fit
 // the model (training/train_data.h make_training_sequence).
 AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& session, const ModelScore& score,

@@ -7,6 +7,7 @@
 #include "evaluation/eval.h"
 #include "motion/dataset.h"
 #include "training/adapt.h"
+#include "training/train_model.h"
 
 using namespace intentbody;
 
@@ -31,7 +32,7 @@ const Model& shipped_seated() {
 }  // namespace
 
 TEST(Adapt, AWideOperatorsSessionMakesTheirOtherClipsBetter) {
-    const auto clips = session("W1", 11);  // 11 clips, one per class: about 40 s of input
+    const auto clips = session("W2", 11);  // 11 clips, one per class: about 40 s of input
     const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
     ASSERT_TRUE(r.accepted) << r.base_check_mpjpe_cm << " -> " << r.adapted_check_mpjpe_cm;
     EXPECT_EQ(r.check_clips, 2);  // clips 4 and 8 (every 4th)
@@ -43,8 +44,11 @@ TEST(Adapt, AWideOperatorsSessionMakesTheirOtherClipsBetter) {
     EXPECT_EQ(r.model.pose.lstm[0].w_hh, shipped_seated().pose.lstm[0].w_hh);
     EXPECT_EQ(r.adaptation.base_fingerprint, model_fingerprint(shipped_seated()));
     EXPECT_NO_THROW(parse_model(serialize_model(r.model), "adapted"));
-    // Another session of the same operator (other clips of every class): better too.
-    const auto other = session("W1", 12);
+    // Another session of the same operator (other clips of every class), on the model's clock:
+    // better too.
+    ASSERT_EQ(trained_target_clock(shipped_seated()), "operator");
+    auto other = session("W2", 12);
+    for (DatasetClip& c : other) ASSERT_TRUE(put_on_operator_clock(&c));
     EXPECT_LT(evaluate(r.model, other).overall.mpjpe_cm, evaluate(shipped_seated(), other).overall.mpjpe_cm);
 }
 
