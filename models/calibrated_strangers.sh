@@ -5,6 +5,7 @@
 # adaptation on that operator's other clips:
 #   builtin:seated:2:7:OP   the paper's classes (the clips seated_strangers.sh evaluates)
 #   FOLD/heldout, OP only   real capture of people no model trained on (seated_strangers.sh's fold)
+# CLOCK=operator scores against the target on each operator's clock (eval --target-clock, docs/metrics.md).
 # Usage: [MOCAP=DIR] models/calibrated_strangers.sh [BUILD_DIR] [FOLD_DIR] [OUT_DIR] [OPERATORS] [N]
 # FOLD_DIR: a fold folder of models/seated_strangers.sh (its heldout/ is used; missing: classes only).
 # MOCAP (optional): a BVH folder of people other than FOLD's held-out ones (e.g. links to the CMU
@@ -18,6 +19,7 @@ OUT=${3:-/tmp/intentbody-calibrated}
 OPS=${4:-H1,H2,H3,H4,H5,H6,W1,W2,W3,W4,W5,W6,S1,S2,S3}
 N=${5:-2}
 MODEL=${MODEL:-$ROOT/models/seated-intent.safetensors}
+CLOCK=${CLOCK:-target}
 mkdir -p "$OUT"
 for op in ${OPS//,/ }; do
   s="$OUT/session-$op"
@@ -58,9 +60,9 @@ json.dump(d, open(sys.argv[3], 'w'), indent=1)" "$FOLD/heldout/dataset.json" "$o
   for data in classes real; do
     spec=builtin:seated:2:7:$op; [ $data = real ] && spec=$OUT/real-$op
     [ $data = real ] && [ ! -f "$spec/dataset.json" ] && continue
-    [ -s "$OUT/$op-$data-base.json" ] || "$BIN" eval --model "$MODEL" --data "$spec" --json > "$OUT/$op-$data-base.json"
+    [ -s "$OUT/$op-$data-base.json" ] || "$BIN" eval --model "$MODEL" --data "$spec" --target-clock "$CLOCK" --json > "$OUT/$op-$data-base.json"
     if [ -f "$OUT/$op.adapt.safetensors" ] && [ ! -s "$OUT/$op-$data-adapted.json" ]; then
-      "$BIN" eval --model "$MODEL" --adaptation "$OUT/$op.adapt.safetensors" --data "$spec" --json > "$OUT/$op-$data-adapted.json"
+      "$BIN" eval --model "$MODEL" --adaptation "$OUT/$op.adapt.safetensors" --data "$spec" --target-clock "$CLOCK" --json > "$OUT/$op-$data-adapted.json"
     fi
   done
 done
