@@ -31,6 +31,7 @@ AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const 
                   {"base_check_mpjpe_cm", r.base_check_mpjpe_cm},
                   {"adapted_check_mpjpe_cm", r.adapted_check_mpjpe_cm},
                   {"seconds", r.seconds}};
+    if (r.user_delay_s >= 0) run.report["user_delay_s"] = r.user_delay_s;
     if (r.accepted) {
         r.adaptation.about_json = run.report.dump();
         save_adaptation(out, r.adaptation);
@@ -49,6 +50,8 @@ void print_adapt_run(const AdaptRun& run) {
                 j["data"].get<std::string>().c_str(), j["fit_clips"].get<int>(), j["fit_frames"].get<long long>(),
                 j["check_clips"].get<int>(), j["check_frames"].get<long long>(), j["base_check_mpjpe_cm"].get<double>(),
                 j["adapted_check_mpjpe_cm"].get<double>(), j["seconds"].get<double>());
+    if (j.contains("user_delay_s"))
+        std::printf("  the user's reaction delay: %.2f s (their clips scored on their own clock)\n", j["user_delay_s"].get<double>());
     if (!run.accepted)
         std::printf("  refused: it does not make the clips it was not fit on better; nothing written\n");
     else

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "estimator/network.h"
+#include "motion/operator_sim.h"
 #include "training/train_data.h"
 #include "training/train_model.h"
 
@@ -109,15 +110,45 @@ Eigen::MatrixXf outputs(const Eigen::MatrixXd& w, const Eigen::MatrixXf& z, cons
     return (y.array().colwise() * net.out_std.array()).colwise() + net.out_mean.array();
 }
 
+// Delays the targets of `clips` by the reaction delay under which `base` scores best on them and
+// returns that delay.
+double shift_by_user_delay(const Model& base, const std::vector<DatasetClip*>& clips, const ModelScore& score,
+                           const AdaptOptions& opt) {
+    OperatorStyle clock;  // only its delay and tempo are read (on_operator_clock)
+    clock.tempo = 1.f;
+    auto shifted = [&](double delay) {
+        clock.reaction_delay_s = float(delay);
+        std::vector<DatasetClip> out;
+        for (const DatasetClip* c : clips) {
+            out.push_back(*c);
+            out.back().target = on_operator_clock(c->target, clock);
+        }
+        return out;
+    };
+    double best_delay = 0, best = std::numeric_limits<double>::infinity();
+    const int steps = int(std::floor(opt.max_delay_s / std::max(opt.delay_step_s, 1e-3) + 1e-9));
+    for (int k = 0; k <= steps; ++k) {
+        const double d = k * opt.delay_step_s, s = score(base, shifted(d));
+        if (s < best) best = s, best_delay = d;
+    }
+    const std::vector<DatasetClip> out = shifted(best_delay);
+    for (size_t i = 0; i < clips.size(); ++i) clips[i]->target = out[i].target;
+    return best_delay;
+}
+
 }  // namespace
 
 AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given, const ModelScore& score,
                         const AdaptOptions& opt) {
     const auto start = std::chrono::steady_clock::now();
+    AdaptResult r;
     std::vector<DatasetClip> retimed;
     if (trained_target_clock(base) == "operator") {
         retimed = given;
-        for (DatasetClip& c : retimed) put_on_operator_clock(&c);
+        std::vector<DatasetClip*> own;  // a person's clips: their clock is found below
+        for (DatasetClip& c : retimed)
+            if (!put_on_operator_clock(&c)) own.push_back(&c);
+        if (!own.empty()) r.user_delay_s = shift_by_user_delay(base, own, score, opt);
     }
     const std::vector<DatasetClip>& session = retimed.empty() ? given : retimed;
     if (session.size() < 2)
@@ -133,7 +164,6 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given
         is_check.push_back(int(i) % every == every - 1 || (i + 1 == session.size() && check_clips.empty()));
         if (is_check.back()) check_clips.push_back(session[i]);
     }
-    AdaptResult r;
     r.model = base;
     // Pose readout on the base pose LSTM's hidden states, fit to the fit clips only.
     std::vector<Eigen::MatrixXf> pz;  // every clip's pose hidden states

@@ -27,6 +27,8 @@ struct AdaptOptions {
     double check_fraction = 0.25;  // of the clips (at least one clip each side)
     std::vector<double> lambdas = {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0};
     int warmup_frames = 8;  // frames after each clip's start left out of the fit (state still forming)
+    // A person's own clips, for a base on the operator's clock: the reaction delays tried (seconds).
+    double max_delay_s = 0.8, delay_step_s = 0.05;
 };
 
 struct AdaptResult {
@@ -38,6 +40,7 @@ struct AdaptResult {
     int fit_clips = 0, check_clips = 0;
     long long fit_frames = 0, check_frames = 0;
     double seconds = 0;  // wall time of the whole adaptation, the check included
+    double user_delay_s = -1;  // the reaction delay found for a person's own clips; -1: none were shifted
 };
 
 // How well a model does on clips, lower is better, in cm: the tools pass
@@ -46,7 +49,10 @@ using ModelScore = std::function<double(const Model&, const std::vector<DatasetC
 
 // A base model trained on the operator's clock (train_model.h trained_target_clock) is adapted to
 // the session on that clock too: its seated clips of simulated operators are put on their
-// operator's clock first (dataset.h put_on_operator_clock); a person's recorded clips keep theirs.
+// operator's clock first (dataset.h put_on_operator_clock); a person's own clips (a guided session:
+// no simulated operator to read the clock from) get their targets delayed by the user's reaction
+// delay, the shift in [0, max_delay_s] under which the base model, which follows the expression,
+// scores best on them (user_delay_s).
 // Throws std::invalid_argument when the session has fewer than two clips or a clip does not fit
 // the model (training/train_data.h make_training_sequence).
 AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& session, const ModelScore& score,

@@ -222,9 +222,10 @@ TEST(CalibrateGuide, RecordsTheUsersExpressionFromTheStreamKeepsItAndAdapts) {
     }
     ASSERT_EQ(guide_run.exit_code, 0) << guide_run.err << guide_run.out;
     const nlohmann::json r = nlohmann::json::parse(guide_run.out);
-    std::printf("guided session: %d motions, %lld samples; check clips %.2f -> %.2f cm; adapted in %.2f s\n",
-                r["motions_shown"].get<int>(), r["samples"].get<long long>(), r["base_check_mpjpe_cm"].get<double>(),
-                r["adapted_check_mpjpe_cm"].get<double>(), r["seconds"].get<double>());
+    std::printf("guided session: %d motions, %lld samples; the user's reaction delay %.2f s; check clips %.2f -> %.2f cm; "
+                "adapted in %.2f s\n",
+                r["motions_shown"].get<int>(), r["samples"].get<long long>(), r.value("user_delay_s", -1.0),
+                r["base_check_mpjpe_cm"].get<double>(), r["adapted_check_mpjpe_cm"].get<double>(), r["seconds"].get<double>());
     EXPECT_TRUE(r["accepted"].get<bool>());
     EXPECT_LT(r["adapted_check_mpjpe_cm"].get<double>(), r["base_check_mpjpe_cm"].get<double>());
     EXPECT_EQ(r["motions_shown"].get<int>(), shown);

@@ -1,11 +1,17 @@
 // Adapting the shipped seated model to one operator it never saw (training/adapt.h): a short
 // session of theirs makes the clips it was not fit on better, on a model that loads; a session
-// whose pairs are wrong (each recording paired with another motion) makes them worse and is refused.
+// whose pairs are wrong (each recording paired with another motion) makes them worse and is refused;
+// a person's own session is fit on their own clock (their reaction delay found).
 #include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
 
 #include "estimator/model_file.h"
 #include "evaluation/eval.h"
 #include "motion/dataset.h"
+#include "motion/motion_library.h"
+#include "motion/operator_sim.h"
 #include "training/adapt.h"
 #include "training/train_model.h"
 
@@ -76,4 +82,33 @@ TEST(Adapt, ASessionOfOneClipIsAnError) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("expected at least 2 clips"), std::string::npos) << e.what();
     }
+}
+
+// A person's own session (no simulated operator to read the clock from): the adaptation finds
+// their reaction delay, the shift of the targets the base, which follows the expression, fits best.
+TEST(Adapt, APersonsSessionIsFitOnTheirOwnClock) {
+    OperatorStyle person = *find_operator("H2");
+    person.reaction_delay_s = 0.4f;
+    person.tempo = 1.f;
+    std::mt19937 rng(11);
+    std::vector<DatasetClip> clips;
+    for (MotionClass mc : paper_motion_classes()) {
+        DatasetClip c;
+        c.name = std::string("me_") + motion_label(mc);
+        c.operator_id = "me";  // nobody operator_sim knows
+        c.label = motion_label(mc);
+        c.group = "heldout";
+        c.mode = "seated";
+        c.target = generate_motion(mc, random_motion_params(rng, 30.0));
+        SimOptions so;
+        so.seed = rng();
+        c.input = simulate_operator(c.target, person, OperatorMode::kSeated, so);
+        clips.push_back(std::move(c));
+    }
+    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
+    std::printf("the person's reaction delay: 0.40 s, found %.2f s; check clips %.2f -> %.2f cm\n", r.user_delay_s,
+                r.base_check_mpjpe_cm, r.adapted_check_mpjpe_cm);
+    EXPECT_NEAR(r.user_delay_s, 0.4, 0.1);
+    // Simulated operators' clips carry their clock: nothing is searched.
+    EXPECT_EQ(adapt_model(shipped_seated(), session("W2", 11), mpjpe).user_delay_s, -1);
 }
