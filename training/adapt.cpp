@@ -141,6 +141,9 @@ double shift_by_user_delay(const Model& base, const std::vector<DatasetClip*>& c
 AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given, const ModelScore& score,
                         const AdaptOptions& opt) {
     const auto start = std::chrono::steady_clock::now();
+    if (given.size() < 2)
+        throw std::invalid_argument("adaptation: session: expected at least 2 clips (one to fit, one to check), found " +
+                                    std::to_string(given.size()));
     AdaptResult r;
     std::vector<DatasetClip> retimed;
     if (trained_target_clock(base) == "operator") {
@@ -151,9 +154,6 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given
         if (!own.empty()) r.user_delay_s = shift_by_user_delay(base, own, score, opt);
     }
     const std::vector<DatasetClip>& session = retimed.empty() ? given : retimed;
-    if (session.size() < 2)
-        throw std::invalid_argument("adaptation: session: expected at least 2 clips (one to fit, one to check), found " +
-                                    std::to_string(session.size()));
     // Every k-th clip is checked (spread over the session's motions), at least one, never all.
     const int every = std::max(2, int(std::lround(1.0 / std::clamp(opt.check_fraction, 0.01, 0.5))));
     std::vector<TrainingSequence> seqs;
