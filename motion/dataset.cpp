@@ -169,8 +169,12 @@ std::vector<DatasetClip> make_builtin_dataset(const BuiltinDatasetOptions& o) {
     return out;
 }
 
+const OperatorStyle* operator_clock_of(const DatasetClip& clip) {
+    return clip.mode == "seated" ? find_operator(clip.operator_id) : nullptr;
+}
+
 bool put_on_operator_clock(DatasetClip* clip) {
-    const OperatorStyle* st = clip->mode == "seated" ? find_operator(clip->operator_id) : nullptr;
+    const OperatorStyle* st = operator_clock_of(*clip);
     if (!st) return false;
     clip->target = on_operator_clock(clip->target, *st);
     return true;

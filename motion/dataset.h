@@ -16,6 +16,8 @@
 
 namespace intentbody {
 
+struct OperatorStyle;  // motion/operator_sim.h
+
 inline constexpr const char* kGroupCreator = "creator";
 inline constexpr const char* kGroupHeldout = "heldout";
 
@@ -43,9 +45,11 @@ std::vector<DatasetEntry> read_dataset_index(const std::string& dir);
 // Writes DIR/dataset.json (entries as given).
 void write_dataset_index(const std::string& dir, const std::vector<DatasetEntry>& entries);
 
-// A seated clip of a simulated operator (operator_sim.h) gets its target on that operator's clock
-// (on_operator_clock); returns false and leaves the clip as it is otherwise (direct or recorded
-// clips, unknown operators).
+// The simulated operator (operator_sim.h) whose clock a clip's target can be put on: its operator
+// for a seated clip of a known one, nullptr otherwise (direct or recorded clips, unknown operators).
+const OperatorStyle* operator_clock_of(const DatasetClip& clip);
+// A clip with an operator_clock_of gets its target on that operator's clock (on_operator_clock);
+// returns false and leaves the clip as it is otherwise.
 bool put_on_operator_clock(DatasetClip* clip);
 
 // Loads every clip (recording + target BVH retargeted to the avatar when it is not on the avatar

@@ -116,23 +116,21 @@ double shift_by_user_delay(const Model& base, const std::vector<DatasetClip*>& c
                            const AdaptOptions& opt) {
     OperatorStyle clock;  // only its delay and tempo are read (on_operator_clock)
     clock.tempo = 1.f;
-    auto shifted = [&](double delay) {
+    std::vector<DatasetClip> trial;  // the clips with their targets shifted by the delay tried
+    for (const DatasetClip* c : clips) trial.push_back(*c);
+    auto shift = [&](double delay) {
         clock.reaction_delay_s = float(delay);
-        std::vector<DatasetClip> out;
-        for (const DatasetClip* c : clips) {
-            out.push_back(*c);
-            out.back().target = on_operator_clock(c->target, clock);
-        }
-        return out;
+        for (size_t i = 0; i < clips.size(); ++i) trial[i].target = on_operator_clock(clips[i]->target, clock);
     };
     double best_delay = 0, best = std::numeric_limits<double>::infinity();
     const int steps = int(std::floor(opt.max_delay_s / std::max(opt.delay_step_s, 1e-3) + 1e-9));
     for (int k = 0; k <= steps; ++k) {
-        const double d = k * opt.delay_step_s, s = score(base, shifted(d));
-        if (s < best) best = s, best_delay = d;
+        const double d = k * opt.delay_step_s;
+        shift(d);
+        if (const double s = score(base, trial); s < best) best = s, best_delay = d;
     }
-    const std::vector<DatasetClip> out = shifted(best_delay);
-    for (size_t i = 0; i < clips.size(); ++i) clips[i]->target = out[i].target;
+    shift(best_delay);
+    for (size_t i = 0; i < clips.size(); ++i) clips[i]->target = std::move(trial[i].target);
     return best_delay;
 }
 

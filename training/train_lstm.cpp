@@ -155,18 +155,16 @@ void LstmTrainer::Worker::fk_term(const NetworkWeights& net, const SequenceChunk
         y_raw = y.col(i).cwiseProduct(net.out_std) + net.out_mean;
         fk->forward(y_raw.data(), p_pred.data());  // last: backward() uses this one
         g_pos = p_pred - p_target;
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
         if (anchor >= 0) {  // d_k = e_k - e_anchor; dL/dp_anchor = -sum_k d_k
             const Eigen::Vector3f e_anchor = g_pos.segment<3>(3 * anchor);
-            Eigen::Vector3f sum = Eigen::Vector3f::Zero();
             for (int k = 0; k < J; ++k) {
                 g_pos.segment<3>(3 * k) -= e_anchor;
                 sum += g_pos.segment<3>(3 * k);
             }
-            fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
-            g_pos.segment<3>(3 * anchor) -= sum;
-        } else {
-            fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
         }
+        fk_sum += double(w[i]) * double(g_pos.squaredNorm() * inv_j);
+        if (anchor >= 0) g_pos.segment<3>(3 * anchor) -= sum;
         if (!need_grad) continue;
         g_pos *= g_scale * w[i];
         gy.setZero();

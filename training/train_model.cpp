@@ -12,6 +12,7 @@
 
 #include "estimator/pose_codec.h"
 #include "estimator/features.h"
+#include "motion/operator_sim.h"
 #include "training/train_data.h"
 #include "training/train_lstm.h"
 #include "training/train_rng.h"
@@ -418,11 +419,15 @@ ClipSplit split_clips(const std::vector<DatasetClip>& clips, const TrainConfig& 
     if (cfg.validation_fraction > 0 && n_val == 0 && eligible.size() >= 2) n_val = 1;
     ClipSplit d;
     for (int i : eligible) {
-        const DatasetClip* c = &clips[size_t(i)];
-        DatasetClip retimed;
-        if (cfg.target_clock == "operator" && c->mode == "seated" && (retimed = *c, put_on_operator_clock(&retimed)))
-            c = &retimed;
-        d.seqs.push_back(make_training_sequence(meta, *c));
+        const DatasetClip& c = clips[size_t(i)];
+        const OperatorStyle* op = cfg.target_clock == "operator" ? operator_clock_of(c) : nullptr;
+        if (!op) {
+            d.seqs.push_back(make_training_sequence(meta, c));
+            continue;
+        }
+        DatasetClip retimed = c;
+        retimed.target = on_operator_clock(c.target, *op);
+        d.seqs.push_back(make_training_sequence(meta, retimed));
     }
     for (size_t k = 0; k < d.seqs.size(); ++k) {
         const bool val = int(k) < n_val;

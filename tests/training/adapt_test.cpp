@@ -5,12 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <random>
 
 #include "estimator/model_file.h"
 #include "evaluation/eval.h"
 #include "motion/dataset.h"
-#include "motion/motion_library.h"
 #include "motion/operator_sim.h"
 #include "training/adapt.h"
 #include "training/train_model.h"
@@ -90,20 +88,10 @@ TEST(Adapt, APersonsSessionIsFitOnTheirOwnClock) {
     OperatorStyle person = *find_operator("H2");
     person.reaction_delay_s = 0.4f;
     person.tempo = 1.f;
-    std::mt19937 rng(11);
-    std::vector<DatasetClip> clips;
-    for (MotionClass mc : paper_motion_classes()) {
-        DatasetClip c;
-        c.name = std::string("me_") + motion_label(mc);
+    auto clips = session("H2", 11);  // the classes, then expressed by the person
+    for (DatasetClip& c : clips) {
         c.operator_id = "me";  // nobody operator_sim knows
-        c.label = motion_label(mc);
-        c.group = "heldout";
-        c.mode = "seated";
-        c.target = generate_motion(mc, random_motion_params(rng, 30.0));
-        SimOptions so;
-        so.seed = rng();
-        c.input = simulate_operator(c.target, person, OperatorMode::kSeated, so);
-        clips.push_back(std::move(c));
+        c.input = simulate_operator(c.target, person, OperatorMode::kSeated, SimOptions{});
     }
     const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
     std::printf("the person's reaction delay: 0.40 s, found %.2f s; check clips %.2f -> %.2f cm\n", r.user_delay_s,
