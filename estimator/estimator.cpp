@@ -31,11 +31,11 @@ Model& checked(Model& m) {
 }
 
 // The factor from the model's skeleton to the user (1 when user_height_m is not > 0).
-float user_scale(const Skeleton& s, float user_height_m) {
+float user_scale(const Skeleton& s, float user_height_m, const char* field = "user_height_m") {
     if (!(user_height_m > 0.f)) return 1.f;
     const float h = s.height();
     if (!std::isfinite(user_height_m) || !(h > 0.f) || !std::isfinite(user_height_m / h))
-        throw std::invalid_argument("user_height_m: expected a finite height for a skeleton taller than 0, found " +
+        throw std::invalid_argument(std::string(field) + ": expected a finite height for a skeleton taller than 0, found " +
                                     std::to_string(user_height_m) + " m for a skeleton " + std::to_string(h) +
                                     " m tall");
     return user_height_m / h;
@@ -49,7 +49,9 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       skeleton_(model_.skeleton.scaled(user_scale(model_.skeleton, options.user_height_m))),
       scale_(user_scale(model_.skeleton, options.user_height_m)),
       resampler_(model_.meta.frame_rate_hz, options.resampler),
-      features_(model_.meta),
+      features_(model_.meta, options.input_height_m > 0.f
+                                 ? user_scale(model_.skeleton, options.input_height_m, "input_height_m")
+                                 : user_scale(model_.skeleton, options.user_height_m)),
       pose_net_(model_.pose, options.storage, options.kernels),
       root_net_(model_.root, pose_net_.storage(), pose_net_.kernels()),
       feat_(size_t(features_.dims())),

@@ -24,6 +24,10 @@ namespace intentbody {
 
 struct EstimatorOptions {
     float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion
+    // The height of the person whose head and hands are tracked, for a model with input_scale
+    // "user_height" (model.h); 0: user_height_m. Only an evaluation of a seated operator
+    // expressing someone else's motion needs it to differ: in the layer the user is both.
+    float input_height_m = 0.f;
     // true (seated intent): the avatar starts at the seat and moves only by the root network (a
     // "seat_offset" model places it relative to the seat every frame, so it cannot drift away;
     // a "step" model sums its steps; pose_codec.h).

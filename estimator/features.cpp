@@ -34,16 +34,19 @@ std::string feature_set_choices() {
 
 Eigen::Vector3f SeatFrame::to_body(const Eigen::Vector3f& p) const { return yaw_quat(-yaw) * (p - origin); }
 
-FeatureBuilder::FeatureBuilder(const ModelMetadata& meta)
+FeatureBuilder::FeatureBuilder(const ModelMetadata& meta, float person_scale)
     : dims_(feature_dims(meta.feature_set)),
       rate_(meta.frame_rate_hz),
       seat_alpha_(float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS)))),
+      inv_scale_(meta.input_scale == InputScale::kUserHeight ? 1.f / person_scale : 1.f),
       frame_(meta.feature_frame) {
     if (dims_ < 0)
         throw std::invalid_argument("feature_set: expected " + feature_set_choices() + ", found \"" +
                                     meta.feature_set + "\"");
     if (!(rate_ > 0.0) || !std::isfinite(rate_))
         throw std::invalid_argument("frame_rate_hz: expected > 0, found " + std::to_string(rate_));
+    if (!(inv_scale_ > 0.f) || !std::isfinite(inv_scale_))
+        throw std::invalid_argument("person scale: expected a finite number > 0, found " + std::to_string(person_scale));
     reset();
 }
 
@@ -85,14 +88,14 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
     }
     const Eigen::Quaternionf to_body = yaw_quat(-seat_.yaw);
     put3(out, axis_angle_from_quat(Eigen::Quaternionf(to_body * s.head.orientation)));
-    const float fps = float(rate_);
+    const float fps = float(rate_), k_len = inv_scale_;
     for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3f& p0 = hist_[k][0];
         const Eigen::Vector3f& p1 = hist_[k][1];
         const Eigen::Vector3f& p2 = hist_[k][2];
-        put3(out + 3 + 3 * k, seat_.to_body(p0));
-        put3(out + 12 + 3 * k, to_body * Eigen::Vector3f((3.f * p0 - 4.f * p1 + p2) * (0.5f * fps)));
-        put3(out + 21 + 3 * k, to_body * Eigen::Vector3f((p0 - 2.f * p1 + p2) * (fps * fps)));
+        put3(out + 3 + 3 * k, k_len * seat_.to_body(p0));
+        put3(out + 12 + 3 * k, to_body * Eigen::Vector3f((3.f * p0 - 4.f * p1 + p2) * (0.5f * fps * k_len)));
+        put3(out + 21 + 3 * k, to_body * Eigen::Vector3f((p0 - 2.f * p1 + p2) * (fps * fps * k_len)));
     }
     if (dims_ >= kPaperOriFeatureDims) {
         // The wrists' orientations the grip poses stand for (skeleton.h wrist_from_grip).
@@ -107,15 +110,16 @@ void FeatureBuilder::push(const TrackingSample& s, float* out) {
     if (dims_ == kPaperOriSeatFeatureDims) {
         // Where the head is relative to the seat-following frame, in this frame's heading.
         const float dyaw = wrap_angle(slow_.yaw - seat_.yaw);
-        const Eigen::Vector3f d = to_body * Eigen::Vector3f(head_floor - slow_.origin);
+        const Eigen::Vector3f d = to_body * Eigen::Vector3f((head_floor - slow_.origin) * k_len);
         put3(out + 42, Eigen::Vector3f(d.x(), d.z(), std::sin(dyaw)));
         out[45] = std::isfinite(dyaw) ? std::cos(dyaw) : 1.f;
     }
 }
 
 std::vector<float> features_for_recording(const ModelMetadata& meta, const std::vector<TrackingSample>& samples,
-                                          std::vector<double>* out_times, std::vector<SeatFrame>* out_frames) {
-    FeatureBuilder fb(meta);
+                                          std::vector<double>* out_times, std::vector<SeatFrame>* out_frames,
+                                          float person_scale) {
+    FeatureBuilder fb(meta, person_scale);
     Resampler rs(meta.frame_rate_hz);
     std::vector<float> out;
     if (out_times) out_times->clear();

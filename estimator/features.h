@@ -65,7 +65,9 @@ struct SeatFrame {
 class FeatureBuilder {
 public:
     // Throws std::invalid_argument for an unknown feature set or a non-positive frame rate.
-    explicit FeatureBuilder(const ModelMetadata& meta);
+    // person_scale: the tracked person's height over the model skeleton's; a model with
+    // input_scale "user_height" sees every length feature divided by it (model.h), others ignore it.
+    explicit FeatureBuilder(const ModelMetadata& meta, float person_scale = 1.f);
     int dims() const { return dims_; }
     double frame_rate_hz() const { return rate_; }
     void reset();
@@ -78,6 +80,7 @@ private:
     int dims_;
     double rate_;
     float seat_alpha_;  // share of the way the seat-following frame moves per model frame
+    float inv_scale_;   // what length features are multiplied by (1 / person_scale, or 1)
     FeatureFrame frame_;
     bool started_ = false;
     Eigen::Vector3f hist_[3][3];  // [point][age 0..2] room positions
@@ -87,9 +90,10 @@ private:
 
 // Whole recording -> [T x dims] row-major features at the model rate (resampled as the
 // estimator does, a gap that resets the estimator also resets the feature history).
-// Optional outputs per model frame: its time and the seat frame used.
+// Optional outputs per model frame: its time and the seat frame used (in the room's metres
+// whatever the person_scale).
 std::vector<float> features_for_recording(const ModelMetadata& meta, const std::vector<TrackingSample>& samples,
                                           std::vector<double>* out_times = nullptr,
-                                          std::vector<SeatFrame>* out_frames = nullptr);
+                                          std::vector<SeatFrame>* out_frames = nullptr, float person_scale = 1.f);
 
 }  // namespace intentbody

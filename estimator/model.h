@@ -73,6 +73,14 @@ inline bool parse_feature_frame(const std::string& s, FeatureFrame* out) {
 enum class RotationRep { kAxisAngle, kSixD };          // metadata "rotation": "axis_angle" | "6d"
 // What the root network's (x, z) mean (pose_codec.h); metadata "root_output", absent = "step".
 enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"
+// What the lengths the networks see and give are measured in; metadata "input_scale", absent = "none".
+// "user_height": in the model skeleton's size. Tracked positions, velocities and accelerations are
+// divided by the tracked person's scale (their height / the skeleton's) before the pose network,
+// and the root network's output is in the skeleton's size too (times the user's scale at run
+// time, as for every model), so a short user standing looks like the skeleton standing, not
+// like a tall one crouching. "none": the room's metres as they come.
+enum class InputScale { kNone, kUserHeight };          // "none" | "user_height"
+inline constexpr const char* kInputScaleChoices = "\"none\" or \"user_height\"";
 
 struct ModelMetadata {
     int format_version = 1;
@@ -80,6 +88,7 @@ struct ModelMetadata {
     FeatureFrame feature_frame = FeatureFrame::kBodyRelative;
     RotationRep rotation = RotationRep::kAxisAngle;
     RootOutput root_output = RootOutput::kStep;
+    InputScale input_scale = InputScale::kNone;
     std::string feature_set = "paper30";  // which input features (see features.h)
     std::string mode;                     // "seated-intent" | "standing-direct" | "" (unspecified)
     std::string provenance_json = "{}";   // training command, data, seed, date (free-form JSON object)

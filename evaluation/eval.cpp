@@ -77,7 +77,10 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
         throw std::invalid_argument("clip '" + clip.name + "': empty input recording or target");
     EstimatorOptions eo = options.estimator;
     eo.seated = !target_in_room_frame(clip);
-    if (options.scale_to_target) eo.user_height_m = sk.height();
+    if (options.scale_to_target) {
+        eo.user_height_m = sk.height();
+        eo.input_height_m = tracked_height_m(clip);  // a seated operator's own size, not the target's
+    }
     Estimator est(model, eo);
     // The IK peer: the estimator's resampler and user-sized skeleton, the body from IkBody.
     const float ik_scale = eo.user_height_m > 0.f ? eo.user_height_m / model.skeleton.height() : 1.f;

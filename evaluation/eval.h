@@ -21,7 +21,9 @@ struct ClipEval;
 
 struct EvalOptions {
     EstimatorOptions estimator;   // `seated` is set per clip (direct mode -> standing)
-    bool scale_to_target = true;  // user height = the target skeleton's height (a calibrated user)
+    // user height = the target skeleton's height (a calibrated user); the input scaled by the tracked
+    // person's (dataset.h tracked_height_m) for a model with input_scale "user_height"
+    bool scale_to_target = true;
     // The IK peer instead of the model (estimator/ik_body.h IkBody: spine from the head, arms by
     // two-bone IK, feet planted under the hips): the same input samples resampled to the model's
     // rate, the same user size, placement and metrics; the model's skeleton and rate only.

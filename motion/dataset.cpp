@@ -173,6 +173,11 @@ const OperatorStyle* operator_clock_of(const DatasetClip& clip) {
     return clip.mode == "seated" ? find_operator(clip.operator_id) : nullptr;
 }
 
+float tracked_height_m(const DatasetClip& clip) {
+    const OperatorStyle* st = operator_clock_of(clip);
+    return st ? st->height_m : clip.target.skeleton.height();
+}
+
 bool put_on_operator_clock(DatasetClip* clip) {
     const OperatorStyle* st = operator_clock_of(*clip);
     if (!st) return false;

@@ -48,6 +48,11 @@ void write_dataset_index(const std::string& dir, const std::vector<DatasetEntry>
 // The simulated operator (operator_sim.h) whose clock a clip's target can be put on: its operator
 // for a seated clip of a known one, nullptr otherwise (direct or recorded clips, unknown operators).
 const OperatorStyle* operator_clock_of(const DatasetClip& clip);
+// The height of the person whose head and hands a clip's input tracks: the simulated seated
+// operator's (operator_clock_of), else the target's (a direct clip tracks the target person; a
+// recorded user is taken to be the target's size). Training and evaluation scale a model's input
+// by it (model.h input_scale).
+float tracked_height_m(const DatasetClip& clip);
 // A clip with an operator_clock_of gets its target on that operator's clock (on_operator_clock);
 // returns false and leaves the clip as it is otherwise.
 bool put_on_operator_clock(DatasetClip* clip);

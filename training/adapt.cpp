@@ -158,7 +158,7 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given
     std::vector<bool> is_check;
     std::vector<DatasetClip> check_clips;
     for (size_t i = 0; i < session.size(); ++i) {
-        seqs.push_back(make_training_sequence(base.meta, session[i]));
+        seqs.push_back(make_training_sequence(base.meta, base.skeleton.height(), session[i]));
         is_check.push_back(int(i) % every == every - 1 || (i + 1 == session.size() && check_clips.empty()));
         if (is_check.back()) check_clips.push_back(session[i]);
     }

@@ -7,7 +7,7 @@
 
 namespace intentbody {
 
-TrainingSequence make_training_sequence(const ModelMetadata& meta, const DatasetClip& clip) {
+TrainingSequence make_training_sequence(const ModelMetadata& meta, float model_height_m, const DatasetClip& clip) {
     const int J = clip.target.num_joints();
     if (J != kNumAvatarJoints)
         throw std::invalid_argument("clip '" + clip.name + "': target has " + std::to_string(J) +
@@ -20,7 +20,16 @@ TrainingSequence make_training_sequence(const ModelMetadata& meta, const Dataset
     seq.operator_id = clip.operator_id;
     seq.label = clip.label;
     seq.group = clip.group;
-    const std::vector<float> feats = features_for_recording(meta, clip.input.samples, &seq.times, &seats);
+    const bool scaled = meta.input_scale == InputScale::kUserHeight;
+    if (scaled && !(model_height_m > 0.f && clip.target.skeleton.height() > 0.f && tracked_height_m(clip) > 0.f))
+        throw std::invalid_argument("clip '" + clip.name + "': input_scale \"user_height\" needs heights > 0 (model " +
+                                    std::to_string(model_height_m) + " m, target " +
+                                    std::to_string(clip.target.skeleton.height()) + " m, tracked person " +
+                                    std::to_string(tracked_height_m(clip)) + " m)");
+    const float person_scale = scaled ? tracked_height_m(clip) / model_height_m : 1.f;
+    const float target_scale = scaled ? clip.target.skeleton.height() / model_height_m : 1.f;
+    const std::vector<float> feats =
+        features_for_recording(meta, clip.input.samples, &seq.times, &seats, person_scale);
     const int T = int(seq.times.size());
     if (T == 0) throw std::invalid_argument("clip '" + clip.name + "': the recording yields no model frame");
     const int fd = int(feats.size()) / T;
@@ -41,7 +50,7 @@ TrainingSequence make_training_sequence(const ModelMetadata& meta, const Dataset
         const Eigen::Vector3f root = meta.root_output == RootOutput::kSeatOffset
                                          ? encode_root_offset(hips, seats[size_t(k)].origin, seats[size_t(k)].yaw)
                                          : encode_root_step(k == 0 ? hips : prev_hips, hips, seats[size_t(k)].yaw);
-        for (int i = 0; i < 3; ++i) seq.root(i, k) = root[i];
+        for (int i = 0; i < 3; ++i) seq.root(i, k) = root[i] / target_scale;
         prev_hips = hips;
     }
     return seq;

@@ -35,9 +35,12 @@ struct TrainingSequence {
     Eigen::MatrixXf root;        // [3, T]
 };
 
+// model_height_m: the height of the model's skeleton; with input_scale "user_height" the
+// features are scaled by the tracked person's height over it (motion/dataset.h
+// tracked_height_m) and the root targets by the target's, as the estimator does at run time.
 // Throws std::invalid_argument naming the clip when it yields no model frame or the target does
 // not fit the model's skeleton.
-TrainingSequence make_training_sequence(const ModelMetadata& meta, const DatasetClip& clip);
+TrainingSequence make_training_sequence(const ModelMetadata& meta, float model_height_m, const DatasetClip& clip);
 
 // B streams walk through shuffled sequences; each chunk holds the next `steps` frames of every
 // stream; a stream that finishes a sequence moves on to a random next one with a reset flag.

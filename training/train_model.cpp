@@ -265,7 +265,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         return j[key].get<std::string>();
     };
     static const char* known[] = {"hidden", "layers", "rotation", "feature_frame", "feature_set", "frame_rate_hz",
-                                  "mode", "root_output", "groups", "target_clock", "validation_fraction", "batch", "steps", "pose_iterations",
+                                  "mode", "root_output", "input_scale", "groups", "target_clock", "validation_fraction", "batch", "steps", "pose_iterations",
                                   "root_iterations", "learning_rate", "final_learning_rate", "clip_norm",
                                   "warmup_frames", "root_input_noise", "input_noise", "dropout", "fk_weight", "fk_anchor", "velocity_weight",
                                   "validate_every", "threads", "seed"};
@@ -289,6 +289,12 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
         if (r == "step") c.root_output = RootOutput::kStep;
         else if (r == "seat_offset") c.root_output = RootOutput::kSeatOffset;
         else bad(name, "root_output", "\"step\" or \"seat_offset\"", "\"" + r + "\"");
+    }
+    if (j.contains("input_scale")) {
+        const std::string v = get_str("input_scale");
+        if (v == "none") c.input_scale = InputScale::kNone;
+        else if (v == "user_height") c.input_scale = InputScale::kUserHeight;
+        else bad(name, "input_scale", kInputScaleChoices, "\"" + v + "\"");
     }
     if (j.contains("groups")) {
         if (!j["groups"].is_array()) bad(name, "groups", "an array of group names", j["groups"].dump());
@@ -370,6 +376,7 @@ std::string TrainConfig::to_json() const {
     if (velocity_weight != 0.f) j["velocity_weight"] = f(velocity_weight);
     if (fk_anchor != "Hips") j["fk_anchor"] = fk_anchor;
     if (target_clock != "target") j["target_clock"] = target_clock;
+    if (input_scale == InputScale::kUserHeight) j["input_scale"] = "user_height";
     if (input_noise != 0.f) j["input_noise"] = f(input_noise);
     if (dropout != 0.f) j["dropout"] = f(dropout);
     return j.dump();
@@ -395,6 +402,7 @@ Model untrained_model(const TrainConfig& cfg) {
     model.meta.feature_set = cfg.feature_set;
     model.meta.mode = cfg.mode;
     model.meta.root_output = cfg.root_output;
+    model.meta.input_scale = cfg.input_scale;
     model.skeleton = default_skeleton();
     return model;
 }
@@ -422,12 +430,12 @@ ClipSplit split_clips(const std::vector<DatasetClip>& clips, const TrainConfig& 
         const DatasetClip& c = clips[size_t(i)];
         const OperatorStyle* op = cfg.target_clock == "operator" ? operator_clock_of(c) : nullptr;
         if (!op) {
-            d.seqs.push_back(make_training_sequence(meta, c));
+            d.seqs.push_back(make_training_sequence(meta, default_skeleton().height(), c));
             continue;
         }
         DatasetClip retimed = c;
         retimed.target = on_operator_clock(c.target, *op);
-        d.seqs.push_back(make_training_sequence(meta, retimed));
+        d.seqs.push_back(make_training_sequence(meta, default_skeleton().height(), retimed));
     }
     for (size_t k = 0; k < d.seqs.size(); ++k) {
         const bool val = int(k) < n_val;

@@ -23,6 +23,7 @@ struct TrainConfig {
     double frame_rate_hz = 30.0;
     std::string mode = "seated-intent";  // metadata only
     RootOutput root_output = RootOutput::kStep;  // "root_output": "step" | "seat_offset" (pose_codec.h)
+    InputScale input_scale = InputScale::kNone;  // "input_scale": "none" | "user_height" (model.h)
     // Data
     std::vector<std::string> groups = {"creator"};  // clips of these groups train; empty = all
     // "target" | "operator": seated clips of simulated operators learn the target on the operator's

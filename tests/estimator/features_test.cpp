@@ -268,3 +268,35 @@ TEST(Features, ForRecordingResamplesToModelRate) {
     EXPECT_EQ(frames.size(), 61u);
     EXPECT_NEAR(times.back(), 2.0, 1e-9);
 }
+
+// input_scale "user_height": a person k times the skeleton's size, everything they do k times as
+// large (about the room's origin), sees the features of the skeleton's size; the seat frame stays
+// in the room's metres. A model without the key ignores the scale.
+TEST(Features, AUserHeightModelSeesEveryPersonAtTheSkeletonsSize) {
+    for (const char* set : {"paper30", "paper30+ori+seat"}) {
+        SCOPED_TRACE(set);
+        ModelMetadata meta;
+        meta.feature_set = set;
+        meta.input_scale = InputScale::kUserHeight;
+        ModelMetadata metres = meta;
+        metres.input_scale = InputScale::kNone;
+        const float k = 1.15f;
+        const Eigen::Quaternionf q(Eigen::AngleAxisf(0.3f, Eigen::Vector3f(0.1f, 1.f, 0.2f).normalized()));
+        FeatureBuilder unit(meta), big(meta, k), big_metres(metres, k);
+        std::vector<float> a(size_t(unit.dims())), b(a.size()), c(a.size());
+        for (int f = 0; f < 40; ++f) {
+            const TrackingSample s = sample_at(f / 30.0, q);
+            TrackingSample sk = s;
+            for (Pose* p : {&sk.head, &sk.left, &sk.right}) p->position *= k;
+            unit.push(s, a.data());
+            big.push(sk, b.data());
+            big_metres.push(sk, c.data());
+            for (size_t i = 0; i < a.size(); ++i)
+                ASSERT_NEAR(b[i], a[i], 2e-4f * (1.f + std::abs(a[i]))) << "frame " << f << " feature " << i;
+            EXPECT_NEAR(big.seat_frame().origin.x(), k * unit.seat_frame().origin.x(), 1e-5f);
+        }
+        // Without the key the person's features are their metres: the head's height is k times.
+        EXPECT_NEAR(c[4], k * a[4], 1e-4f);
+        EXPECT_GT(std::abs(c[4] - a[4]), 0.05f);
+    }
+}

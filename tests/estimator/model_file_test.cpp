@@ -79,6 +79,10 @@ TEST(ModelFile, SaveLoadRoundTrip) {
     }
     EXPECT_EQ(r.meta.mode, "seated-intent");
     EXPECT_EQ(r.meta.root_output, RootOutput::kSeatOffset);
+    EXPECT_EQ(r.meta.input_scale, InputScale::kNone);  // absent from the file: the room's metres
+    m.meta.input_scale = InputScale::kUserHeight;
+    save_model(path, m);
+    EXPECT_EQ(load_model(path).meta.input_scale, InputScale::kUserHeight);
     EXPECT_EQ(json::parse(r.meta.provenance_json)["seed"], 4);
     EXPECT_EQ(r.skeleton.names, m.skeleton.names);
     EXPECT_EQ(r.skeleton.offsets, m.skeleton.offsets);
@@ -221,6 +225,7 @@ TEST(ModelFileCorrupt, MetadataFields) {
         {"feature_set", "paper54", "feature_set"},
         {"root_output", "velocity", "root_output: expected \"step\" or \"seat_offset\", found \"velocity\""},
         {"provenance", "text", "provenance"},
+        {"input_scale", "arm_span", "input_scale: expected \"none\" or \"user_height\", found \"arm_span\""},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.key);

@@ -16,7 +16,7 @@ TEST(TrainData, TargetsDecodeToTheTargetMotion) {
         ModelMetadata meta;
         meta.rotation = rep;
         const DatasetClip& clip = clips[1];  // squat: root moves
-        const TrainingSequence seq = make_training_sequence(meta, clip);
+        const TrainingSequence seq = make_training_sequence(meta, default_skeleton().height(), clip);
         std::vector<double> times;
         std::vector<SeatFrame> seats;
         features_for_recording(meta, clip.input.samples, &times, &seats);
@@ -39,6 +39,30 @@ TEST(TrainData, TargetsDecodeToTheTargetMotion) {
             ASSERT_LT((hips - root).norm(), 1e-4f) << "frame " << k;
         }
     }
+}
+
+// input_scale "user_height": a person 1.1 times the skeleton's size doing the same motion 1.1 times
+// as large gives the skeleton-size features and root targets; without the key their metres.
+TEST(TrainData, AUserHeightModelLearnsEveryPersonAtTheSkeletonsSize) {
+    const DatasetClip clip = toy::dataset(1, 3, "T1", "creator")[1];  // squat: the root moves
+    const float k = 1.1f;
+    DatasetClip big = clip;
+    big.target = body_scaled(clip.target, k);
+    for (TrackingSample& s : big.input.samples)
+        for (Pose* p : {&s.head, &s.left, &s.right}) p->position *= k;
+    ASSERT_NEAR(tracked_height_m(big), k * tracked_height_m(clip), 1e-4f);  // a direct clip: the target's
+    ModelMetadata meta;
+    meta.feature_frame = FeatureFrame::kHead;
+    meta.input_scale = InputScale::kUserHeight;
+    const float h = default_skeleton().height();
+    const TrainingSequence a = make_training_sequence(meta, h, clip), b = make_training_sequence(meta, h, big);
+    ASSERT_EQ(a.features.cols(), b.features.cols());
+    EXPECT_LT((a.features - b.features).cwiseAbs().maxCoeff(), 2e-3f);
+    EXPECT_LT((a.root - b.root).cwiseAbs().maxCoeff(), 1e-4f);
+    EXPECT_LT((a.pose - b.pose).cwiseAbs().maxCoeff(), 1e-5f);
+    meta.input_scale = InputScale::kNone;
+    const TrainingSequence m = make_training_sequence(meta, h, big);
+    EXPECT_GT((m.root - a.root).cwiseAbs().maxCoeff(), 0.05f);  // the Hips' height, 1.1 times
 }
 
 TEST(TrainData, SeatedTargetsStartAtTheSeatFacingItsHeading) {

@@ -299,6 +299,12 @@ TEST(TrainExtraLoss, ConfigKeys) {
     EXPECT_EQ(TrainConfig::from_json(R"({"target_clock": "target"})", "c0").to_json(), TrainConfig{}.to_json());
     EXPECT_NE(config_error(R"({"target_clock": "wall"})").find("target_clock: expected \"target\" or \"operator\""),
               std::string::npos);
+    // The input's scale: written only when not "none", "none" or "user_height" only.
+    const TrainConfig sized = TrainConfig::from_json(R"({"input_scale": "user_height"})", "s");
+    EXPECT_EQ(TrainConfig::from_json(sized.to_json(), "s2").input_scale, InputScale::kUserHeight);
+    EXPECT_EQ(TrainConfig::from_json(R"({"input_scale": "none"})", "s0").to_json(), TrainConfig{}.to_json());
+    EXPECT_NE(config_error(R"({"input_scale": "metres"})").find("input_scale: expected \"none\" or \"user_height\""),
+              std::string::npos);
     // The FK term's anchor: written only when not the Hips, "Hips" or "Head" only.
     const TrainConfig head = TrainConfig::from_json(R"({"fk_anchor": "Head"})", "h");
     EXPECT_EQ(head.fk_anchor, "Head");
