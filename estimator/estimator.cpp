@@ -58,7 +58,8 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       pose_out_(size_t(pose_net_.output_size())),
       root_out_(size_t(kRootDims)),
       fit_(skeleton_),
-      smoother_(options.smoothing) {
+      smoother_(options.smoothing),
+      height_(model_.skeleton) {
     foot_plant_.configure(skeleton_, fit_);
     if (!opt_.seated && opt_.still_body > 0.f) {
         try {
@@ -71,6 +72,26 @@ Estimator::Estimator(Model model, EstimatorOptions options)
     model_.pose = NetworkWeights{};  // packed into pose_net_ / root_net_; keep one copy only
     model_.root = NetworkWeights{};
     reset();
+}
+
+void Estimator::set_user_height(float height_m) {
+    if (!(height_m > 0.f)) throw std::invalid_argument("user_height_m: expected a height > 0, found " + std::to_string(height_m));
+    const float s = user_scale(model_.skeleton, height_m);  // throws before anything changes
+    Skeleton resized = model_.skeleton.scaled(s);
+    // The body grows or shrinks about the head's floor point; what holds the feet keeps holding
+    // them, now where the new legs stand (a still user's feet stay pinned, on the floor).
+    const Eigen::Vector3f& head = head_speed_.head();
+    const Eigen::Vector3f floor_point(head.x(), 0.f, head.z());
+    if (still_peer_) still_peer_->rescale(resized, s, floor_point);  // may throw: before anything changed
+    const float factor = s / scale_;
+    skeleton_ = std::move(resized);
+    scale_ = s;
+    if (!(opt_.input_height_m > 0.f)) features_.set_person_scale(s);
+    foot_plant_.configure(skeleton_, fit_);
+    foot_plant_.rescale(factor, floor_point);
+    if (still_peer_) standing_head_y_ = rest_positions(skeleton_)[size_t(fit_.head)].y();
+    foot_lock_.reset();
+    ++skeleton_changes_;
 }
 
 size_t Estimator::memory_bytes() const {
@@ -145,6 +166,7 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     forward_kinematics(skeleton_, local_.data(), hips_, out->positions.data(), out->orientations.data());
     smoother_.apply(out, 1.f / rate);
     const float head_speed = head_speed_.update(s, scale_, 1.f / rate);  // -1: the head is not tracked
+    const bool measured = opt_.auto_height && !opt_.seated && height_.update(s, head_speed, 1.f / rate);
     if (!opt_.seated) hips_ += anchor_head(s, scale_, follow(opt_.head_follow_s), opt_.head_follow_vertical, fit_, out);
     if (still_peer_) {
         // The peer runs every frame (its heading and feet have state); its share follows stillness.
@@ -159,6 +181,13 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
     if (opt_.foot_lock) foot_lock_.apply(fit_, scale_, 1.f / rate, out);
     if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, head_speed_, fit_, scale_, 1.f / rate, out);
     if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, out);
+    if (measured && std::abs(height_.height_m() - skeleton_.height()) > 0.005f) {
+        try {
+            set_user_height(height_.height_m());  // from the next frame on
+        } catch (...) {
+            // Unreachable: HeightEstimate keeps to 0.5 - 3 m. The avatar keeps its size.
+        }
+    }
     out->t = s.t;
     out->valid = true;
     for (int j = 0; j < J && out->valid; ++j)

@@ -14,6 +14,7 @@
 
 #include "estimator/body_fit.h"
 #include "estimator/features.h"
+#include "estimator/height_estimate.h"
 #include "estimator/ik_body.h"
 #include "estimator/model.h"
 #include "estimator/network.h"
@@ -22,12 +23,20 @@
 
 namespace intentbody {
 
+// The user height the layer assumes until one is configured or measured (layer/config.h).
+inline constexpr float kDefaultUserHeightM = 1.70f;
+
 struct EstimatorOptions {
     float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion
     // The height of the person whose head and hands are tracked, for a model with input_scale
     // "user_height" (model.h); 0: user_height_m. Only an evaluation of a seated operator
     // expressing someone else's motion needs it to differ: in the layer the user is both.
     float input_height_m = 0.f;
+    // Standing direct only: the user's height is measured from the headset while they stand
+    // (height_estimate.h), starting from user_height_m, and the avatar is rescaled to it once,
+    // after 1.5 s of a level, slow head (skeleton_changes() counts it). For a user whose height was
+    // never measured; the layer's config "user_height_m": "auto".
+    bool auto_height = false;
     // true (seated intent): the avatar starts at the seat and moves only by the root network (a
     // "seat_offset" model places it relative to the seat every frame, so it cannot drift away;
     // a "step" model sums its steps; pose_codec.h).
@@ -69,6 +78,13 @@ public:
     // so the estimator holds one copy of the weights, not two.
     const ModelMetadata& metadata() const { return model_.meta; }
     const Skeleton& skeleton() const { return skeleton_; }  // scaled to the user
+    float user_height_m() const { return skeleton_.height(); }
+    // The avatar rescaled to a user `height_m` tall from the next frame on (the recurrent state and
+    // the body's place kept). Throws std::invalid_argument as the constructor does for a height it
+    // cannot scale to (nothing changed then). Allocates: not for every frame.
+    void set_user_height(float height_m);
+    // How many times the avatar was rescaled (set_user_height, or auto_height's measurement).
+    uint32_t skeleton_changes() const { return skeleton_changes_; }
     size_t weight_bytes() const { return pose_net_.weight_bytes() + root_net_.weight_bytes(); }
     KernelLevel kernels() const { return pose_net_.kernels(); }  // what the networks run, never kAuto
     size_t memory_bytes() const;  // everything the estimator holds, weights included
@@ -79,7 +95,8 @@ public:
     void set_readouts(const LinearWeights& pose, const LinearWeights& root);
     // Takes one sample at the app's time. Returns true with the newest produced model frame in
     // *out whenever at least one model frame was produced (check its `valid`: see
-    // step_model_frame). No allocation; never throws.
+    // step_model_frame). No allocation (but once, at the frame auto_height rescales the avatar);
+    // never throws.
     bool push(const TrackingSample& app_rate_sample, BodyFrame* out);
     // The same, but every model frame the sample produced goes out, oldest first: out[0..n)
     // (capacity kMaxFramesPerPush); returns n. For evaluation, which scores every frame (push()
@@ -115,6 +132,8 @@ private:
     std::optional<IkBody> still_peer_;  // standing direct with still_body > 0 (and the joints IkBody needs)
     BodyFrame peer_frame_;
     float standing_head_y_ = 1.f;  // the Head joint's height in the skeleton's rest pose
+    HeightEstimate height_;        // auto_height: measured while standing (not forgotten by reset())
+    uint32_t skeleton_changes_ = 0;
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     bool have_root_ = false;
     Eigen::Vector3f hips_ = Eigen::Vector3f::Zero();

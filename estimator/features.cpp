@@ -38,16 +38,21 @@ FeatureBuilder::FeatureBuilder(const ModelMetadata& meta, float person_scale)
     : dims_(feature_dims(meta.feature_set)),
       rate_(meta.frame_rate_hz),
       seat_alpha_(float(1.0 - std::exp(-1.0 / (rate_ * kSeatTimeConstantS)))),
-      inv_scale_(meta.input_scale == InputScale::kUserHeight ? 1.f / person_scale : 1.f),
+      scaled_(meta.input_scale == InputScale::kUserHeight),
       frame_(meta.feature_frame) {
     if (dims_ < 0)
         throw std::invalid_argument("feature_set: expected " + feature_set_choices() + ", found \"" +
                                     meta.feature_set + "\"");
     if (!(rate_ > 0.0) || !std::isfinite(rate_))
         throw std::invalid_argument("frame_rate_hz: expected > 0, found " + std::to_string(rate_));
-    if (!(inv_scale_ > 0.f) || !std::isfinite(inv_scale_))
-        throw std::invalid_argument("person scale: expected a finite number > 0, found " + std::to_string(person_scale));
+    set_person_scale(person_scale);
     reset();
+}
+
+void FeatureBuilder::set_person_scale(float person_scale) {
+    if (!(person_scale > 0.f) || !std::isfinite(1.f / person_scale))
+        throw std::invalid_argument("person scale: expected a finite number > 0, found " + std::to_string(person_scale));
+    inv_scale_ = scaled_ ? 1.f / person_scale : 1.f;
 }
 
 void FeatureBuilder::reset() {

@@ -70,6 +70,8 @@ public:
     explicit FeatureBuilder(const ModelMetadata& meta, float person_scale = 1.f);
     int dims() const { return dims_; }
     double frame_rate_hz() const { return rate_; }
+    // The tracked person's scale from the next push() on (as the constructor's; throws the same).
+    void set_person_scale(float person_scale);
     void reset();
     // One model-rate sample in, dims() floats out. No allocation; never writes NaN.
     void push(const TrackingSample& model_rate_sample, float* out_features);
@@ -80,7 +82,8 @@ private:
     int dims_;
     double rate_;
     float seat_alpha_;  // share of the way the seat-following frame moves per model frame
-    float inv_scale_;   // what length features are multiplied by (1 / person_scale, or 1)
+    bool scaled_;           // input_scale "user_height"
+    float inv_scale_ = 1.f;  // what length features are multiplied by (1 / person_scale, or 1)
     FeatureFrame frame_;
     bool started_ = false;
     Eigen::Vector3f hist_[3][3];  // [point][age 0..2] room positions

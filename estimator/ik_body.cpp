@@ -274,6 +274,33 @@ void FootPlant::reset() {
     frames_ = 0;
 }
 
+void IkBody::rescale(const Skeleton& skeleton, float scale, const Vector3f& floor_point) {
+    IkBody resized(skeleton, scale, opt_);
+    const float factor = scale / scale_;
+    auto about_floor = [&](const Vector3f& p) { return Vector3f(floor_point + factor * (p - floor_point)); };
+    resized.started_ = started_;
+    resized.heading_ = heading_;
+    resized.last_head_ = last_head_;
+    resized.last_head_q_ = last_head_q_;
+    resized.prev_hips_ = about_floor(prev_hips_);
+    resized.hips_velocity_ = hips_velocity_;
+    for (int k = 0; k < 2; ++k) {
+        resized.feet_[k] = feet_[k];
+        resized.feet_[k].p = about_floor(feet_[k].p);
+        resized.feet_[k].p.y() = resized.ankle_rest_y_[k];
+    }
+    *this = std::move(resized);
+}
+
+void FootPlant::rescale(float factor, const Vector3f& floor_point) {
+    for (int k = 0; k < 2; ++k) {
+        Foot& f = feet_[k];
+        f.pin = floor_point + factor * (f.pin - floor_point);
+        f.pin.y() = ankle_rest_y_[k];  // on the floor: a body of the wrong size hung its feet above it
+        f.hips_at_pin = floor_point + factor * (f.hips_at_pin - floor_point);
+    }
+}
+
 void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body) {
     auto& P = body->positions;
     auto& Q = body->orientations;

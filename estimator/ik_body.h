@@ -65,6 +65,10 @@ public:
     // (Hips .. Head chain, arms, legs); throws std::invalid_argument naming a missing joint.
     IkBody(const Skeleton& skeleton, float scale, IkBodyOptions options = {});
     void reset();
+    // The same body at a new size (Estimator::set_user_height): `skeleton` and `scale` as for the
+    // constructor; the heading and the motion kept, the feet moved with the body about
+    // `floor_point` (y = 0) and put on the floor. Throws as the constructor does (nothing changed then).
+    void rescale(const Skeleton& skeleton, float scale, const Eigen::Vector3f& floor_point);
     // The body for one sample at model rate (dt seconds after the previous). Without a valid head
     // (nor one before) the body is not valid. No allocation.
     void solve(const TrackingSample& sample, float dt, BodyFrame* out);
@@ -163,6 +167,10 @@ public:
     // head. Allocates (once, not per frame).
     void configure(const Skeleton& skeleton, const FitJoints& joints);
     void reset();
+    // The avatar was rescaled by `factor` about `floor_point` (y = 0; Estimator::set_user_height),
+    // configure() already called with the new skeleton: the pins move with it horizontally and go
+    // to the new ankles' standing height, so a still user's feet stay pinned, on the floor.
+    void rescale(float factor, const Eigen::Vector3f& floor_point);
     // After the head anchoring (and the foot lock) of a standing-direct body; `head` has been
     // updated with this sample.
     void apply(const TrackingSample& sample, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body);

@@ -63,6 +63,7 @@ AutoModeEstimator::AutoModeEstimator(Model seated, Model standing, EstimatorOpti
                                      float blend_s)
     : est_{Estimator(std::move(seated), with_mode(options, true)), Estimator(std::move(standing), with_mode(options, false))},
       detector_(d),
+      detector_opt_(d),
       blend_s_(blend_s) {
     if (est_[0].frame_rate_hz() != est_[1].frame_rate_hz())
         throw std::invalid_argument("auto mode: the seated model runs at " + std::to_string(est_[0].frame_rate_hz()) +
@@ -70,7 +71,11 @@ AutoModeEstimator::AutoModeEstimator(Model seated, Model standing, EstimatorOpti
                                     " Hz; expected the same rate");
     if (!same_skeleton(est_[0].skeleton(), est_[1].skeleton()))
         throw std::invalid_argument("auto mode: the seated and standing models have different skeletons; expected the same");
-    float standing_h = d.standing_hmd_m, seated_h = d.seated_hmd_m;
+    set_detector_heights();
+}
+
+void AutoModeEstimator::set_detector_heights() {
+    float standing_h = detector_opt_.standing_hmd_m, seated_h = detector_opt_.seated_hmd_m;
     if (!(standing_h > 0.f)) {
         // The upright avatar's HMD point: the Head joint at rest plus the mount (both scale with the
         // body; 1.53 m + 0.08 m at the default 1.75 m).
@@ -107,6 +112,17 @@ bool AutoModeEstimator::push(const TrackingSample& s, BodyFrame* out) {
         }
         running_[i] = needed;
         if (running_[i]) produced[i] = est_[i].push(s, &frame_[i]);
+    }
+    if (est_[1].skeleton_changes() != standing_changes_) {
+        // The standing estimator measured the user (auto_height): the seated avatar and the
+        // detector's heights follow (a calibrated eye height in the detector's options stays).
+        standing_changes_ = est_[1].skeleton_changes();
+        try {
+            est_[0].set_user_height(est_[1].user_height_m());
+        } catch (...) {
+            // Unreachable: the standing estimator's own height. The seated avatar keeps its size.
+        }
+        set_detector_heights();
     }
     const BodyFrame& a = frame_[0];
     const BodyFrame& b = frame_[1];

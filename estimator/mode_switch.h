@@ -69,9 +69,12 @@ public:
     size_t memory_bytes() const { return est_[0].memory_bytes() + est_[1].memory_bytes(); }
 
 private:
+    void set_detector_heights();  // from detector_opt_, else from the standing avatar's size
     Estimator est_[2];  // [0] seated intent, [1] standing direct
     bool running_[2] = {false, false};
     ModeDetector detector_;
+    ModeDetectorOptions detector_opt_;
+    uint32_t standing_changes_ = 0;  // est_[1].skeleton_changes() last seen
     float blend_s_;
     float share_ = 0.f;  // of the standing body in what is served
     double last_t_ = 0.0;

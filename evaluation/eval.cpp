@@ -78,8 +78,8 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     EstimatorOptions eo = options.estimator;
     eo.seated = !target_in_room_frame(clip);
     if (options.scale_to_target) {
-        eo.user_height_m = sk.height();
-        eo.input_height_m = tracked_height_m(clip);  // a seated operator's own size, not the target's
+        eo.user_height_m = sk.height() * options.height_factor;
+        eo.input_height_m = tracked_height_m(clip) * options.height_factor;  // a seated operator's own, not the target's
     }
     Estimator est(model, eo);
     // The IK peer: the estimator's resampler and user-sized skeleton, the body from IkBody.

@@ -24,6 +24,9 @@ struct EvalOptions {
     // user height = the target skeleton's height (a calibrated user); the input scaled by the tracked
     // person's (dataset.h tracked_height_m) for a model with input_scale "user_height"
     bool scale_to_target = true;
+    // With scale_to_target: the heights the estimator is given are the true ones times this (a
+    // user whose height was never measured, or measured wrong).
+    float height_factor = 1.f;
     // The IK peer instead of the model (estimator/ik_body.h IkBody: spine from the head, arms by
     // two-bone IK, feet planted under the hips): the same input samples resampled to the model's
     // rate, the same user size, placement and metrics; the model's skeleton and rate only.

@@ -114,8 +114,21 @@ const Key kKeys[] = {
     {"standing_model", [](const Reader& r, const json& v, Config* c) { r.string("standing_model", v, &c->standing_model); },
      [](const Config& c) { return or_none(c.standing_model, "(none)"); }},
     {"user_height_m",
-     [](const Reader& r, const json& v, Config* c) { r.number("user_height_m", v, 0.5, 3.0, &c->estimator.user_height_m); },
-     [](const Config& c) { return num(c.estimator.user_height_m); }},
+     [](const Reader& r, const json& v, Config* c) {
+         if (v == "auto") {
+             c->estimator.user_height_m = kDefaultUserHeightM;
+             c->estimator.auto_height = true;
+         } else if (v.is_number() && v.get<double>() >= 0.5 && v.get<double>() <= 3.0) {
+             c->estimator.user_height_m = float(v.get<double>());
+             c->estimator.auto_height = false;
+         } else {
+             r.bad("user_height_m", "a number in [0.5, 3] (metres) or \"auto\"", v);
+         }
+     },
+     [](const Config& c) {
+         return c.estimator.auto_height ? "auto (" + num(c.estimator.user_height_m) + " until measured standing)"
+                                        : num(c.estimator.user_height_m);
+     }},
     {"weights",
      [](const Reader& r, const json& v, Config* c) {
          if (!v.is_string() || !(v == "fp32" || v == "bf16" || v == "int8") ||

@@ -35,9 +35,11 @@ struct Config {
     std::string adaptation;           // a user's adaptation of the model (`intentbody adapt`); "" = none.
                                       // Watched: a new one is picked up while the app runs.
     // Passed whole to the estimator (estimator/estimator.h). Keys: "mode" ("seated-intent" |
-    // "standing-direct": seated; "auto": auto_mode), "user_height_m" (0.5 .. 3.0), "weights" ("fp32" | "bf16" |
-    // "int8": storage), "smoothing" (0 .. 1), "foot_lock", "still_feet"; the rest keep the estimator's defaults.
-    EstimatorOptions estimator{.user_height_m = 1.70f};
+    // "standing-direct": seated; "auto": auto_mode), "user_height_m" (0.5 .. 3.0, or "auto", the
+    // default: 1.70 m until measured from the headset while the user stands, auto_height), "weights"
+    // ("fp32" | "bf16" | "int8": storage), "smoothing" (0 .. 1), "foot_lock", "still_feet"; the rest
+    // keep the estimator's defaults.
+    EstimatorOptions estimator{.user_height_m = kDefaultUserHeightM, .auto_height = true};
     // Body-tracking extensions the layer serves: names from layer/api.h kLayerExtensions, all by default.
     std::vector<std::string> extensions = layer_extension_names();
     // When the runtime has a body-tracking extension natively: false = pass it through untouched,

@@ -153,11 +153,12 @@ EstimatorWorker::~EstimatorWorker() {
     if (thread_.joinable()) thread_.join();
 }
 
-// Called by the constructor, then at most once by the worker thread (when the model loads).
+// Called by the constructor, then by the worker thread when the model loads and at most once more
+// when the estimator measures the user's height (auto_height).
 void EstimatorWorker::publish_rig(const Skeleton& avatar) {
     const BodyRig* current = rig_.load(std::memory_order_relaxed);
     const uint32_t generation = current ? current->generation + 1 : 1;
-    if (generation > kMaxRigs) return;  // cannot happen: the model loads once
+    if (generation > kMaxRigs) return;  // cannot happen: the model loads once, the height is measured once
     rigs_[generation - 1] = std::make_unique<BodyRig>(avatar, generation);
     by_generation_[generation - 1].store(rigs_[generation - 1].get(), std::memory_order_release);
     rig_.store(rigs_[generation - 1].get(), std::memory_order_release);
@@ -301,6 +302,8 @@ void EstimatorWorker::run() {
         if (adaptation->poll(adapted, true)) adaptation_changes_.fetch_add(1, std::memory_order_relaxed);
         status_.store(Status::kActive, std::memory_order_release);
         int mode_logged = -1;  // auto mode: the mode last logged (0 standing, 1 seated)
+        const Estimator& standing = automode ? automode->estimator(false) : *fixed;
+        uint32_t rescaled = standing.skeleton_changes();  // auto_height: the avatar's size changes seen
         LiveSender live(opt_.live_port, opt_.live_app);
 
         LogLimiter skip_log(3);
@@ -344,6 +347,13 @@ void EstimatorWorker::run() {
                 if (produced && to_snapshot(frame, &snap)) {
                     publish(snap, s.flags);
                     live.send(snap, s, automode ? automode->seated() : opt_.estimator.seated);
+                }
+                if (standing.skeleton_changes() != rescaled) {
+                    rescaled = standing.skeleton_changes();
+                    publish_rig(standing.skeleton());
+                    IB_INFO("body tracking: the user's height measured from the headset while standing: %.2f m; "
+                            "the avatar has it from now on (a number in the config's \"user_height_m\" fixes it)",
+                            standing.user_height_m());
                 }
                 if (automode && automode->detector().decided() && int(automode->seated()) != mode_logged) {
                     mode_logged = int(automode->seated());

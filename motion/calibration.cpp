@@ -14,6 +14,7 @@
 #include <vector>
 #include <numbers>
 
+#include "estimator/height_estimate.h"
 #include "estimator/skeleton.h"
 #include "estimator/text_util.h"
 
@@ -86,10 +87,9 @@ void measure_window(const std::vector<TrackingSample>& s, const Window& best, Ca
     for (size_t k = best.first; k <= best.last; ++k) {
         const Pose& h = s[k].head;
         const double y = h.position.y();
-        const double point_y = head_rest_y + double((h.orientation * hmd_offset()).y());
         const double up = std::clamp(double((h.orientation * Eigen::Vector3f::UnitY()).y()), -1.0, 1.0);
         heights.push_back(y);
-        scales.push_back(y / point_y);
+        scales.push_back(standing_height_for_headset(h, head_rest_y, 1.0));
         tilts.push_back(std::acos(up) * (180.0 / std::numbers::pi));
         lo = std::min(lo, y);
         hi = std::max(hi, y);

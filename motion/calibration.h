@@ -7,7 +7,8 @@
 // head turned as the headset is, puts its HMD point (skeleton.h hmd_offset(), in the Head joint's
 // frame, scaled with the body) at the headset's height:
 //     s = hmd_y / (Head_rest_y + (q_hmd * hmd_offset()).y)        (default avatar, 1.75 m)
-// and user_height_m = median(s) * default_skeleton().height(). Looking straight ahead (q level)
+// and user_height_m = median(s) * default_skeleton().height() (the per-sample measure is
+// estimator/height_estimate.h standing_height_for_headset; the layer's auto height uses it too). Looking straight ahead (q level)
 // this is hmd_y * 1.75 / 1.61. The estimator scales the avatar by user_height_m / 1.75 (and the
 // HMD offset with it), so with this height its upright avatar's HMD point is at the measured height.
 #pragma once

@@ -18,6 +18,7 @@
 #include "sheet_svg.h"
 #include "view_page.h"
 #include "estimator/model_file.h"
+#include "estimator/text_util.h"
 #include "evaluation/eval.h"
 #include "training/train_clips.h"
 #include "training/train_model.h"
@@ -45,6 +46,13 @@ const cli::Spec kSpec{
         cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
         cli::number("--still-body", "SHARE", 0, 1, "standing direct: how far a still user's pelvis and legs move toward the IK peer's")
             .fallback(kLayerDefaults.still_body),
+        cli::text("--user-height", "auto|M",
+                  "the user's height the estimator is given: M metres for every clip, or auto (the layer's\n"
+                  "default 1.70 m until measured from the headset while standing); default: each clip's\n"
+                  "true height (a calibrated user)"),
+        cli::number("--height-off", "PERCENT", -30, 30,
+                    "the user height the estimator is given is off the true one by PERCENT (an uncalibrated user)")
+            .fallback(0),
         cli::text("--adaptation", "USER.adapt.safetensors", "a user's adaptation of the model (intentbody adapt)"),
         cli::text("--save", "DIR", "a replay per clip, DIR/CLIP.json: the estimate beside the truth (intentbody view --open)"),
         cli::choice("--weights", {"fp32", "bf16", "int8"}, "the networks' weight storage (default int8, as the layer's)"),
@@ -96,6 +104,12 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--no-foot-lock")) est.foot_lock = false;
     if (args.flag("--no-still-feet")) est.still_feet = false;
     est.still_body = float(args.number("--still-body"));
+    eo.height_factor = float(1.0 + args.number("--height-off") / 100.0);
+    if (const std::string h = args.text("--user-height"); !h.empty()) {
+        eo.scale_to_target = false;
+        est.auto_height = h == "auto";
+        est.user_height_m = est.auto_height ? kDefaultUserHeightM : float(cli::parse_number(h, "--user-height", 0.5, 3.0));
+    }
     if (!args.text("--weights").empty()) parse_storage(args.text("--weights"), &est.storage);
     const std::string baseline = args.text("--baseline");
     eo.ik_peer = baseline == "ik";
@@ -114,12 +128,14 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
-        std::printf("model %s%s, data %s (%zu clips); %s weights, smoothing %.2f, head follow %.2f s%s%s%s%s\n\n%s",
+        std::printf("model %s%s, data %s (%zu clips); %s weights, smoothing %.2f, head follow %.2f s%s%s%s%s%s\n\n%s",
                     model_path.c_str(),
                     baseline == "mean" ? " (mean-pose baseline)" : eo.ik_peer ? " (IK peer instead)" : "", data.c_str(),
                     clips.size(), storage_name(est.storage), est.smoothing, est.head_follow_s,
                     est.head_follow_vertical ? "" : " (horizontal only)", est.hands_follow_controllers ? "" : ", no hand IK",
                     est.foot_lock ? "" : ", no foot lock", est.still_feet ? "" : ", no still feet",
+                    !eo.scale_to_target ? strprintf(", user height %.2f m%s", est.user_height_m, est.auto_height ? " then measured" : "").c_str()
+                    : eo.height_factor == 1.f ? "" : strprintf(", user height off by %+.1f %%", args.number("--height-off")).c_str(),
                     report_table(rep).c_str());
     }
     return 0;

@@ -302,3 +302,52 @@ TEST(BlendToward, MovesPelvisSpineAndLegsButNotArmsOrHead) {
 
 }  // namespace
 }  // namespace intentbody
+
+namespace intentbody {
+namespace {
+
+// auto_height: a user of the still-stance set whose height the estimator was not given (it starts
+// at the layer's 1.70 m) gets an avatar of their own height once they have stood for 1.5 s; a seated
+// estimator never rescales.
+TEST(AutoHeight, AStandingUserIsMeasuredFromTheHeadset) {
+    const std::string path = std::string(INTENTBODY_SOURCE_DIR) + "/models/standing-direct.safetensors";
+    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is not in the tree";
+    const Model model = load_model(path);
+    BuiltinDatasetOptions o;
+    o.operators = {"C1", "H5"};
+    o.seed = 4242;
+    const auto clips = make_still_stance_dataset(o);
+    ASSERT_FALSE(clips.empty());
+    double worst = 0;
+    for (const DatasetClip& c : clips) {
+        for (bool seated : {false, true}) {
+            EstimatorOptions eo;
+            eo.seated = seated;
+            eo.auto_height = true;
+            eo.user_height_m = kDefaultUserHeightM;
+            Estimator est(model, eo);
+            BodyFrame frames[Estimator::kMaxFramesPerPush], last;
+            for (const TrackingSample& s : c.input.samples)
+                for (int i = 0, n = est.push_all(s, frames); i < n; ++i)
+                    if (frames[i].valid) last = frames[i];
+            if (seated) {
+                EXPECT_EQ(est.skeleton_changes(), 0u) << c.name;
+                EXPECT_FLOAT_EQ(est.user_height_m(), kDefaultUserHeightM) << c.name;
+                continue;
+            }
+            const double truth = c.target.skeleton.height(), err = std::abs(est.user_height_m() - truth);
+            EXPECT_LE(err, 0.02) << c.name << ": measured " << est.user_height_m() << " m, truly " << truth << " m";
+            EXPECT_LE(est.skeleton_changes(), 1u) << c.name;
+            worst = std::max(worst, err);
+            // The rescaled body stands on the floor: at 1.70 m it hung its feet 5 cm above it.
+            const float ankle_y = rest_positions(c.target.skeleton)[kLeftFoot].y();
+            ASSERT_TRUE(last.valid) << c.name;
+            EXPECT_NEAR(last.positions[kLeftFoot].y(), ankle_y, 0.02f) << c.name;
+            EXPECT_NEAR(last.positions[kRightFoot].y(), ankle_y, 0.02f) << c.name;
+        }
+    }
+    std::printf("auto height over %zu still-stance clips: worst error %.1f cm\n", clips.size(), 100.0 * worst);
+}
+
+}  // namespace
+}  // namespace intentbody

@@ -36,6 +36,13 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_EQ(c.model, "/etc/models/m.safetensors");
     EXPECT_FALSE(c.estimator.seated);
     EXPECT_FLOAT_EQ(c.estimator.user_height_m, 1.82f);
+    EXPECT_FALSE(c.estimator.auto_height);  // a height given is kept
+    EXPECT_TRUE(Config{}.estimator.auto_height);  // by default measured from the headset, from 1.70 m
+    EXPECT_FLOAT_EQ(Config{}.estimator.user_height_m, 1.70f);
+    std::vector<std::string> auto_msgs;
+    const Config a = parse_config(R"({"user_height_m": "auto"})", "auto.json", "/", &auto_msgs);
+    EXPECT_TRUE(auto_msgs.empty());
+    EXPECT_TRUE(a.estimator.auto_height);
     EXPECT_FLOAT_EQ(c.estimator.smoothing, 0.25f);
     EXPECT_EQ(c.estimator.storage, intentbody::WeightStorage::kBFloat16);
     EXPECT_EQ(Config{}.estimator.storage, intentbody::WeightStorage::kInt8);
@@ -101,6 +108,7 @@ TEST(LayerConfig, RangeEndsAreAcceptedAndJustOutsideIsNot) {
     const Config c = parse_config(R"({"user_height_m": 0.49, "smoothing": -0.01})", "out.json", "/", &msgs);
     EXPECT_EQ(msgs.size(), 2u);
     EXPECT_EQ(c.estimator.user_height_m, Config{}.estimator.user_height_m);
+    EXPECT_TRUE(c.estimator.auto_height);  // a height refused leaves the default: measured
     EXPECT_EQ(c.estimator.smoothing, Config{}.estimator.smoothing);
 }
 
