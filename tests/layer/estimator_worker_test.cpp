@@ -350,6 +350,51 @@ TEST(EstimatorWorker, SkeletonGenerationChangesWhenTheModelsSkeletonDiffers) {
     EXPECT_GT(b.rig().fb.rest_positions()[7].y(), a.rig().fb.rest_positions()[7].y() + 0.05f);
 }
 
+// "user_height_m": "auto": a 1.86 m user standing still, looking ahead, gets an avatar of their
+// height (a new skeleton generation, the 1.70 m one kept for HTC) within a few seconds; a fixed
+// height is never changed.
+TEST(EstimatorWorker, AutoHeightPublishesTheMeasuredUsersSkeleton) {
+    const float truth = 1.86f;
+    const Skeleton user = default_skeleton().scaled_to_height(truth);
+    const float head_y = rest_positions(user)[size_t(user.index_of("Head"))].y() + hmd_offset().y() * truth / default_skeleton().height();
+    for (bool automatic : {true, false}) {
+        SCOPED_TRACE(automatic ? "auto" : "fixed 1.70 m");
+        TrackingBuffer buf;
+        WorkerOptions o = random_model_options();
+        o.estimator.seated = false;
+        o.estimator.user_height_m = kDefaultUserHeightM;
+        o.estimator.auto_height = automatic;
+        EstimatorWorker w(buf, o);
+        ASSERT_TRUE(w.wait_until_idle(10.0));
+        const uint32_t before = w.rig().generation;
+        EXPECT_NEAR(w.rig().avatar.height(), kDefaultUserHeightM, 1e-4f);
+        int i = 0;
+        for (double t = 0.0; t < 3.0; t += 1.0 / 90.0) {
+            if (++i % 3 == 0) w.wait_until_idle(10.0);  // as an app would: the worker keeps up
+            TrackingSample s;
+            s.t = t;
+            s.head.position = Vector3f(0.f, head_y + 0.002f * float(std::sin(7.0 * t)), 0.f);  // a still user breathes
+            s.left.position = Vector3f(-0.25f, 0.95f, -0.1f);
+            s.right.position = Vector3f(0.25f, 0.95f, -0.1f);
+            s.flags = kAllValid;
+            buf.push(s);
+        }
+        ASSERT_TRUE(w.wait_until_idle(10.0));
+        if (!automatic) {
+            EXPECT_EQ(w.rig().generation, before);
+            EXPECT_NEAR(w.rig().avatar.height(), kDefaultUserHeightM, 1e-4f);
+            continue;
+        }
+        EXPECT_EQ(w.rig().generation, before + 1);
+        EXPECT_NEAR(w.rig().avatar.height(), truth, 0.01f);
+        ASSERT_NE(w.rig(before), nullptr);
+        EXPECT_NEAR(w.rig(before)->avatar.height(), kDefaultUserHeightM, 1e-4f);
+        AvatarPose p;
+        ASSERT_TRUE(w.locate(2.9, &p));
+        EXPECT_TRUE(finite_pose(p));
+    }
+}
+
 TEST(EstimatorWorker, StandingDirectPutsTheHandsOnTheControllers) {
     TrackingBuffer buf;
     WorkerOptions o = random_model_options();
