@@ -25,6 +25,7 @@ void HeightEstimate::reset() {
 void HeightEstimate::drop_window() {
     if (count_ > 0) bins_.fill(0);
     count_ = 0;
+    sum_ = 0.0;
     seconds_ = 0.f;
 }
 
@@ -49,13 +50,14 @@ bool HeightEstimate::update(const TrackingSample& s, float head_speed, float dt)
     }
     ++bins_[size_t(std::min(kBins - 1, int((h - opt_.min_height_m) * 100.f)))];
     ++count_;
+    sum_ += double(h);
     seconds_ += dt;
     if (seconds_ < opt_.need_s) return false;
     if (quantile(0.9f) - quantile(0.1f) > opt_.max_spread_m) {
         drop_window();
         return false;
     }
-    height_ = quantile(0.5f);
+    height_ = float(sum_ / double(count_));  // the bins are 1 cm; a still window's mean is finer
     ready_ = true;
     return true;
 }

@@ -8,7 +8,7 @@
 // at rest with its head turned as the headset is, puts its HMD point at the headset's height
 // (standing_height_for_headset). Candidates go into 1 cm bins from 0.5 to 3.0 m (no allocation).
 // After need_s of them, when their 10th and 90th percentiles lie within max_spread_m (the user
-// stood still and upright, not a crouch or a slow bend), the estimate is their median; otherwise
+// stood still and upright, not a crouch or a slow bend), the estimate is their mean; otherwise
 // they are dropped and a new window starts. A frame that is no candidate (moving, tilted, lost)
 // also starts a new window, so the window is need_s of consecutive still, upright frames.
 #pragma once
@@ -52,6 +52,7 @@ private:
     float head_rest_y_ = 0.f, skeleton_height_ = 0.f;
     std::array<uint32_t, kBins> bins_{};
     uint32_t count_ = 0;
+    double sum_ = 0.0;  // of the window's candidates
     float seconds_ = 0.f;
     bool ready_ = false;
     float height_ = 0.f;

@@ -296,7 +296,8 @@ void FootPlant::rescale(float factor, const Vector3f& floor_point) {
     for (int k = 0; k < 2; ++k) {
         Foot& f = feet_[k];
         f.pin = floor_point + factor * (f.pin - floor_point);
-        f.pin.y() = ankle_rest_y_[k];  // on the floor: a body of the wrong size hung its feet above it
+        f.resized = true;  // the next apply() puts a pinned one as low as the new legs reach (a
+                           // body of the wrong size hung its feet above the floor or pushed them in)
         f.hips_at_pin = floor_point + factor * (f.hips_at_pin - floor_point);
     }
 }
@@ -324,6 +325,12 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
         const Quaternionf foot_q = Q[size_t(an)];
         const Vector3f bend = knee_bend(*body, hip, knee, scale);
         const float reach = (P[size_t(knee)] - P[size_t(hip)]).norm() + (ankle - P[size_t(knee)]).norm();
+        // A pin's height at `at`: the standing ankle height, or as low as the network's hip reaches there.
+        auto stand_height = [&](int side, const Vector3f& at) {
+            const Vector3f hp = P[size_t(hip)];
+            const float dh = horizontal(at - hp).norm(), r = std::max(0.f, reach - 0.002f * scale);
+            return std::max(ankle_rest_y_[side], hp.y() - std::sqrt(std::max(0.f, r * r - dh * dh)));
+        };
         if (f.state == State::kFree) {
             // The first pin after a restart is where the IK peer stands (under the hip as the
             // standing skeleton has it below the tracked head, facing the head's heading; the
@@ -333,12 +340,8 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
             if (still && (first || ankle.y() < ankle_rest_y_[k] + opt_.plant_height_m * scale) && ankle.allFinite()) {
                 f.state = State::kPinned;
                 f.first = false;
-                // At the standing ankle height, or as low as the network's hip reaches there.
                 const Vector3f under = head_h + yaw_quat(head_heading) * ankle_from_head_[k];
-                const Vector3f hp = P[size_t(hip)];
-                const float dh = horizontal(under - hp).norm(), r = std::max(0.f, reach - 0.002f * scale);
-                const float low = hp.y() - std::sqrt(std::max(0.f, r * r - dh * dh));
-                f.pin = first ? Vector3f(under.x(), std::max(ankle_rest_y_[k], low), under.z()) : ankle;
+                f.pin = first ? Vector3f(under.x(), stand_height(k, under), under.z()) : ankle;
                 f.pin_q = first ? yaw_quat(heading_of_frame(foot_q)) : foot_q.normalized();
                 f.hips_at_pin = hips;
                 f.heading_at_pin = heading;
@@ -347,6 +350,8 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
             }
             continue;  // free: the network's foot
         }
+        if (f.state == State::kPinned && f.resized) f.pin.y() = stand_height(k, f.pin);  // rescale()
+        f.resized = false;
         if (f.state == State::kPinned) {
             // While the head stays still the user stands: a pelvis that moves or turns away from
             // the pins is the network's, not the user's, and does not lift a foot. Nor while the

@@ -168,8 +168,9 @@ public:
     void configure(const Skeleton& skeleton, const FitJoints& joints);
     void reset();
     // The avatar was rescaled by `factor` about `floor_point` (y = 0; Estimator::set_user_height),
-    // configure() already called with the new skeleton: the pins move with it horizontally and go
-    // to the new ankles' standing height, so a still user's feet stay pinned, on the floor.
+    // configure() already called with the new skeleton: the pins move with it horizontally and, at
+    // the next apply(), to the height a first pin gets (the standing ankle height, or as low as the
+    // new legs reach), so a still user's feet stay pinned, on the floor.
     void rescale(float factor, const Eigen::Vector3f& floor_point);
     // After the head anchoring (and the foot lock) of a standing-direct body; `head` has been
     // updated with this sample.
@@ -190,6 +191,7 @@ private:
         float heading_at_pin = 0.f;
         bool first = true;         // no pin since the last reset
         bool check_first = false;  // pinned by the first rule, not yet checked against the network
+        bool resized = false;      // rescale() moved the pin: its height is set again by the next apply()
         FootStep step;
     } feet_[2];
 };
