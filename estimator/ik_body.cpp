@@ -363,8 +363,11 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
             // network's foot far from the IK peer's) is stepped to.
             const bool own_stance = f.check_first && check_now && horizontal(ankle - f.pin).norm() > opt_.first_check_m * scale;
             if (check_now) f.check_first = false;
+            // Out of the leg's reach: a few cm while the head is still is the network's pelvis
+            // rising (the leg straightens and the foot leaves the floor a little), not a step.
+            const float beyond = (f.pin - P[size_t(hip)]).norm() - reach;
             const bool step = moving || (head_moves && pelvis_away) || own_stance ||
-                              (f.pin - P[size_t(hip)]).norm() > reach + 0.02f * scale;
+                              beyond > (head_moves ? 0.02f : 0.06f) * scale;
             if (!step) {
                 place_foot(j, k, f.pin, f.pin_q, bend, body);
                 continue;

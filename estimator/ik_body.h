@@ -146,7 +146,8 @@ void blend_toward(const Skeleton& skeleton, const FitJoints& j, const BodyFrame&
 // the network's legs do; two-bone leg IK (knee in the network's bend plane) keeps the rest of the
 // leg. A pinned foot is let go only when a step is needed: the head moves fast (the user walks or
 // jumps), the head moves at all and the pelvis has moved (or turned) away from where it was when
-// the foot was pinned, or the hip can no longer reach it; then it steps to the network's foot as the IK peer steps (FootStep), and
+// the foot was pinned, or the hip can no longer reach it (by 2 cm while the head moves; 6 cm while it
+// is still, where the network's pelvis rising only straightens the leg); then it steps to the network's foot as the IK peer steps (FootStep), and
 // follows the network until the user stands still again. The first pin after a restart stands
 // where the IK peer would (the network's first frames put the feet anywhere); once the network has
 // run first_check_frames, a first pin farther than first_check_m from the network's foot steps
