@@ -81,6 +81,12 @@ enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"
 // like a tall one crouching. "none": the room's metres as they come.
 enum class InputScale { kNone, kUserHeight };          // "none" | "user_height"
 inline constexpr const char* kInputScaleChoices = "\"none\" or \"user_height\"";
+inline const char* input_scale_name(InputScale s) { return s == InputScale::kUserHeight ? "user_height" : "none"; }
+inline bool parse_input_scale(const std::string& s, InputScale* out) {
+    for (InputScale v : {InputScale::kNone, InputScale::kUserHeight})
+        if (s == input_scale_name(v)) return *out = v, true;
+    return false;
+}
 
 struct ModelMetadata {
     int format_version = 1;

@@ -247,9 +247,7 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     else fail(file, "__metadata__.intentbody.root_output", "\"step\" or \"seat_offset\"", "\"" + ro + "\"");
     const auto is = d.contains("input_scale") ? field<std::string>(d, file, "input_scale", kInputScaleChoices)
                                               : std::string("none");
-    if (is == "none") m.meta.input_scale = InputScale::kNone;
-    else if (is == "user_height") m.meta.input_scale = InputScale::kUserHeight;
-    else fail(file, "__metadata__.intentbody.input_scale", kInputScaleChoices, "\"" + is + "\"");
+    if (!parse_input_scale(is, &m.meta.input_scale)) fail(file, "__metadata__.intentbody.input_scale", kInputScaleChoices, "\"" + is + "\"");
     m.meta.mode = d.contains("mode") ? field<std::string>(d, file, "mode", "a string") : "";
     if (d.contains("provenance")) {
         if (!d["provenance"].is_object()) fail(file, "__metadata__.intentbody.provenance", "a JSON object", d["provenance"].dump());
@@ -292,7 +290,7 @@ json describe(const Model& m) {
     d["rotation"] = m.meta.rotation == RotationRep::kSixD ? "6d" : "axis_angle";
     d["feature_set"] = m.meta.feature_set;
     d["root_output"] = m.meta.root_output == RootOutput::kSeatOffset ? "seat_offset" : "step";
-    if (m.meta.input_scale == InputScale::kUserHeight) d["input_scale"] = "user_height";  // absent = "none"
+    if (m.meta.input_scale != InputScale::kNone) d["input_scale"] = input_scale_name(m.meta.input_scale);  // absent = "none"
     d["mode"] = m.meta.mode;
     d["provenance"] = json::parse(m.meta.provenance_json.empty() ? "{}" : m.meta.provenance_json);
     json offsets = json::array();

@@ -129,7 +129,7 @@ private:
     std::atomic<Status> status_{Status::kLoading};
     // A worker publishes at most three rigs: the default avatar, the model's if it differs, the user's
     // measured size (auto_height).
-    static constexpr uint32_t kMaxRigs = 3;  // the default avatar, the model's, the measured user's (auto_height)
+    static constexpr uint32_t kMaxRigs = 3;
     std::atomic<const BodyRig*> rig_{nullptr};
     std::array<std::unique_ptr<BodyRig>, kMaxRigs> rigs_;  // keeps every published rig alive
     std::array<std::atomic<const BodyRig*>, kMaxRigs> by_generation_{};

@@ -21,13 +21,13 @@ TrainingSequence make_training_sequence(const ModelMetadata& meta, float model_h
     seq.label = clip.label;
     seq.group = clip.group;
     const bool scaled = meta.input_scale == InputScale::kUserHeight;
-    if (scaled && !(model_height_m > 0.f && clip.target.skeleton.height() > 0.f && tracked_height_m(clip) > 0.f))
+    const float tracked_m = tracked_height_m(clip), target_m = clip.target.skeleton.height();
+    if (scaled && !(model_height_m > 0.f && target_m > 0.f && tracked_m > 0.f))
         throw std::invalid_argument("clip '" + clip.name + "': input_scale \"user_height\" needs heights > 0 (model " +
-                                    std::to_string(model_height_m) + " m, target " +
-                                    std::to_string(clip.target.skeleton.height()) + " m, tracked person " +
-                                    std::to_string(tracked_height_m(clip)) + " m)");
-    const float person_scale = scaled ? tracked_height_m(clip) / model_height_m : 1.f;
-    const float target_scale = scaled ? clip.target.skeleton.height() / model_height_m : 1.f;
+                                    std::to_string(model_height_m) + " m, target " + std::to_string(target_m) +
+                                    " m, tracked person " + std::to_string(tracked_m) + " m)");
+    const float person_scale = scaled ? tracked_m / model_height_m : 1.f;
+    const float target_scale = scaled ? target_m / model_height_m : 1.f;
     const std::vector<float> feats =
         features_for_recording(meta, clip.input.samples, &seq.times, &seats, person_scale);
     const int T = int(seq.times.size());

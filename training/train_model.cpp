@@ -292,9 +292,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     }
     if (j.contains("input_scale")) {
         const std::string v = get_str("input_scale");
-        if (v == "none") c.input_scale = InputScale::kNone;
-        else if (v == "user_height") c.input_scale = InputScale::kUserHeight;
-        else bad(name, "input_scale", kInputScaleChoices, "\"" + v + "\"");
+        if (!parse_input_scale(v, &c.input_scale)) bad(name, "input_scale", kInputScaleChoices, "\"" + v + "\"");
     }
     if (j.contains("groups")) {
         if (!j["groups"].is_array()) bad(name, "groups", "an array of group names", j["groups"].dump());
@@ -376,7 +374,7 @@ std::string TrainConfig::to_json() const {
     if (velocity_weight != 0.f) j["velocity_weight"] = f(velocity_weight);
     if (fk_anchor != "Hips") j["fk_anchor"] = fk_anchor;
     if (target_clock != "target") j["target_clock"] = target_clock;
-    if (input_scale == InputScale::kUserHeight) j["input_scale"] = "user_height";
+    if (input_scale != InputScale::kNone) j["input_scale"] = input_scale_name(input_scale);
     if (input_noise != 0.f) j["input_noise"] = f(input_noise);
     if (dropout != 0.f) j["dropout"] = f(dropout);
     return j.dump();

@@ -1,6 +1,7 @@
 // The shipped standing-direct estimator keeps the feet of a user who stands still where they are
-// (EstimatorOptions::still_feet, ik_body.h FootPlant), whatever the arms do; and the IK peer's
-// parts (two-bone IK, a foot step) do what ik_body.h says.
+// (EstimatorOptions::still_feet, ik_body.h FootPlant), whatever the arms do; the IK peer's parts
+// (two-bone IK, a foot step) do what ik_body.h says; and auto height measures a standing user
+// (height_estimate.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -65,14 +66,20 @@ BodyFrame rest_body() {
     return b;
 }
 
-TEST(StillFeet, ShippedStandingDirectModelKeepsStillFeetStill) {
-    const std::string path = std::string(INTENTBODY_SOURCE_DIR) + "/models/standing-direct.safetensors";
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is not in the tree";
-    const Model model = load_model(path);
+const std::string kShippedStandingDirect = std::string(INTENTBODY_SOURCE_DIR) + "/models/standing-direct.safetensors";
+
+// The still-stance clips the shipped-model tests use: two operators, a seed no training uses.
+std::vector<DatasetClip> still_stance_clips() {
     BuiltinDatasetOptions o;
     o.operators = {"C1", "H5"};
-    o.seed = 4242;  // not a training seed
-    const auto clips = make_still_stance_dataset(o);
+    o.seed = 4242;
+    return make_still_stance_dataset(o);
+}
+
+TEST(StillFeet, ShippedStandingDirectModelKeepsStillFeetStill) {
+    ASSERT_TRUE(std::filesystem::exists(kShippedStandingDirect)) << kShippedStandingDirect << " is not in the tree";
+    const Model model = load_model(kShippedStandingDirect);
+    const auto clips = still_stance_clips();
     ASSERT_EQ(clips.size(), 22u);
     Drift worst_fixed, worst_raw;
     for (const DatasetClip& c : clips) {
@@ -300,23 +307,13 @@ TEST(BlendToward, MovesPelvisSpineAndLegsButNotArmsOrHead) {
     }
 }
 
-}  // namespace
-}  // namespace intentbody
-
-namespace intentbody {
-namespace {
-
 // auto_height: a user of the still-stance set whose height the estimator was not given (it starts
 // at the layer's 1.70 m) gets an avatar of their own height once they have stood for 1.5 s; a seated
 // estimator never rescales.
 TEST(AutoHeight, AStandingUserIsMeasuredFromTheHeadset) {
-    const std::string path = std::string(INTENTBODY_SOURCE_DIR) + "/models/standing-direct.safetensors";
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is not in the tree";
-    const Model model = load_model(path);
-    BuiltinDatasetOptions o;
-    o.operators = {"C1", "H5"};
-    o.seed = 4242;
-    const auto clips = make_still_stance_dataset(o);
+    ASSERT_TRUE(std::filesystem::exists(kShippedStandingDirect)) << kShippedStandingDirect << " is not in the tree";
+    const Model model = load_model(kShippedStandingDirect);
+    const auto clips = still_stance_clips();
     ASSERT_FALSE(clips.empty());
     double worst = 0;
     for (const DatasetClip& c : clips) {
@@ -348,6 +345,7 @@ TEST(AutoHeight, AStandingUserIsMeasuredFromTheHeadset) {
     }
     std::printf("auto height over %zu still-stance clips: worst error %.1f cm\n", clips.size(), 100.0 * worst);
 }
+
 
 }  // namespace
 }  // namespace intentbody
