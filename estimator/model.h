@@ -73,6 +73,13 @@ inline bool parse_feature_frame(const std::string& s, FeatureFrame* out) {
 enum class RotationRep { kAxisAngle, kSixD };          // metadata "rotation": "axis_angle" | "6d"
 // What the root network's (x, z) mean (pose_codec.h); metadata "root_output", absent = "step".
 enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"
+inline constexpr const char* kRootOutputChoices = "\"step\" or \"seat_offset\"";
+inline const char* root_output_name(RootOutput r) { return r == RootOutput::kSeatOffset ? "seat_offset" : "step"; }
+inline bool parse_root_output(const std::string& s, RootOutput* out) {
+    for (RootOutput v : {RootOutput::kStep, RootOutput::kSeatOffset})
+        if (s == root_output_name(v)) return *out = v, true;
+    return false;
+}
 // What the lengths the networks see and give are measured in; metadata "input_scale", absent = "none".
 // "user_height": in the model skeleton's size. Tracked positions, velocities and accelerations are
 // divided by the tracked person's scale (their height / the skeleton's) before the pose network,

@@ -240,11 +240,10 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     m.meta.feature_set = field<std::string>(d, file, "feature_set", feature_set_choices().c_str());
     if (feature_dims(m.meta.feature_set) < 0)
         fail(file, "__metadata__.intentbody.feature_set", feature_set_choices(), "\"" + m.meta.feature_set + "\"");
-    const auto ro = d.contains("root_output") ? field<std::string>(d, file, "root_output", "\"step\" or \"seat_offset\"")
+    const auto ro = d.contains("root_output") ? field<std::string>(d, file, "root_output", kRootOutputChoices)
                                               : std::string("step");
-    if (ro == "step") m.meta.root_output = RootOutput::kStep;
-    else if (ro == "seat_offset") m.meta.root_output = RootOutput::kSeatOffset;
-    else fail(file, "__metadata__.intentbody.root_output", "\"step\" or \"seat_offset\"", "\"" + ro + "\"");
+    if (!parse_root_output(ro, &m.meta.root_output))
+        fail(file, "__metadata__.intentbody.root_output", kRootOutputChoices, "\"" + ro + "\"");
     const auto is = d.contains("input_scale") ? field<std::string>(d, file, "input_scale", kInputScaleChoices)
                                               : std::string("none");
     if (!parse_input_scale(is, &m.meta.input_scale)) fail(file, "__metadata__.intentbody.input_scale", kInputScaleChoices, "\"" + is + "\"");
@@ -289,7 +288,7 @@ json describe(const Model& m) {
     d["feature_frame"] = feature_frame_name(m.meta.feature_frame);
     d["rotation"] = m.meta.rotation == RotationRep::kSixD ? "6d" : "axis_angle";
     d["feature_set"] = m.meta.feature_set;
-    d["root_output"] = m.meta.root_output == RootOutput::kSeatOffset ? "seat_offset" : "step";
+    d["root_output"] = root_output_name(m.meta.root_output);
     if (m.meta.input_scale != InputScale::kNone) d["input_scale"] = input_scale_name(m.meta.input_scale);  // absent = "none"
     d["mode"] = m.meta.mode;
     d["provenance"] = json::parse(m.meta.provenance_json.empty() ? "{}" : m.meta.provenance_json);

@@ -286,9 +286,7 @@ TrainConfig TrainConfig::from_json(const std::string& text, const std::string& n
     if (j.contains("mode")) c.mode = get_str("mode");
     if (j.contains("root_output")) {
         const std::string r = get_str("root_output");
-        if (r == "step") c.root_output = RootOutput::kStep;
-        else if (r == "seat_offset") c.root_output = RootOutput::kSeatOffset;
-        else bad(name, "root_output", "\"step\" or \"seat_offset\"", "\"" + r + "\"");
+        if (!parse_root_output(r, &c.root_output)) bad(name, "root_output", kRootOutputChoices, "\"" + r + "\"");
     }
     if (j.contains("input_scale")) {
         const std::string v = get_str("input_scale");
@@ -354,7 +352,7 @@ std::string TrainConfig::to_json() const {
               {"feature_set", feature_set},
               {"frame_rate_hz", frame_rate_hz},
               {"mode", mode},
-              {"root_output", root_output == RootOutput::kSeatOffset ? "seat_offset" : "step"},
+              {"root_output", root_output_name(root_output)},
               {"groups", groups},
               {"validation_fraction", validation_fraction},
               {"batch", batch},
