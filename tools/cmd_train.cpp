@@ -1,10 +1,11 @@
 // intentbody train --data DIR|builtin:MODE[:N[:SEED[:OPS]]] [--config train.json] --out MODEL.safetensors
-//                  [--checkpoint FILE | --no-checkpoint] [--quiet]
+//                  [--start MODEL.safetensors] [--checkpoint FILE | --no-checkpoint] [--quiet]
 // Trains the pose network (operator features -> target joint rotations) and the root network
 // (target rotations -> target root steps), see training/train_model.h and docs/training.md.
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -24,6 +25,8 @@ const cli::Spec kSpec{
         cli::text("--data", "DIR|builtin:MODE[:N[:SEED[:OPS]]]", "a dataset folder, or the built-in generator").needed(),
         cli::text("--out", "MODEL.safetensors", "the trained model").needed(),
         cli::text("--config", "train.json", "the training settings").otherwise("every field's default"),
+        cli::text("--start", "MODEL.safetensors", "fine-tune: start from this model's networks (same kind and shape)")
+            .otherwise("a fresh initialisation"),
         cli::text("--checkpoint", "FILE", "resumable state; a matching one is resumed").otherwise("MODEL.safetensors.ckpt"),
         cli::flag("--no-checkpoint", "no checkpoint"),
         cli::flag("--quiet", "progress only when a validation runs"),
@@ -49,6 +52,8 @@ int run_train(const cli::Parsed& args) {
                                                           : out + ".ckpt";
     const bool quiet = args.flag("--quiet");
 
+    std::optional<Model> start;
+    if (args.given("--start")) start = load_model(args.text("--start"));
     const auto clips = load_clips(data);
     std::fprintf(stderr, "train: %zu clips from %s; config %s\n", clips.size(), data.c_str(), cfg.to_json().c_str());
     std::string command = "intentbody train";
@@ -60,6 +65,7 @@ int run_train(const cli::Parsed& args) {
                            {"seed", cfg.seed},
                            {"date", cli::utc_now()},
                            {"trainer", "intentbody LstmTrainer (truncated BPTT, Adam)"}};
+    if (start) prov["start_model"] = args.text("--start");
     auto progress = [&](const TrainProgress& p) {
         if (quiet && p.validation_loss < 0) return;
         const int width = 24, filled = int(double(width) * p.iteration / std::max(1, p.iterations));
@@ -70,7 +76,7 @@ int run_train(const cli::Parsed& args) {
         std::fprintf(stderr, "[%s] %s %6d/%d loss %.4f%s %7.0f frames/s ETA %s\n", p.network, bar.c_str(), p.iteration,
                      p.iterations, p.train_loss, val, p.frames_per_s, duration(p.eta_s).c_str());
     };
-    TrainResult r = train_model(clips, cfg, ckpt, prov.dump(), progress);
+    TrainResult r = train_model(clips, cfg, ckpt, prov.dump(), progress, start ? &*start : nullptr);
     save_model(out, r.model);
     auto loss = [](double v) {  // no validation ran (0 iterations, or no validation clips): say so
         return v >= 1e300 ? std::string("-") : strprintf("%.4f", v);

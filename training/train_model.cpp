@@ -464,26 +464,58 @@ std::string provenance(const std::string& provenance_json, const TrainConfig& cf
     return prov.dump();
 }
 
+// Throws unless `start` is a model of the configuration's kind and shape, so that its networks
+// can go on training under it.
+void check_start_model(const Model& start, const Model& fresh, const TrainConfig& cfg) {
+    auto differ = [](const char* field, const std::string& config_value, const std::string& model_value) {
+        throw std::invalid_argument(std::string("train: start model: ") + field + ": the config has " + config_value +
+                                    ", the model " + model_value);
+    };
+    const ModelMetadata &a = fresh.meta, &b = start.meta;
+    if (a.feature_set != b.feature_set) differ("feature_set", a.feature_set, b.feature_set);
+    if (a.feature_frame != b.feature_frame)
+        differ("feature_frame", feature_frame_name(a.feature_frame), feature_frame_name(b.feature_frame));
+    auto rotation = [](RotationRep r) { return std::string(r == RotationRep::kSixD ? "6d" : "axis_angle"); };
+    if (a.rotation != b.rotation) differ("rotation", rotation(a.rotation), rotation(b.rotation));
+    if (a.root_output != b.root_output) differ("root_output", root_output_name(a.root_output), root_output_name(b.root_output));
+    if (a.input_scale != b.input_scale) differ("input_scale", input_scale_name(a.input_scale), input_scale_name(b.input_scale));
+    for (const NetworkWeights* n : {&start.pose, &start.root}) {
+        if (n->hidden_size() != cfg.hidden) differ("hidden", std::to_string(cfg.hidden), std::to_string(n->hidden_size()));
+        if (int(n->lstm.size()) != cfg.layers) differ("layers", std::to_string(cfg.layers), std::to_string(n->lstm.size()));
+    }
+    if (start.skeleton.size() != fresh.skeleton.size())
+        differ("skeleton", std::to_string(fresh.skeleton.size()) + " joints", std::to_string(start.skeleton.size()) + " joints");
+}
+
 }  // namespace
 
 TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig& cfg, const std::string& checkpoint_path,
-                        const std::string& provenance_json, const std::function<void(const TrainProgress&)>& progress) {
+                        const std::string& provenance_json, const std::function<void(const TrainProgress&)>& progress,
+                        const Model* start_model) {
     const auto start = std::chrono::steady_clock::now();
     Model model = untrained_model(cfg);
+    if (start_model) check_start_model(*start_model, model, cfg);
     TrainResult res;
     const ClipSplit data = split_clips(clips, cfg, model.meta, &res);
     const auto& [seqs, tr_f, tr_p, tr_r, va_f, va_p, va_r] = data;
 
-    const int fd = feature_dims(cfg.feature_set), pd = pose_dims(cfg.rotation, model.skeleton.size());
-    model.pose = init_network(fd, cfg.hidden, cfg.layers, pd, cfg.seed * 2 + 1);
-    model.root = init_network(pd, cfg.hidden, cfg.layers, kRootDims, cfg.seed * 2 + 2);
-    const Eigen::MatrixXf all_f = concat_columns(tr_f), all_p = concat_columns(tr_p), all_r = concat_columns(tr_r);
-    set_normalisation(model.pose, all_f, all_p);
-    set_normalisation(model.root, all_p, all_r);
+    if (start_model) {
+        model.pose = start_model->pose;
+        model.root = start_model->root;
+    } else {
+        const int fd = feature_dims(cfg.feature_set), pd = pose_dims(cfg.rotation, model.skeleton.size());
+        model.pose = init_network(fd, cfg.hidden, cfg.layers, pd, cfg.seed * 2 + 1);
+        model.root = init_network(pd, cfg.hidden, cfg.layers, kRootDims, cfg.seed * 2 + 2);
+        const Eigen::MatrixXf all_f = concat_columns(tr_f), all_p = concat_columns(tr_p), all_r = concat_columns(tr_r);
+        set_normalisation(model.pose, all_f, all_p);
+        set_normalisation(model.root, all_p, all_r);
+    }
 
     // The checkpoint belongs to this configuration and these data.
-    const std::string ckpt_key = cfg.to_json() + " frames=" + std::to_string(res.training_frames) + "+" +
-                                 std::to_string(res.validation_frames);
+    std::string ckpt_key = cfg.to_json() + " frames=" + std::to_string(res.training_frames) + "+" +
+                           std::to_string(res.validation_frames);
+    if (start_model)  // and to the start model: a fingerprint of its weights
+        ckpt_key += " start=" + std::to_string(model.pose.fc.weight.sum()) + "/" + std::to_string(model.root.fc.weight.sum());
     NetState ps, rs;
     for (auto* p : {&ps, &rs}) {
         NetworkWeights& net = p == &ps ? model.pose : model.root;

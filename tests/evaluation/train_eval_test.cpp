@@ -90,6 +90,52 @@ TEST(TrainEval, InputNoiseIsDeterministicAndChangesTraining) {
     EXPECT_GT((a.pose.fc.weight - plain.pose.fc.weight).norm(), 1e-4f);
 }
 
+TEST(TrainEval, FineTuningStartsFromTheGivenModel) {
+    const auto first = toy::dataset(4, 11, "A", "creator");
+    const auto second = toy::dataset(2, 12, "B", "creator");
+    const auto test = toy::dataset(2, 99, "C", "heldout");
+    const Model base = train_model(first, tiny_config(), "", "{}").model;
+
+    // No iterations: the start model's networks come back as they were, normalisation included
+    // (a fresh start would take it from the new data).
+    TrainConfig none = tiny_config();
+    none.pose_iterations = none.root_iterations = 0;
+    const Model same = train_model(second, none, "", "{}", {}, &base).model;
+    EXPECT_EQ(same.pose.fc.weight, base.pose.fc.weight);
+    EXPECT_EQ(same.pose.in_mean, base.pose.in_mean);
+    EXPECT_EQ(same.root.lstm[0].w_hh, base.root.lstm[0].w_hh);
+    EXPECT_NE(train_model(second, none, "", "{}").model.pose.in_mean, base.pose.in_mean);
+
+    // A few iterations from the start model end far better than as many from scratch.
+    TrainConfig few = tiny_config();
+    few.pose_iterations = 20;
+    few.root_iterations = 10;
+    few.learning_rate = 2e-3f;
+    EvalOptions raw;
+    raw.estimator.smoothing = 0.f;
+    raw.estimator.hands_follow_controllers = false;
+    raw.estimator.still_feet = false;
+    const Model tuned = train_model(second, few, "", "{}", {}, &base).model;
+    const Model fresh = train_model(second, few, "", "{}").model;
+    EXPECT_GT((tuned.pose.fc.weight - base.pose.fc.weight).norm(), 1e-5f);
+    const double tuned_cm = evaluate(tuned, test, raw).overall.mpjpe_cm, fresh_cm = evaluate(fresh, test, raw).overall.mpjpe_cm;
+    std::printf("20 iterations: from the start model %.2f cm, from scratch %.2f cm\n", tuned_cm, fresh_cm);
+    EXPECT_LT(tuned_cm, 0.5 * fresh_cm);
+
+    // A start model of another shape or kind is refused, naming the field.
+    TrainConfig wider = tiny_config();
+    wider.hidden = 16;
+    try {
+        train_model(second, wider, "", "{}", {}, &base);
+        ADD_FAILURE() << "a start model of another hidden size was used";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("start model: hidden: the config has 16, the model 32"), std::string::npos) << e.what();
+    }
+    TrainConfig six_d = tiny_config();
+    six_d.rotation = RotationRep::kSixD;
+    EXPECT_THROW(train_model(second, six_d, "", "{}", {}, &base), std::invalid_argument);
+}
+
 TEST(TrainEval, CheckpointResumesAndRefusesAnotherConfig) {
     const auto train = toy::dataset(2, 12, "A", "creator");
     TrainConfig cfg = tiny_config();
