@@ -72,6 +72,20 @@ void set_normalisation(NetworkWeights& net, const Eigen::MatrixXf& inputs, const
     stats(targets, net.out_mean, net.out_std);
 }
 
+void renormalise(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets, float min_std) {
+    const NetworkWeights before = net;
+    set_normalisation(net, inputs, targets, min_std);
+    // The first layer sees (x - m) / s: with x = s' x' + m', W x_old + b = W diag(s'/s) x' + b + W (m' - m) / s.
+    LstmLayerWeights& first = net.lstm.front();
+    const Eigen::VectorXf shift = ((net.in_mean - before.in_mean).array() / before.in_std.array()).matrix();
+    first.b_ih += first.w_ih * shift;
+    first.w_ih = first.w_ih * (net.in_std.array() / before.in_std.array()).matrix().asDiagonal();
+    // The readout gives y = s (F h + c) + m; the same y = s' (F' h + c') + m'.
+    const Eigen::ArrayXf ratio = before.out_std.array() / net.out_std.array();
+    net.fc.weight = ratio.matrix().asDiagonal() * net.fc.weight;
+    net.fc.bias = (ratio * net.fc.bias.array() + (before.out_mean - net.out_mean).array() / net.out_std.array()).matrix();
+}
+
 StreamState zero_state(const NetworkWeights& net, int batch) {
     StreamState s;
     for (const auto& l : net.lstm) {

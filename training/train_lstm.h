@@ -77,6 +77,12 @@ NetworkWeights init_network(int input_size, int hidden_size, int layers, int out
 void set_normalisation(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
                        float min_std = 1e-3f);
 
+// Sets the normalisation stats from data as set_normalisation does, and changes the first
+// layer's input weights and bias and the readout so that the network computes the same function
+// of its raw inputs as before (fine-tuning on data whose spread differs from the start's).
+void renormalise(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
+                 float min_std = 1e-3f);
+
 class LstmTrainer {
 public:
     // `net` is trained in place and must outlive the trainer. threads: 1 or more column ranges.

@@ -499,14 +499,16 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     const ClipSplit data = split_clips(clips, cfg, model.meta, &res);
     const auto& [seqs, tr_f, tr_p, tr_r, va_f, va_p, va_r] = data;
 
-    if (start_model) {
+    const Eigen::MatrixXf all_f = concat_columns(tr_f), all_p = concat_columns(tr_p), all_r = concat_columns(tr_r);
+    if (start_model) {  // the start's function, normalised for these data
         model.pose = start_model->pose;
         model.root = start_model->root;
+        renormalise(model.pose, all_f, all_p);
+        renormalise(model.root, all_p, all_r);
     } else {
         const int fd = feature_dims(cfg.feature_set), pd = pose_dims(cfg.rotation, model.skeleton.size());
         model.pose = init_network(fd, cfg.hidden, cfg.layers, pd, cfg.seed * 2 + 1);
         model.root = init_network(pd, cfg.hidden, cfg.layers, kRootDims, cfg.seed * 2 + 2);
-        const Eigen::MatrixXf all_f = concat_columns(tr_f), all_p = concat_columns(tr_p), all_r = concat_columns(tr_r);
         set_normalisation(model.pose, all_f, all_p);
         set_normalisation(model.root, all_p, all_r);
     }

@@ -96,25 +96,30 @@ TEST(TrainEval, FineTuningStartsFromTheGivenModel) {
     const auto test = toy::dataset(2, 99, "C", "heldout");
     const Model base = train_model(first, tiny_config(), "", "{}").model;
 
-    // No iterations: the start model's networks come back as they were, normalisation included
-    // (a fresh start would take it from the new data).
+    EvalOptions raw;
+    raw.estimator.smoothing = 0.f;
+    raw.estimator.hands_follow_controllers = false;
+    raw.estimator.still_feet = false;
+    raw.estimator.storage = WeightStorage::kFloat32;  // int8 rounds each weight row by its own scale
+
+    // No iterations: the start model's function comes back, its normalisation taken from the new
+    // data as a fresh start's is (the weights change to match).
     TrainConfig none = tiny_config();
     none.pose_iterations = none.root_iterations = 0;
     const Model same = train_model(second, none, "", "{}", {}, &base).model;
-    EXPECT_EQ(same.pose.fc.weight, base.pose.fc.weight);
-    EXPECT_EQ(same.pose.in_mean, base.pose.in_mean);
-    EXPECT_EQ(same.root.lstm[0].w_hh, base.root.lstm[0].w_hh);
-    EXPECT_NE(train_model(second, none, "", "{}").model.pose.in_mean, base.pose.in_mean);
+    const Model fresh_none = train_model(second, none, "", "{}").model;
+    EXPECT_EQ(same.pose.in_mean, fresh_none.pose.in_mean);
+    EXPECT_EQ(same.root.out_std, fresh_none.root.out_std);
+    EXPECT_NE(same.pose.in_mean, base.pose.in_mean);
+    const EvalReport base_report = evaluate(base, test, raw), same_report = evaluate(same, test, raw);
+    EXPECT_NEAR(same_report.overall.mpjpe_cm, base_report.overall.mpjpe_cm, 1e-3);
+    EXPECT_NEAR(same_report.overall.mpjpe_root_relative_cm, base_report.overall.mpjpe_root_relative_cm, 1e-3);
 
     // A few iterations from the start model end far better than as many from scratch.
     TrainConfig few = tiny_config();
     few.pose_iterations = 20;
     few.root_iterations = 10;
     few.learning_rate = 2e-3f;
-    EvalOptions raw;
-    raw.estimator.smoothing = 0.f;
-    raw.estimator.hands_follow_controllers = false;
-    raw.estimator.still_feet = false;
     const Model tuned = train_model(second, few, "", "{}", {}, &base).model;
     const Model fresh = train_model(second, few, "", "{}").model;
     EXPECT_GT((tuned.pose.fc.weight - base.pose.fc.weight).norm(), 1e-5f);
