@@ -76,10 +76,15 @@ void renormalise(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen
     const NetworkWeights before = net;
     set_normalisation(net, inputs, targets, min_std);
     // The first layer sees (x - m) / s: with x = s' x' + m', W x_old + b = W diag(s'/s) x' + b + W (m' - m) / s.
+    // An input the start's data held still (its std at the floor) starts with a zero column: the
+    // start never learned what it does there, and its weights scaled to the new spread (up to 500x
+    // on the seated model, whose classes move 39 of 75 pose values) answer new motion with noise.
+    // On the start's own data that input sat at its mean, so the function there is unchanged.
     LstmLayerWeights& first = net.lstm.front();
-    const Eigen::VectorXf shift = ((net.in_mean - before.in_mean).array() / before.in_std.array()).matrix();
+    const Eigen::ArrayXf seen = (before.in_std.array() > min_std * 1.0001f).cast<float>();
+    const Eigen::VectorXf shift = (seen * (net.in_mean - before.in_mean).array() / before.in_std.array()).matrix();
     first.b_ih += first.w_ih * shift;
-    first.w_ih = first.w_ih * (net.in_std.array() / before.in_std.array()).matrix().asDiagonal();
+    first.w_ih = first.w_ih * (seen * net.in_std.array() / before.in_std.array()).matrix().asDiagonal();
     // The readout gives y = s (F h + c) + m; the same y = s' (F' h + c') + m'.
     const Eigen::ArrayXf ratio = before.out_std.array() / net.out_std.array();
     net.fc.weight = ratio.matrix().asDiagonal() * net.fc.weight;

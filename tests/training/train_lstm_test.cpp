@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "estimator/network.h"
 #include "training/train_lstm.h"
 #include "training/train_rng.h"
 #include "support/train_helpers.h"
@@ -174,6 +175,38 @@ TEST(TrainLstm, ClippingBoundsTheUpdate) {
     // Adam's first step moves each weight by about lr regardless of the gradient scale.
     EXPECT_LT((net.fc.weight - before.fc.weight).cwiseAbs().maxCoeff(), 1.01e-3f * 1.0f + 1e-6f);
     EXPECT_GT((net.fc.weight - before.fc.weight).cwiseAbs().maxCoeff(), 0.5e-3f);
+}
+
+TEST(TrainLstm, RenormaliseKeepsTheFunctionAndDropsInputsTheStartNeverSawMove) {
+    NetworkWeights start = small_net(3, 6, 1, 2, 5);
+    start.in_mean(2) = 0.5f;
+    start.in_std(2) = 1e-3f;  // the start's data held input 2 still: its std is at the floor
+    TrainRng rng(9);
+    Eigen::MatrixXf inputs(3, 400), targets(2, 400);
+    for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
+        for (int r = 0; r < 3; ++r) inputs(r, c) = 2.f + 3.f * float(r) + (1.f + float(r)) * rng.normal();
+        for (int r = 0; r < 2; ++r) targets(r, c) = -1.f + 4.f * rng.normal();
+    }
+    NetworkWeights tuned = start;
+    renormalise(tuned, inputs, targets);
+    NetworkWeights fresh = start;
+    set_normalisation(fresh, inputs, targets);
+    EXPECT_EQ(tuned.in_mean, fresh.in_mean);
+    EXPECT_EQ(tuned.out_std, fresh.out_std);
+    EXPECT_EQ(tuned.lstm[0].w_ih.col(2).norm(), 0.f);
+    EXPECT_GT(tuned.lstm[0].w_ih.col(0).norm(), 0.f);
+
+    // Where input 2 sits at the start's mean, as in the start's data, both compute the same.
+    LstmNetwork a(start), b(tuned);
+    double worst = 0.0;
+    for (int t = 0; t < 20; ++t) {
+        const float x[3] = {inputs(0, t), inputs(1, t), 0.5f};
+        float ya[2], yb[2];
+        a.step(x, ya);
+        b.step(x, yb);
+        for (int k = 0; k < 2; ++k) worst = std::max(worst, double(std::abs(ya[k] - yb[k])) / (1.0 + std::abs(ya[k])));
+    }
+    EXPECT_LT(worst, 1e-5);
 }
 
 TEST(TrainLstm, RejectsMismatchedChunks) {
