@@ -11,7 +11,12 @@
 #   builtin:seated:2:7:unseen the paper's classes by the W and S operators
 # and a table per motion family (by_motion.py's names) and per operator kind is printed.
 # CLOCK=operator scores against the target on each operator's clock (eval --target-clock operator,
-# docs/metrics.md); the default is the target's own.
+# docs/metrics.md); the default is the target's own. START=MODEL fine-tunes from that model
+# (train --start) instead of training from scratch; COPIES=N lists the built-in classes' training
+# clips N times (split_by_subject.py --builtin-copies). The shipped recipe's fold:
+#   FOLD=mm,tr CLOCK=operator START=BASE COPIES=2 models/seated_strangers.sh build DATA OUT \
+#     models/seated-finetune.train.json
+# with BASE from models/ship_seated.sh's first step (the built-in classes only).
 # Usage: FOLD=bd,bk,dg,mm,tr models/seated_strangers.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR] [CONFIG]
 # DATA_DIR from: intentbody synth --out DATA_DIR --mode seated --builtin 30 --in-place 0.5 \
 #   --operators C1,C2,C3,H1,H2,H3,H4,H5,H6,W1,W2,W3,W4,W5,W6,S1,S2,S3
@@ -24,11 +29,13 @@ CONFIG=${4:-$ROOT/models/seated-intent.train.json}
 FOLD=${FOLD:-bd,bk,dg,mm,tr}
 SHIPPED=$ROOT/models/seated-intent.safetensors
 source "$ROOT/models/out_dir.sh"
-claim_out_dir seated_strangers.sh "$OUT" "config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA")"
+COPIES=${COPIES:-1}
+start=(); [ -z "${START:-}" ] || start=(--start "$START")
+claim_out_dir seated_strangers.sh "$OUT" "config $(realpath "$CONFIG") $(sha256sum < "$CONFIG" | cut -c1-16), data $(realpath "$DATA")${START:+, start $(realpath "$START") $(sha256sum < "$START" | cut -c1-16)}, copies $COPIES"
 dir="$OUT/fold-${FOLD//,/-}"
-held_out_fold "$dir" "$DATA" "$FOLD" --operators
+held_out_fold "$dir" "$DATA" "$FOLD" --operators --builtin-copies "$COPIES"
 [ -f "$dir/model.safetensors" ] ||
-  "$BIN" train --data "$dir" --config "$CONFIG" --out "$dir/model.safetensors" --no-checkpoint --quiet | tail -1
+  "$BIN" train --data "$dir" --config "$CONFIG" "${start[@]}" --out "$dir/model.safetensors" --no-checkpoint --quiet | tail -1
 CLOCK=${CLOCK:-target}
 sfx=; [ "$CLOCK" = target ] || sfx=-$CLOCK
 run() {  # run OUTPUT.json MODEL DATA

@@ -13,9 +13,13 @@ clips are dropped: the learning curve of docs/results.md, section 2. With --oper
 dataset made with several operators) a clip is also kept only when its operator fits its side:
 creators (C1..C3) express the training subjects' motions and the built-in ones, every other
 operator (H, W, S) the held-out subjects' motions, so neither the person nor the operator of a
-held-out clip is seen in training.
+held-out clip is seen in training. An empty --heldout keeps every subject on the training side
+(a model to ship). With --builtin-copies N every training clip of a built-in class is listed N
+times (copies named NAME_copy2, ...: the same files), so that a model fine-tuned on real motion
+keeps rehearsing the classes it started from (docs/training.md, "Fine-tuning").
 
 usage: models/split_by_subject.py DIR [--heldout 5,13] [--train-fraction 0.5] [--operators]
+                                  [--builtin-copies N]
 """
 import argparse
 import collections
@@ -57,11 +61,14 @@ def main():
     ap.add_argument("--heldout", default="5,13")
     ap.add_argument("--train-fraction", type=float, default=1.0)
     ap.add_argument("--operators", action="store_true")
+    ap.add_argument("--builtin-copies", type=int, default=1)
     a = ap.parse_args()
+    if a.builtin_copies < 1:
+        ap.error("--builtin-copies is %d, expected a whole number of at least 1" % a.builtin_copies)
     if not 0 < a.train_fraction <= 1:
         ap.error("--train-fraction is %g, expected a number in (0, 1]" % a.train_fraction)
     try:
-        held = {held_subject(s) for s in a.heldout.split(",")}
+        held = {held_subject(s) for s in a.heldout.split(",")} if a.heldout else set()
     except ValueError as e:
         ap.error("--heldout has '%s', expected CMU subject numbers or HDM05 actor names (bd, bk, dg, mm, tr)"
                  % e)
@@ -94,6 +101,10 @@ def main():
             continue
         count[e["group"]] += 1
         kept.append(e)
+        if e["group"] == "creator" and s is None and "_builtin_" in e["name"]:
+            for k in range(2, a.builtin_copies + 1):
+                kept.append(dict(e, name="%s_copy%d" % (e["name"], k)))
+                count["creator (built-in copies)"] += 1
     d["clips"] = kept
     json.dump(d, open(path, "w"), indent=1)
     print("%s: %d clips, %s; held-out subjects %s%s" % (path, len(kept), dict(count), ordered(held),

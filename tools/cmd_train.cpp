@@ -65,7 +65,10 @@ int run_train(const cli::Parsed& args) {
                            {"seed", cfg.seed},
                            {"date", cli::utc_now()},
                            {"trainer", "intentbody LstmTrainer (truncated BPTT, Adam)"}};
-    if (start) prov["start_model"] = args.text("--start");
+    if (start) {  // and how the start model was made, so that a chain of fine-tunings can be traced
+        prov["start_model"] = args.text("--start");
+        prov["start_model_provenance"] = nlohmann::json::parse(start->meta.provenance_json, nullptr, false);
+    }
     auto progress = [&](const TrainProgress& p) {
         if (quiet && p.validation_loss < 0) return;
         const int width = 24, filled = int(double(width) * p.iteration / std::max(1, p.iterations));

@@ -84,7 +84,7 @@ TEST(CliOptions, UnknownOptionIsRefusedNamingTheClosestKnownOne) {
         {{"bvh", "info", "x.bvh", "--out", dir + "/o.bvh"}, "intentbody bvh: unknown option --out (bvh info takes no options)"},
         {{"version", "--verbose"}, "intentbody version: unknown option --verbose (version takes no options)"},
         {{"train", "--data", "d", "--out", dir + "/m.safetensors", "--xyzzy"},
-         "intentbody train: unknown option --xyzzy (known: --data, --out, --config, --checkpoint, --no-checkpoint, --quiet)"},
+         "intentbody train: unknown option --xyzzy (known: --data, --out, --config, --start, --checkpoint, --no-checkpoint, --quiet)"},
     };
     for (const auto& c : cases) {
         const auto r = run_cli(c.args);
