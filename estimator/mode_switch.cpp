@@ -95,6 +95,17 @@ void AutoModeEstimator::reset() {
     have_t_ = false;
 }
 
+float blend_weight(float share) {
+    // Constant speed in the middle, eased in and out over the first and last fifth with constant
+    // acceleration: no kink at either end, and a peak speed of 1.25x the mean, where a smoothstep
+    // peaks at 1.5x (every joint's largest step in a switch is a sixth smaller).
+    constexpr float r = 0.2f, k = 1.f / (2.f * r * (1.f - r));
+    const float s = std::clamp(share, 0.f, 1.f);
+    if (s < r) return k * s * s;
+    if (s > 1.f - r) return 1.f - k * (1.f - s) * (1.f - s);
+    return (s - 0.5f * r) / (1.f - r);
+}
+
 bool AutoModeEstimator::push(const TrackingSample& s, BodyFrame* out) {
     const float dt = have_t_ ? float(std::clamp(s.t - last_t_, 0.0, 0.25)) : 0.f;
     last_t_ = s.t;
@@ -132,7 +143,7 @@ bool AutoModeEstimator::push(const TrackingSample& s, BodyFrame* out) {
         share_ = target == 1 ? std::min(1.f, share_ + step) : std::max(0.f, share_ - step);
     }
     if (!produced[target]) return false;
-    const float w = share_ * share_ * (3.f - 2.f * share_);  // smoothstep: no kink at either end
+    const float w = blend_weight(share_);
     if (w <= 0.f || w >= 1.f || !a.valid || !b.valid || a.joint_count != b.joint_count) {
         *out = frame_[target];
         return true;

@@ -50,6 +50,10 @@ private:
     HeadSpeed speed_;
 };
 
+// The standing body's weight in the blend at a share of the way from seated (0) to standing (1):
+// 0 and 1 at the ends, with zero slope there, and at most 1.25 in between.
+float blend_weight(float share);
+
 class AutoModeEstimator {
 public:
     // Throws std::invalid_argument when either model does not fit (Estimator) or their frame rates

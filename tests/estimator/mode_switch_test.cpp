@@ -4,6 +4,7 @@
 // jumps: no joint moves more than 10 cm between frames, and bones keep their lengths in the blend.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -122,12 +123,33 @@ TEST(AutoMode, FollowsSittingDownAndStandingUpAndNothingElse) {
     }
 }
 
+// The blend's easing: from 0 to 1, rising, starting and ending at rest, and never faster than
+// 1.25x its mean speed (a smoothstep peaks at 1.5x: the joints' steps in a switch were a fifth larger).
+TEST(AutoMode, BlendWeightEasesInAndOutAndPeaksAt125PercentOfTheMeanSpeed) {
+    EXPECT_EQ(blend_weight(0.f), 0.f);
+    EXPECT_EQ(blend_weight(1.f), 1.f);
+    EXPECT_NEAR(blend_weight(0.5f), 0.5f, 1e-6f);
+    const int n = 1000;
+    float peak = 0.f, prev = 0.f;
+    for (int i = 1; i <= n; ++i) {
+        const float w = blend_weight(float(i) / n), slope = (w - prev) * n;
+        EXPECT_GE(slope, 0.f) << i;
+        peak = std::max(peak, slope);
+        if (i == 1 || i == n) {
+            EXPECT_LT(slope, 0.01f) << "a kink at an end: " << i;
+        }
+        prev = w;
+    }
+    EXPECT_NEAR(peak, 1.25f, 0.01f);
+}
+
 TEST(AutoMode, SwitchesWithoutAJump) {
     for (const Person& who : kPeople) {
         SCOPED_TRACE("user " + std::to_string(who.height) + " m, sitting down in " + std::to_string(who.sit_s) + " s");
         const std::vector<Served> frames = run(12.0, 0.4f, who);
         const Skeleton sk = default_skeleton().scaled_to_height(who.height);
         int in_switch = 0, blended = 0;
+        float worst = 0.f;
         for (size_t i = 1; i < frames.size(); ++i) {
             const BodyFrame& a = frames[i - 1].body;
             const BodyFrame& b = frames[i].body;
@@ -137,9 +159,11 @@ TEST(AutoMode, SwitchesWithoutAJump) {
             const auto switching = [](const Served& s) { return s.confirming || (s.share > 0.f && s.share < 1.f); };
             if (!switching(frames[i]) && !switching(frames[i - 1])) continue;
             ++in_switch;
-            for (int j = 0; j < b.joint_count; ++j)
-                EXPECT_LT((b.positions[size_t(j)] - a.positions[size_t(j)]).norm(), 0.10f)
-                    << sk.names[size_t(j)] << " at " << frames[i].t << " s (share " << frames[i].share << ")";
+            for (int j = 0; j < b.joint_count; ++j) {
+                const float step = (b.positions[size_t(j)] - a.positions[size_t(j)]).norm();
+                worst = std::max(worst, step);
+                EXPECT_LT(step, 0.10f) << sk.names[size_t(j)] << " at " << frames[i].t << " s (share " << frames[i].share << ")";
+            }
             if (frames[i].share > 0.f && frames[i].share < 1.f) {
                 ++blended;
                 for (int j = 1; j < b.joint_count; ++j) {
@@ -148,6 +172,7 @@ TEST(AutoMode, SwitchesWithoutAJump) {
                 }
             }
         }
+        std::printf("user %.2f m, sit %.1f s: the largest joint step in a switch %.1f cm\n", who.height, who.sit_s, 100.f * worst);
         EXPECT_GE(blended, 20);  // two blends of 0.4 s at 30 Hz
         EXPECT_GE(in_switch, 40);  // and their confirmations
     }
