@@ -80,7 +80,8 @@ void set_normalisation(NetworkWeights& net, const Eigen::MatrixXf& inputs, const
 // Sets the normalisation stats from data as set_normalisation does, and changes the first
 // layer's input weights and bias and the readout so that the network computes the same function
 // of its raw inputs as before (fine-tuning on data whose spread differs from the start's); an
-// input whose old std was at the floor (held still in the start's data) starts unused instead.
+// input whose old std was at the floor (held still in the start's data) starts unused instead,
+// and an output the new data hold still keeps the start's std.
 void renormalise(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets,
                  float min_std = 1e-3f);
 

@@ -12,6 +12,7 @@
 
 #include "estimator/pose_codec.h"
 #include "estimator/features.h"
+#include "estimator/model_file.h"
 #include "motion/operator_sim.h"
 #include "training/train_data.h"
 #include "training/train_lstm.h"
@@ -516,8 +517,7 @@ TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig
     // The checkpoint belongs to this configuration and these data.
     std::string ckpt_key = cfg.to_json() + " frames=" + std::to_string(res.training_frames) + "+" +
                            std::to_string(res.validation_frames);
-    if (start_model)  // and to the start model: a fingerprint of its weights
-        ckpt_key += " start=" + std::to_string(model.pose.fc.weight.sum()) + "/" + std::to_string(model.root.fc.weight.sum());
+    if (start_model) ckpt_key += " start=" + model_fingerprint(*start_model);  // and to its start model
     NetState ps, rs;
     for (auto* p : {&ps, &rs}) {
         NetworkWeights& net = p == &ps ? model.pose : model.root;

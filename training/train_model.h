@@ -77,10 +77,10 @@ struct TrainResult {
 
 // `checkpoint_path` empty: no checkpoints. `provenance_json`: a JSON object merged into the
 // model's metadata provenance (command, data, date), with the config and results added.
-// `start` (fine-tuning): both networks start from this model's weights and keep its input and
-// output normalisation instead of a fresh initialisation; its kind (feature set and frame,
-// rotation, root output, input scale) and shape (hidden, layers) must be the config's, else
-// std::invalid_argument names the field, the config's value and the model's.
+// `start` (fine-tuning): both networks start from this model's function instead of a fresh
+// initialisation, renormalised for these data (train_lstm.h renormalise); its kind (feature set
+// and frame, rotation, root output, input scale) and shape (hidden, layers) must be the config's,
+// else std::invalid_argument names the field, the config's value and the model's.
 TrainResult train_model(const std::vector<DatasetClip>& clips, const TrainConfig& config,
                         const std::string& checkpoint_path, const std::string& provenance_json,
                         const std::function<void(const TrainProgress&)>& progress = {}, const Model* start = nullptr);

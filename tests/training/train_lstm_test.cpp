@@ -186,13 +186,16 @@ TEST(TrainLstm, RenormaliseKeepsTheFunctionAndDropsInputsTheStartNeverSawMove) {
     for (Eigen::Index c = 0; c < inputs.cols(); ++c) {
         for (int r = 0; r < 3; ++r) inputs(r, c) = 2.f + 3.f * float(r) + (1.f + float(r)) * rng.normal();
         for (int r = 0; r < 2; ++r) targets(r, c) = -1.f + 4.f * rng.normal();
+        targets(1, c) = 0.25f;  // the new data hold output 1 still
     }
     NetworkWeights tuned = start;
     renormalise(tuned, inputs, targets);
     NetworkWeights fresh = start;
     set_normalisation(fresh, inputs, targets);
     EXPECT_EQ(tuned.in_mean, fresh.in_mean);
-    EXPECT_EQ(tuned.out_std, fresh.out_std);
+    EXPECT_EQ(tuned.out_std(0), fresh.out_std(0));
+    EXPECT_EQ(fresh.out_std(1), 1e-3f);
+    EXPECT_EQ(tuned.out_std(1), start.out_std(1));  // not the floor: the start's motion there keeps its scale
     EXPECT_EQ(tuned.lstm[0].w_ih.col(2).norm(), 0.f);
     EXPECT_GT(tuned.lstm[0].w_ih.col(0).norm(), 0.f);
 
