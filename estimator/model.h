@@ -71,6 +71,13 @@ inline bool parse_feature_frame(const std::string& s, FeatureFrame* out) {
     return false;
 }
 enum class RotationRep { kAxisAngle, kSixD };          // metadata "rotation": "axis_angle" | "6d"
+inline constexpr const char* kRotationChoices = "\"axis_angle\" or \"6d\"";
+inline const char* rotation_name(RotationRep r) { return r == RotationRep::kSixD ? "6d" : "axis_angle"; }
+inline bool parse_rotation(const std::string& s, RotationRep* out) {
+    for (RotationRep v : {RotationRep::kAxisAngle, RotationRep::kSixD})
+        if (s == rotation_name(v)) return *out = v, true;
+    return false;
+}
 // What the root network's (x, z) mean (pose_codec.h); metadata "root_output", absent = "step".
 enum class RootOutput { kStep, kSeatOffset };          // "step" | "seat_offset"
 inline constexpr const char* kRootOutputChoices = "\"step\" or \"seat_offset\"";

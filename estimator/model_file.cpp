@@ -233,10 +233,9 @@ void parse_description(const json& d, const std::string& file, Model& m) {
     const auto ff = field<std::string>(d, file, "feature_frame", kFeatureFrameChoices);
     if (!parse_feature_frame(ff, &m.meta.feature_frame))
         fail(file, "__metadata__.intentbody.feature_frame", kFeatureFrameChoices, "\"" + ff + "\"");
-    const auto rot = field<std::string>(d, file, "rotation", "\"axis_angle\" or \"6d\"");
-    if (rot == "axis_angle") m.meta.rotation = RotationRep::kAxisAngle;
-    else if (rot == "6d") m.meta.rotation = RotationRep::kSixD;
-    else fail(file, "__metadata__.intentbody.rotation", "\"axis_angle\" or \"6d\"", "\"" + rot + "\"");
+    const auto rot = field<std::string>(d, file, "rotation", kRotationChoices);
+    if (!parse_rotation(rot, &m.meta.rotation))
+        fail(file, "__metadata__.intentbody.rotation", kRotationChoices, "\"" + rot + "\"");
     m.meta.feature_set = field<std::string>(d, file, "feature_set", feature_set_choices().c_str());
     if (feature_dims(m.meta.feature_set) < 0)
         fail(file, "__metadata__.intentbody.feature_set", feature_set_choices(), "\"" + m.meta.feature_set + "\"");
@@ -286,7 +285,7 @@ json describe(const Model& m) {
     d["format_version"] = 1;
     d["frame_rate_hz"] = m.meta.frame_rate_hz;
     d["feature_frame"] = feature_frame_name(m.meta.feature_frame);
-    d["rotation"] = m.meta.rotation == RotationRep::kSixD ? "6d" : "axis_angle";
+    d["rotation"] = rotation_name(m.meta.rotation);
     d["feature_set"] = m.meta.feature_set;
     d["root_output"] = root_output_name(m.meta.root_output);
     if (m.meta.input_scale != InputScale::kNone) d["input_scale"] = input_scale_name(m.meta.input_scale);  // absent = "none"

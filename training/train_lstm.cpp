@@ -73,22 +73,26 @@ void set_normalisation(NetworkWeights& net, const Eigen::MatrixXf& inputs, const
 }
 
 void renormalise(NetworkWeights& net, const Eigen::MatrixXf& inputs, const Eigen::MatrixXf& targets, float min_std) {
-    const NetworkWeights before = net;
+    struct Stats {
+        Eigen::VectorXf in_mean, in_std, out_mean, out_std;
+    };
+    const Stats before{net.in_mean, net.in_std, net.out_mean, net.out_std};
     set_normalisation(net, inputs, targets, min_std);
+    auto at_floor = [min_std](float s) { return s <= min_std * 1.0001f; };
     // The first layer sees (x - m) / s: with x = s' x' + m', W x_old + b = W diag(s'/s) x' + b + W (m' - m) / s.
     // An input the start's data held still (its std at the floor) starts with a zero column: the
     // start never learned what it does there, and its weights scaled to the new spread (up to 481x
     // on the seated model, whose classes move 39 of 75 pose values) answer new motion with noise.
     // On the start's own data that input sat at its mean, so the function there is unchanged.
     LstmLayerWeights& first = net.lstm.front();
-    const Eigen::ArrayXf seen = (before.in_std.array() > min_std * 1.0001f).cast<float>();
+    const Eigen::ArrayXf seen = before.in_std.unaryExpr([&](float s) { return at_floor(s) ? 0.f : 1.f; }).array();
     const Eigen::VectorXf shift = (seen * (net.in_mean - before.in_mean).array() / before.in_std.array()).matrix();
     first.b_ih += first.w_ih * shift;
     first.w_ih = first.w_ih * (seen * net.in_std.array() / before.in_std.array()).matrix().asDiagonal();
     // An output the new data hold still keeps the start's std: at the floor, the start's own
     // motion there would count a thousand times over in the loss.
     for (Eigen::Index d = 0; d < net.out_std.size(); ++d)
-        if (net.out_std(d) <= min_std * 1.0001f) net.out_std(d) = std::max(net.out_std(d), before.out_std(d));
+        if (at_floor(net.out_std(d))) net.out_std(d) = std::max(net.out_std(d), before.out_std(d));
     // The readout gives y = s (F h + c) + m; the same y = s' (F' h + c') + m'.
     const Eigen::ArrayXf ratio = before.out_std.array() / net.out_std.array();
     net.fc.weight = ratio.matrix().asDiagonal() * net.fc.weight;

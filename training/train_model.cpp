@@ -222,9 +222,9 @@ void train_network(const char* name, NetworkWeights& net, NetState& st, int iter
 }
 
 RotationRep parse_rotation(const std::string& s, const std::string& name) {
-    if (s == "axis_angle") return RotationRep::kAxisAngle;
-    if (s == "6d") return RotationRep::kSixD;
-    bad(name, "rotation", "\"axis_angle\" or \"6d\"", "\"" + s + "\"");
+    RotationRep r;
+    if (!intentbody::parse_rotation(s, &r)) bad(name, "rotation", kRotationChoices, "\"" + s + "\"");
+    return r;
 }
 FeatureFrame parse_frame(const std::string& s, const std::string& name) {
     FeatureFrame f;
@@ -348,7 +348,7 @@ std::string TrainConfig::to_json() const {
     };
     json j = {{"hidden", hidden},
               {"layers", layers},
-              {"rotation", rotation == RotationRep::kSixD ? "6d" : "axis_angle"},
+              {"rotation", rotation_name(rotation)},
               {"feature_frame", feature_frame_name(feature_frame)},
               {"feature_set", feature_set},
               {"frame_rate_hz", frame_rate_hz},
@@ -476,8 +476,7 @@ void check_start_model(const Model& start, const Model& fresh, const TrainConfig
     if (a.feature_set != b.feature_set) differ("feature_set", a.feature_set, b.feature_set);
     if (a.feature_frame != b.feature_frame)
         differ("feature_frame", feature_frame_name(a.feature_frame), feature_frame_name(b.feature_frame));
-    auto rotation = [](RotationRep r) { return std::string(r == RotationRep::kSixD ? "6d" : "axis_angle"); };
-    if (a.rotation != b.rotation) differ("rotation", rotation(a.rotation), rotation(b.rotation));
+    if (a.rotation != b.rotation) differ("rotation", rotation_name(a.rotation), rotation_name(b.rotation));
     if (a.root_output != b.root_output) differ("root_output", root_output_name(a.root_output), root_output_name(b.root_output));
     if (a.input_scale != b.input_scale) differ("input_scale", input_scale_name(a.input_scale), input_scale_name(b.input_scale));
     for (const NetworkWeights* n : {&start.pose, &start.root}) {
