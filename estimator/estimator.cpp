@@ -118,11 +118,13 @@ void Estimator::reset() {
     restart_state();
 }
 
-void Estimator::set_readouts(const LinearWeights& pose, const LinearWeights& root) {
-    pose_net_.check_readout(pose);  // either both change or neither
-    root_net_.check_readout(root);
-    pose_net_.set_readout(pose);
-    root_net_.set_readout(root);
+void Estimator::set_adapted_weights(const AdaptedWeights& w) {
+    pose_net_.check_input_normalisation(w.pose_in_mean, w.pose_in_std);  // either all change or none
+    pose_net_.check_readout(w.pose);
+    root_net_.check_readout(w.root);
+    pose_net_.set_input_normalisation(w.pose_in_mean, w.pose_in_std);
+    pose_net_.set_readout(w.pose);
+    root_net_.set_readout(w.root);
 }
 
 int Estimator::push_frames(const TrackingSample& s, BodyFrame* out, bool every_frame) {

@@ -89,10 +89,11 @@ public:
     KernelLevel kernels() const { return pose_net_.kernels(); }  // what the networks run, never kAuto
     size_t memory_bytes() const;  // everything the estimator holds, weights included
     void reset();
-    // A user's adaptation (model_file.h): the two networks read out through these Linear weights
-    // from the next frame on, the recurrent state kept (no restart, no jump). Throws
-    // std::invalid_argument for shapes other than the model's (nothing changed then).
-    void set_readouts(const LinearWeights& pose, const LinearWeights& root);
+    // A user's adaptation (model.h AdaptedWeights, model_file.h): the pose network's input
+    // normalisation and the two readouts from the next frame on, the recurrent state kept (no
+    // restart, no jump). Throws std::invalid_argument for shapes other than the model's or bad
+    // values (nothing changed then).
+    void set_adapted_weights(const AdaptedWeights& w);
     // Takes one sample at the app's time. Returns true with the newest produced model frame in
     // *out whenever at least one model frame was produced (check its `valid`: see
     // step_model_frame). No allocation (but once, at the frame auto_height rescales the avatar);

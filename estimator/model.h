@@ -121,6 +121,21 @@ struct Model {
     NetworkWeights root;  // joint rotations -> root translation per frame (3)
 };
 
+// What a user's adaptation (model_file.h, training/adapt.h) replaces in a model: the pose
+// network's input normalisation (an input adapter: the user's expression mapped onto what the
+// network knows, per input dimension x -> (x - in_mean) / in_std) and the two readouts.
+struct AdaptedWeights {
+    Eigen::VectorXf pose_in_mean, pose_in_std;  // [pose inputs]
+    LinearWeights pose, root;                   // each network's output Linear
+};
+inline AdaptedWeights adapted_weights(const Model& m) { return {m.pose.in_mean, m.pose.in_std, m.pose.fc, m.root.fc}; }
+inline void set_adapted_weights(const AdaptedWeights& w, Model* m) {
+    m->pose.in_mean = w.pose_in_mean;
+    m->pose.in_std = w.pose_in_std;
+    m->pose.fc = w.pose;
+    m->root.fc = w.root;
+}
+
 // Throws ModelError (a std::runtime_error) with "FILE: tensor/field: expected X, found Y".
 Model load_model(const std::string& path);
 void save_model(const std::string& path, const Model& model);

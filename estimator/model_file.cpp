@@ -525,14 +525,15 @@ std::string model_fingerprint(const Model& m) {
     return buf;
 }
 
-AdaptationBase::AdaptationBase(const Model& base) : fingerprint(model_fingerprint(base)), pose(base.pose.fc), root(base.root.fc) {}
+AdaptationBase::AdaptationBase(const Model& base) : fingerprint(model_fingerprint(base)), weights(adapted_weights(base)) {}
 
 Adaptation parse_adaptation(const std::string& bytes, const std::string& file, const AdaptationBase& base) {
     Reader r(bytes, file, kAdaptationKey);
     const json& d = r.description();
     if (!d.is_object()) fail(file, std::string("__metadata__.") + kAdaptationKey, "a JSON object", d.type_name());
-    if (!d.contains("format_version") || d["format_version"] != 1)
-        fail(file, "format_version", "1", d.contains("format_version") ? d["format_version"].dump() : "none");
+    const int version = d.contains("format_version") && d["format_version"].is_number_integer() ? d["format_version"].get<int>() : 0;
+    if (version != 1 && version != 2)
+        fail(file, "format_version", "1 or 2", d.contains("format_version") ? d["format_version"].dump() : "none");
     if (!d.contains("base_fingerprint") || !d["base_fingerprint"].is_string())
         fail(file, "base_fingerprint", "the base model's fingerprint (16 hex digits)", "none");
     Adaptation a;
@@ -541,8 +542,18 @@ Adaptation parse_adaptation(const std::string& bytes, const std::string& file, c
         fail(file, "base_fingerprint", base.fingerprint + " (the model it would adapt)",
              a.base_fingerprint + ": it was fit to another model; run `intentbody adapt` again for this one");
     a.about_json = d.contains("about") ? d["about"].dump() : "{}";
-    read_readout(r, "pose", base.pose, &a.pose);
-    read_readout(r, "root", base.root, &a.root);
+    AdaptedWeights& w = a.weights;
+    w = base.weights;  // format 1: the base's input normalisation
+    if (version >= 2) {
+        const int64_t n = base.weights.pose_in_mean.size();
+        r.read("pose.in_mean", {n}, w.pose_in_mean.data());
+        r.read("pose.in_std", {n}, w.pose_in_std.data());
+        for (int64_t i = 0; i < n; ++i)
+            if (!(w.pose_in_std[i] > 0.f))
+                fail(file, "tensor pose.in_std", "values > 0", std::to_string(w.pose_in_std[i]) + " at index " + std::to_string(i));
+    }
+    read_readout(r, "pose", base.weights.pose, &w.pose);
+    read_readout(r, "root", base.weights.root, &w.root);
     r.check_all_used();
     return a;
 }
@@ -559,10 +570,7 @@ Adaptation load_adaptation(const std::string& path, const AdaptationBase& base) 
     return parse_adaptation(bytes, path, base);
 }
 
-void apply_adaptation(const Adaptation& a, Model* base) {
-    base->pose.fc = a.pose;
-    base->root.fc = a.root;
-}
+void apply_adaptation(const Adaptation& a, Model* base) { set_adapted_weights(a.weights, base); }
 
 void save_adaptation(const std::string& path, const Adaptation& a) {
     json about;
@@ -571,12 +579,15 @@ void save_adaptation(const std::string& path, const Adaptation& a) {
     } catch (const json::exception& e) {
         throw ModelError(path + ": about: expected a JSON object, found invalid JSON (" + e.what() + ")");
     }
-    const json desc = {{"format_version", 1}, {"base_fingerprint", a.base_fingerprint}, {"about", about}};
+    const json desc = {{"format_version", 2}, {"base_fingerprint", a.base_fingerprint}, {"about", about}};
+    const AdaptedWeights& w = a.weights;
     const std::vector<Blob> blobs = {
-        {"pose.fc.weight", {a.pose.weight.rows(), a.pose.weight.cols()}, a.pose.weight.data(), size_t(a.pose.weight.size())},
-        {"pose.fc.bias", {a.pose.bias.size()}, a.pose.bias.data(), size_t(a.pose.bias.size())},
-        {"root.fc.weight", {a.root.weight.rows(), a.root.weight.cols()}, a.root.weight.data(), size_t(a.root.weight.size())},
-        {"root.fc.bias", {a.root.bias.size()}, a.root.bias.data(), size_t(a.root.bias.size())}};
+        {"pose.in_mean", {w.pose_in_mean.size()}, w.pose_in_mean.data(), size_t(w.pose_in_mean.size())},
+        {"pose.in_std", {w.pose_in_std.size()}, w.pose_in_std.data(), size_t(w.pose_in_std.size())},
+        {"pose.fc.weight", {w.pose.weight.rows(), w.pose.weight.cols()}, w.pose.weight.data(), size_t(w.pose.weight.size())},
+        {"pose.fc.bias", {w.pose.bias.size()}, w.pose.bias.data(), size_t(w.pose.bias.size())},
+        {"root.fc.weight", {w.root.weight.rows(), w.root.weight.cols()}, w.root.weight.data(), size_t(w.root.weight.size())},
+        {"root.fc.bias", {w.root.bias.size()}, w.root.bias.data(), size_t(w.root.bias.size())}};
     const std::string bytes = write_safetensors(blobs, {{kAdaptationKey, desc.dump()}});
     const std::string tmp = path + ".tmp";
     {

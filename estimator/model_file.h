@@ -28,12 +28,13 @@ Model parse_model(const std::string& bytes, const std::string& name);
 std::string serialize_model(const Model& model);
 
 // --- a user's adaptation, kept beside the base model -------------------------------------------
-// The two readouts (each network's output Linear) refit to one user (training/adapt.h), in a small
-// safetensors file of their own: tensors pose.fc.weight, pose.fc.bias, root.fc.weight,
-// root.fc.bias; __metadata__.intentbody_adaptation = JSON {format_version: 1, base_fingerprint,
-// about: {how it was made}}. docs/formats.md, "Adaptation file".
+// What training/adapt.h fit to one user (AdaptedWeights, model.h), in a small safetensors file of
+// its own: tensors pose.in_mean, pose.in_std (the input adapter), pose.fc.weight, pose.fc.bias,
+// root.fc.weight, root.fc.bias; __metadata__.intentbody_adaptation = JSON {format_version: 2,
+// base_fingerprint, about: {how it was made}}. Format 1 files (the readouts only) still load,
+// with the base's input normalisation. docs/formats.md, "Adaptation file".
 struct Adaptation {
-    LinearWeights pose, root;
+    AdaptedWeights weights;
     std::string base_fingerprint;  // model_fingerprint() of the model it was fit to
     std::string about_json = "{}";  // a JSON object: the session, the check figures, the date
 };
@@ -42,19 +43,19 @@ struct Adaptation {
 // applied to the weights it was fit to.
 std::string model_fingerprint(const Model& model);
 
-// What an adaptation is checked against: the base's fingerprint and readouts (their shapes; and
+// What an adaptation is checked against: the base's fingerprint and own weights (their shapes; and
 // what the estimator goes back to when the adaptation goes away).
 struct AdaptationBase {
     std::string fingerprint;
-    LinearWeights pose, root;
+    AdaptedWeights weights;
     explicit AdaptationBase(const Model& base);
 };
 
 // Throws ModelError "FILE: field: expected X, found Y": not an adaptation file, shapes other than
-// the base's readouts, non-finite values, or fit to another model (fingerprint).
+// the base's, non-finite values, an in_std not > 0, or fit to another model (fingerprint).
 Adaptation parse_adaptation(const std::string& bytes, const std::string& name, const AdaptationBase& base);
 Adaptation load_adaptation(const std::string& path, const AdaptationBase& base);
-// The base with the adaptation's readouts (parse_adaptation has checked they fit).
+// The base with the adaptation's weights (parse_adaptation has checked they fit).
 void apply_adaptation(const Adaptation& adaptation, Model* base);
 // Writes PATH.tmp and renames it over PATH, so a reader polling PATH never sees half a file.
 void save_adaptation(const std::string& path, const Adaptation& adaptation);

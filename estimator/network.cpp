@@ -127,14 +127,9 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage, Kernel
     out_ = nw.output_size();
     if (nw.fc.weight.rows() != out_) shape_error("fc.weight rows", std::to_string(out_), nw.fc.weight.rows());
     if (nw.fc.weight.cols() != hidden_) shape_error("fc.weight cols", std::to_string(hidden_), nw.fc.weight.cols());
-    if (nw.in_mean.size() != in_) shape_error("in_mean size", std::to_string(in_), nw.in_mean.size());
-    if (nw.in_std.size() != in_) shape_error("in_std size", std::to_string(in_), nw.in_std.size());
     if (nw.out_mean.size() != out_) shape_error("out_mean size", std::to_string(out_), nw.out_mean.size());
     if (nw.out_std.size() != out_) shape_error("out_std size", std::to_string(out_), nw.out_std.size());
-    for (int i = 0; i < in_; ++i)
-        if (!(nw.in_std[i] > 0.f)) throw std::invalid_argument("in_std[" + std::to_string(i) + "]: expected > 0");
-    in_mean_ = nw.in_mean;
-    in_inv_std_ = nw.in_std.cwiseInverse();
+    set_input_normalisation(nw.in_mean, nw.in_std);
     out_mean_ = nw.out_mean;
     out_std_ = nw.out_std;
     fc_w_ = nw.fc.weight;
@@ -148,6 +143,21 @@ void LstmNetwork::check_readout(const LinearWeights& fc) const {
                                     std::to_string(fc.weight.rows()) + ", " + std::to_string(fc.weight.cols()) + "] and " +
                                     std::to_string(fc.bias.size()));
     if (!fc.weight.allFinite() || !fc.bias.allFinite()) throw std::invalid_argument("readout: expected finite values");
+}
+
+void LstmNetwork::check_input_normalisation(const Eigen::VectorXf& in_mean, const Eigen::VectorXf& in_std) const {
+    if (in_mean.size() != in_) shape_error("in_mean size", std::to_string(in_), in_mean.size());
+    if (in_std.size() != in_) shape_error("in_std size", std::to_string(in_), in_std.size());
+    if (!in_mean.allFinite()) throw std::invalid_argument("in_mean: expected finite values");
+    for (int i = 0; i < in_; ++i)
+        if (!(in_std[i] > 0.f) || !std::isfinite(in_std[i]))
+            throw std::invalid_argument("in_std[" + std::to_string(i) + "]: expected > 0");
+}
+
+void LstmNetwork::set_input_normalisation(const Eigen::VectorXf& in_mean, const Eigen::VectorXf& in_std) {
+    check_input_normalisation(in_mean, in_std);
+    in_mean_ = in_mean;
+    in_inv_std_ = in_std.cwiseInverse();
 }
 
 void LstmNetwork::set_readout(const LinearWeights& fc) {

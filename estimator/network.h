@@ -58,6 +58,10 @@ public:
     // std::invalid_argument for another shape or non-finite values (the old readout stays).
     void set_readout(const LinearWeights& fc);
     void check_readout(const LinearWeights& fc) const;  // set_readout's checks alone
+    // Replaces the input normalisation (a user's input adapter), keeping the state. Throws
+    // std::invalid_argument for sizes other than input_size(), non-finite means or a std not > 0.
+    void set_input_normalisation(const Eigen::VectorXf& in_mean, const Eigen::VectorXf& in_std);
+    void check_input_normalisation(const Eigen::VectorXf& in_mean, const Eigen::VectorXf& in_std) const;
     // One frame: input_size() floats in, output_size() floats out. No allocation, never throws.
     void step(const float* in, float* out);
 

@@ -54,14 +54,14 @@ public:
         if (!stamp) {
             if (now_please) IB_INFO("body tracking: no adaptation at '%s' yet: the model's own readouts run", path_.c_str());
             if (!applied_) return false;
-            est.set_readouts(base_.pose, base_.root);
+            est.set_adapted_weights(base_.weights);
             applied_ = false;
             IB_INFO("body tracking: adaptation '%s' removed: back to the model's own readouts", path_.c_str());
             return true;
         }
         try {
             const Adaptation a = load_adaptation(path_, base_);
-            est.set_readouts(a.pose, a.root);
+            est.set_adapted_weights(a.weights);
             applied_ = true;
             IB_INFO("body tracking: adaptation '%s' applied (%s)", path_.c_str(), a.about_json.substr(0, 300).c_str());
             return true;

@@ -11,17 +11,30 @@
 
 namespace intentbody::cli {
 
+namespace {
+const char* method_of(AdaptFit f) {
+    switch (f) {
+        case AdaptFit::kInputs: return "input adapter (a gain and an offset per tracked axis)";
+        case AdaptFit::kReadouts: return "readouts refit (ridge towards the base)";
+        case AdaptFit::kBoth: break;
+    }
+    return "input adapter, then the readouts refit on it (ridge towards the base)";
+}
+}  // namespace
+
 AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const std::vector<DatasetClip>& session,
-                        const std::string& data, const std::string& out, const std::string& config) {
-    AdaptResult r = adapt_model(base, session, [](const Model& m, const std::vector<DatasetClip>& c) {
-        return evaluate(m, c).overall.mpjpe_cm;
-    });
+                        const std::string& data, const std::string& out, const std::string& config,
+                        const AdaptOptions& options) {
+    AdaptResult r = adapt_model(
+        base, session, [](const Model& m, const std::vector<DatasetClip>& c) { return evaluate(m, c).overall.mpjpe_cm; },
+        options);
     AdaptRun run;
     run.accepted = r.accepted;
     run.report = {{"model", model_path},
                   {"data", data},
                   {"date", utc_now()},
-                  {"method", "readouts refit (ridge towards the base)"},
+                  {"method", method_of(options.fit)},
+                  {"fit", adapt_fit_name(options.fit)},
                   {"pose_lambda", r.pose_lambda},
                   {"root_lambda", r.root_lambda},
                   {"fit_clips", r.fit_clips},
@@ -31,6 +44,11 @@ AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const 
                   {"base_check_mpjpe_cm", r.base_check_mpjpe_cm},
                   {"adapted_check_mpjpe_cm", r.adapted_check_mpjpe_cm},
                   {"seconds", r.seconds}};
+    if (!r.input_gain.empty()) {
+        run.report["input_gain"] = r.input_gain;
+        run.report["input_offset"] = r.input_offset;
+        run.report["input_fit_mse"] = {r.input_fit_mse_before, r.input_fit_mse_after};
+    }
     if (r.user_delay_s >= 0) run.report["user_delay_s"] = r.user_delay_s;
     if (r.accepted) {
         r.adaptation.about_json = run.report.dump();

@@ -8,6 +8,7 @@
 
 #include "estimator/model.h"
 #include "motion/dataset.h"
+#include "training/adapt.h"
 
 namespace intentbody::cli {
 
@@ -20,7 +21,8 @@ struct AdaptRun {
 // by the evaluator's MPJPE; writes `out` when accepted and sets "adaptation" in `config` (when
 // not empty) to its absolute path.
 AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const std::vector<DatasetClip>& session,
-                        const std::string& data, const std::string& out, const std::string& config);
+                        const std::string& data, const std::string& out, const std::string& config,
+                        const AdaptOptions& options = {});
 // The report as text lines (what `adapt` prints without --json).
 void print_adapt_run(const AdaptRun& run);
 

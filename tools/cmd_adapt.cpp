@@ -22,6 +22,7 @@ const cli::Spec kSpec{
         cli::text("--out", "USER.adapt.safetensors", "the adaptation (not written when it is refused)").needed(),
         cli::text("--config", "CONFIG.json",
                   "set \"adaptation\" in that layer config file to --out (created when missing; other keys kept)"),
+        cli::text("--fit", "inputs|readouts|both", "what is fit to the user (training/adapt.h); default both"),
         cli::flag("--json", "print the result as a JSON object"),
     },
     .about =
@@ -33,8 +34,11 @@ const cli::Spec kSpec{
 
 int run_adapt(const cli::Parsed& args) {
     const std::string model_path = args.text("--model"), data = args.text("--data");
-    const cli::AdaptRun run =
-        cli::adapt_and_save(model_path, load_model(model_path), load_clips(data), data, args.text("--out"), args.text("--config"));
+    AdaptOptions options;
+    if (const std::string fit = args.text("--fit"); !fit.empty() && !parse_adapt_fit(fit, &options.fit))
+        throw cli::UsageError("--fit: expected inputs, readouts or both, found '" + fit + "'");
+    const cli::AdaptRun run = cli::adapt_and_save(model_path, load_model(model_path), load_clips(data), data,
+                                                  args.text("--out"), args.text("--config"), options);
     if (args.flag("--json"))
         std::printf("%s\n", run.report.dump(2).c_str());
     else

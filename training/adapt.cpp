@@ -8,7 +8,9 @@
 
 #include "estimator/network.h"
 #include "motion/operator_sim.h"
+#include "estimator/features.h"
 #include "training/train_data.h"
+#include "training/train_lstm.h"
 #include "training/train_model.h"
 
 namespace intentbody {
@@ -134,7 +136,133 @@ double shift_by_user_delay(const Model& base, const std::vector<DatasetClip*>& c
     return best_delay;
 }
 
+// The input adapter's axes: the head's three rotation axes, then x, y, z of head, left hand and
+// right hand (features.h's layout: rotation [0, 3), positions [3, 12), velocities [12, 21),
+// accelerations [21, 30); dimensions past 30 are left alone).
+constexpr int kAdapterAxes = 12;
+int adapter_axis(int dim) {  // -1: not adapted
+    if (dim < 3) return dim;
+    if (dim < kPaperFeatureDims) return 3 + (dim - 3) % 9;
+    return -1;
+}
+bool has_offset(int dim) { return dim < 12; }  // rotations and positions; derivatives only scale
+
+// The pose network's input normalisation for gains g and offsets c: (g x + c - m) / s.
+void fold_adapter(const NetworkWeights& base, const Eigen::VectorXd& g, const Eigen::VectorXd& c, NetworkWeights* out) {
+    for (Eigen::Index i = 0; i < base.in_mean.size(); ++i) {
+        const int k = adapter_axis(int(i));
+        if (k < 0) continue;
+        const double off = has_offset(int(i)) ? c[k] : 0.0;
+        out->in_mean[i] = float((double(base.in_mean[i]) - off) / g[k]);
+        out->in_std[i] = float(double(base.in_std[i]) / g[k]);
+    }
+}
+
+// Fits the adapter (AdaptOptions) to the fit sequences: Adam on gains and offsets, the gradient
+// taken through the frozen pose network. In normalised units the adapter is x_n -> A x_n + B with
+// A = g and B = (c + (g - 1) m) / s, which is the first layer's input weights W diag(A) and bias
+// b + W B: the trainer's gradients of those give the adapter's by the chain rule.
+void fit_input_adapter(const NetworkWeights& base, const std::vector<const TrainingSequence*>& fit, const AdaptOptions& opt,
+                       AdaptResult* r, NetworkWeights* adapted) {
+    const int B = int(fit.size());
+    int T = 0;
+    for (const TrainingSequence* q : fit) T = std::max(T, int(q->features.cols()));
+    SequenceChunk chunk;
+    chunk.steps = T;
+    chunk.batch = B;
+    chunk.inputs = Eigen::MatrixXf::Zero(base.input_size(), Eigen::Index(T) * B);
+    chunk.targets = Eigen::MatrixXf::Zero(base.output_size(), Eigen::Index(T) * B);
+    chunk.reset.assign(size_t(T) * size_t(B), 0);
+    chunk.weight = Eigen::VectorXf::Zero(Eigen::Index(T) * B);
+    for (int b = 0; b < B; ++b) {
+        const TrainingSequence& q = *fit[size_t(b)];
+        for (Eigen::Index t = 0; t < Eigen::Index(T); ++t) {
+            const Eigen::Index col = t * B + b, src = std::min<Eigen::Index>(t, q.features.cols() - 1);
+            chunk.inputs.col(col) = q.features.col(src);  // past its end a clip holds its last frame, unweighted
+            chunk.targets.col(col) = q.pose.col(src);
+            chunk.weight[col] = t >= opt.warmup_frames && t < q.features.cols() ? 1.f : 0.f;
+        }
+        chunk.reset[size_t(b)] = 1;
+    }
+    NetworkWeights probe = base;
+    LstmTrainer trainer(probe, AdamOptions{}, opt.threads);
+    const MatrixRM& W = base.lstm.front().w_ih;
+    const Eigen::VectorXf b_ih = base.lstm.front().b_ih;
+    const Eigen::Index D = W.cols();
+    Eigen::VectorXd g = Eigen::VectorXd::Ones(kAdapterAxes), c = Eigen::VectorXd::Zero(kAdapterAxes);
+    constexpr double kOffsetScale = 0.1;  // m (or rad): an offset of this size is pulled as hard as a gain of 2
+    Eigen::VectorXd m1 = Eigen::VectorXd::Zero(2 * kAdapterAxes), m2 = m1;
+    NetworkWeights grad = zeros_like(base);
+    Eigen::VectorXf A(D), Bn(D);
+    const auto set_probe = [&] {
+        for (Eigen::Index i = 0; i < D; ++i) {
+            const int k = adapter_axis(int(i));
+            const double m = base.in_mean[i], sd = base.in_std[i];
+            A[i] = k < 0 ? 1.f : float(g[k]);
+            Bn[i] = k < 0 ? 0.f : float(((has_offset(int(i)) ? c[k] : 0.0) + (g[k] - 1.0) * m) / sd);
+        }
+        probe.lstm.front().w_ih = W * A.asDiagonal();
+        probe.lstm.front().b_ih = b_ih + W * Bn;
+    };
+    const double beta1 = 0.9, beta2 = 0.999;
+    for (int it = 0; it <= opt.input_iterations; ++it) {
+        set_probe();
+        StreamState state = zero_state(probe, B);
+        const bool last = it == opt.input_iterations;
+        const double mse = trainer.loss_and_gradient(chunk, state, last ? nullptr : &grad);
+        if (it == 0) r->input_fit_mse_before = mse;
+        if (last) {
+            r->input_fit_mse_after = mse;
+            break;
+        }
+        const MatrixRM& gw = grad.lstm.front().w_ih;
+        const Eigen::VectorXf dA = (gw.cwiseProduct(W)).colwise().sum().transpose();
+        const Eigen::VectorXf dB = W.transpose() * grad.lstm.front().b_ih;
+        Eigen::VectorXd d = Eigen::VectorXd::Zero(2 * kAdapterAxes);
+        for (Eigen::Index i = 0; i < D; ++i) {
+            const int k = adapter_axis(int(i));
+            if (k < 0) continue;
+            const double sd = base.in_std[i];
+            d[k] += double(dA[i]) + double(dB[i]) * base.in_mean[i] / sd;
+            if (has_offset(int(i))) d[kAdapterAxes + k] += double(dB[i]) / sd;
+        }
+        for (int k = 0; k < kAdapterAxes; ++k) {
+            d[k] += 2.0 * opt.input_pull * (g[k] - 1.0);
+            d[kAdapterAxes + k] += 2.0 * opt.input_pull * c[k] / (kOffsetScale * kOffsetScale);
+        }
+        for (int j = 0; j < 2 * kAdapterAxes; ++j) {
+            m1[j] = beta1 * m1[j] + (1 - beta1) * d[j];
+            m2[j] = beta2 * m2[j] + (1 - beta2) * d[j] * d[j];
+            const double step = opt.input_learning_rate * (m1[j] / (1 - std::pow(beta1, it + 1))) /
+                                (std::sqrt(m2[j] / (1 - std::pow(beta2, it + 1))) + 1e-8);
+            // Offsets move in units of kOffsetScale per unit of the gain's step.
+            if (j < kAdapterAxes)
+                g[j] = std::clamp(g[j] - step, 0.25, 4.0);
+            else
+                c[j - kAdapterAxes] -= step * kOffsetScale;
+        }
+    }
+    fold_adapter(base, g, c, adapted);
+    r->input_gain.assign(g.data(), g.data() + g.size());
+    r->input_offset.assign(c.data(), c.data() + c.size());
+}
+
 }  // namespace
+
+const char* adapt_fit_name(AdaptFit f) {
+    switch (f) {
+        case AdaptFit::kInputs: return "inputs";
+        case AdaptFit::kReadouts: return "readouts";
+        case AdaptFit::kBoth: break;
+    }
+    return "both";
+}
+
+bool parse_adapt_fit(const std::string& s, AdaptFit* out) {
+    for (AdaptFit f : {AdaptFit::kInputs, AdaptFit::kReadouts, AdaptFit::kBoth})
+        if (s == adapt_fit_name(f)) return *out = f, true;
+    return false;
+}
 
 AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given, const ModelScore& score,
                         const AdaptOptions& opt) {
@@ -163,31 +291,36 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given
         if (is_check.back()) check_clips.push_back(session[i]);
     }
     r.model = base;
-    // Pose readout on the base pose LSTM's hidden states, fit to the fit clips only.
-    std::vector<Eigen::MatrixXf> pz;  // every clip's pose hidden states
-    std::vector<Frames> pose_fit, root_fit;
-    for (size_t i = 0; i < seqs.size(); ++i) {
-        pz.push_back(hidden_states(base.pose, seqs[i].features));
-        if (!is_check[i]) pose_fit.push_back(clip_frames(pz.back(), seqs[i].pose, base.pose, opt.warmup_frames));
-    }
-    const Eigen::MatrixXd pose_w = fit_readout(readout(base.pose.fc), pose_fit, opt.lambdas, &r.pose_lambda);
-    set_readout(pose_w, &r.model.pose.fc);
-    // Root readout on the root LSTM's hidden states over the adapted pose outputs, as the estimator feeds it.
+    std::vector<const TrainingSequence*> fit;
     for (size_t i = 0; i < seqs.size(); ++i)
-        if (!is_check[i])
-            root_fit.push_back(clip_frames(hidden_states(base.root, outputs(pose_w, pz[i], base.pose)), seqs[i].root,
-                                           base.root, opt.warmup_frames));
-    set_readout(fit_readout(readout(base.root.fc), root_fit, opt.lambdas, &r.root_lambda), &r.model.root.fc);
-    r.fit_clips = int(pose_fit.size());
+        if (!is_check[i]) fit.push_back(&seqs[i]);
+    if (opt.fit != AdaptFit::kReadouts) fit_input_adapter(base.pose, fit, opt, &r, &r.model.pose);
+    if (opt.fit != AdaptFit::kInputs) {
+        // Pose readout on the (adapted) pose LSTM's hidden states, fit to the fit clips only.
+        std::vector<Eigen::MatrixXf> pz;  // every clip's pose hidden states
+        std::vector<Frames> pose_fit, root_fit;
+        for (size_t i = 0; i < seqs.size(); ++i) {
+            pz.push_back(hidden_states(r.model.pose, seqs[i].features));
+            if (!is_check[i]) pose_fit.push_back(clip_frames(pz.back(), seqs[i].pose, base.pose, opt.warmup_frames));
+        }
+        const Eigen::MatrixXd pose_w = fit_readout(readout(base.pose.fc), pose_fit, opt.lambdas, &r.pose_lambda);
+        set_readout(pose_w, &r.model.pose.fc);
+        // Root readout on the root LSTM's hidden states over the adapted pose outputs, as the estimator feeds it.
+        for (size_t i = 0; i < seqs.size(); ++i)
+            if (!is_check[i])
+                root_fit.push_back(clip_frames(hidden_states(base.root, outputs(pose_w, pz[i], base.pose)), seqs[i].root,
+                                               base.root, opt.warmup_frames));
+        set_readout(fit_readout(readout(base.root.fc), root_fit, opt.lambdas, &r.root_lambda), &r.model.root.fc);
+    }
+    r.fit_clips = int(fit.size());
     r.check_clips = int(check_clips.size());
-    for (const Frames& f : pose_fit) r.fit_frames += f.z.cols();
+    for (const TrainingSequence* q : fit) r.fit_frames += std::max<Eigen::Index>(0, q->features.cols() - opt.warmup_frames);
     for (size_t i = 0; i < seqs.size(); ++i)
         if (is_check[i]) r.check_frames += seqs[i].features.cols();
     // Refused unless the check clips, run as the layer runs them, come out better.
     r.base_check_mpjpe_cm = score(base, check_clips);
     r.adapted_check_mpjpe_cm = score(r.model, check_clips);
-    r.adaptation.pose = r.model.pose.fc;
-    r.adaptation.root = r.model.root.fc;
+    r.adaptation.weights = adapted_weights(r.model);
     r.adaptation.base_fingerprint = model_fingerprint(base);
     r.accepted = r.adapted_check_mpjpe_cm < r.base_check_mpjpe_cm;
     if (!r.accepted) r.model = base;

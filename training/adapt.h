@@ -23,7 +23,26 @@
 
 namespace intentbody {
 
+// What adapt_model fits: the input adapter (the pose network's input normalisation), the two
+// readouts, or the adapter first and then the readouts on top of it.
+enum class AdaptFit { kInputs, kReadouts, kBoth };
+const char* adapt_fit_name(AdaptFit f);                  // "inputs" | "readouts" | "both"
+bool parse_adapt_fit(const std::string& s, AdaptFit* out);
+
 struct AdaptOptions {
+    AdaptFit fit = AdaptFit::kBoth;
+    // The input adapter: per tracked axis (the head's three rotation axes; x, y, z of the head and
+    // of each hand) a gain g and an offset c in the input's own units, x -> g x + c on the rotation
+    // or position and g v, g a on its velocity and acceleration: how far this user leans, reaches
+    // and turns, and where they sit, mapped onto what the network knows. It folds into the pose
+    // network's input normalisation (in_mean' = (in_mean - c) / g, in_std' = in_std / g), so the
+    // layer runs it at no cost. Fit by Adam on the pose network's MSE through the frozen network
+    // (backpropagation through time), with a pull of `input_pull` x ((g - 1)^2 + (c / 0.1 m)^2)
+    // per axis towards no change; g is kept in [0.25, 4].
+    int input_iterations = 150;
+    float input_learning_rate = 0.02f;
+    float input_pull = 0.01f;
+    int threads = 2;
     double check_fraction = 0.25;  // of the clips (at least one clip each side)
     std::vector<double> lambdas = {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0};
     int warmup_frames = 8;  // frames after each clip's start left out of the fit (state still forming)
@@ -32,10 +51,12 @@ struct AdaptOptions {
 };
 
 struct AdaptResult {
-    Adaptation adaptation;  // the refit readouts, for save_adaptation (about_json left "{}")
+    Adaptation adaptation;  // the adapted weights, for save_adaptation (about_json left "{}")
     Model model;            // the base with them applied (the base itself when refused)
     bool accepted = false;  // false: the adaptation did not lower the check clips' score
-    double pose_lambda = 0, root_lambda = 0;
+    double pose_lambda = 0, root_lambda = 0;  // 0 when the readouts were not refit
+    std::vector<float> input_gain, input_offset;  // per axis (head rotation x, y, z; head, left, right x, y, z); empty when not fit
+    double input_fit_mse_before = 0, input_fit_mse_after = 0;  // the pose network's MSE on the fit clips
     double base_check_mpjpe_cm = 0, adapted_check_mpjpe_cm = 0;  // the score of the check clips
     int fit_clips = 0, check_clips = 0;
     long long fit_frames = 0, check_frames = 0;

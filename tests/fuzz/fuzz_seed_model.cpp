@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(dir);
     const intentbody::Model model = fuzz_seeds::tiny_model();
     intentbody::Adaptation a;
-    a.pose = model.pose.fc;
-    a.root = model.root.fc;
-    a.pose.bias.array() += 0.125f;
+    a.weights = intentbody::adapted_weights(model);
+    a.weights.pose.bias.array() += 0.125f;
+    a.weights.pose_in_std *= 1.25f;
     a.base_fingerprint = intentbody::model_fingerprint(model);
     a.about_json = R"({"seed":"fuzz"})";
     intentbody::save_adaptation(dir + "/tiny.adapt.safetensors", a);

@@ -505,10 +505,9 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
 
     // The adaptation: every joint rotation fixed at the model's output mean (readout weights 0).
     Adaptation a;
-    a.pose = base.pose.fc;
-    a.root = base.root.fc;
-    a.pose.weight.setZero();
-    a.pose.bias.setZero();
+    a.weights = adapted_weights(base);
+    a.weights.pose.weight.setZero();
+    a.weights.pose.bias.setZero();
     a.base_fingerprint = model_fingerprint(base);
     save_adaptation(path, a);
     run_for(0.3);

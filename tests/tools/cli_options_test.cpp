@@ -112,6 +112,8 @@ TEST(CliOptions, ExtraWordsRepeatsAndFlagValuesAreRefused) {
     expect_usage_error(with({"--smoothing", "0", "--smoothing", "1"}), "--smoothing is given twice");
     expect_usage_error(with({"--json=yes"}), "--json takes no value");
     expect_usage_error(with({"--smoothing="}), "--smoothing: expected a value after it");
+    expect_usage_error({"adapt", "--model", "m.safetensors", "--data", "d", "--out", "a.safetensors", "--fit", "all"},
+                       "--fit: expected inputs, readouts or both, found 'all'");
     expect_usage_error({"bvh", "info"}, "expected FILE.bvh");
     expect_usage_error({"bvh", "info", "a.bvh", "b.bvh"}, "unexpected argument 'b.bvh'");
     const auto missing = run_cli({"eval", "--data", "d"});  // the usage, then what is missing

@@ -1,5 +1,6 @@
 // Adapting the shipped seated model to one operator it never saw (training/adapt.h): a short
-// session of theirs makes the clips it was not fit on better, on a model that loads; a session
+// session of theirs makes the clips it was not fit on better, on a model that loads, with the
+// input adapter alone too (the network itself untouched); a session
 // whose pairs are wrong (each recording paired with another motion) makes them worse and is refused;
 // a person's own session is fit on their own clock (their reaction delay found).
 #include <gtest/gtest.h>
@@ -42,10 +43,14 @@ TEST(Adapt, AWideOperatorsSessionMakesTheirOtherClipsBetter) {
     EXPECT_EQ(r.check_clips, 2);  // clips 4 and 8 (every 4th)
     EXPECT_EQ(r.fit_clips, 9);
     EXPECT_LT(r.adapted_check_mpjpe_cm, 0.9 * r.base_check_mpjpe_cm);
-    EXPECT_LT(r.seconds, 20.0);
-    // The readouts changed, nothing else; the adapted model saves and loads.
-    EXPECT_FALSE(r.adaptation.pose.weight.isApprox(shipped_seated().pose.fc.weight));
+    EXPECT_LT(r.seconds, 60.0);  // issue 14: at most 60 s on two cores
+    std::printf("W2's check clips %.2f -> %.2f cm, adapted in %.1f s\n", r.base_check_mpjpe_cm, r.adapted_check_mpjpe_cm, r.seconds);
+    // The input normalisation and the readouts changed, nothing else; the adapted model saves and loads.
+    EXPECT_FALSE(r.adaptation.weights.pose.weight.isApprox(shipped_seated().pose.fc.weight));
+    EXPECT_FALSE(r.adaptation.weights.pose_in_std.isApprox(shipped_seated().pose.in_std));
     EXPECT_EQ(r.model.pose.lstm[0].w_hh, shipped_seated().pose.lstm[0].w_hh);
+    EXPECT_EQ(r.model.pose.lstm[0].w_ih, shipped_seated().pose.lstm[0].w_ih);
+    EXPECT_EQ(r.model.root.in_std, shipped_seated().root.in_std);
     EXPECT_EQ(r.adaptation.base_fingerprint, model_fingerprint(shipped_seated()));
     EXPECT_NO_THROW(parse_model(serialize_model(r.model), "adapted"));
     // Another session of the same operator (other clips of every class), on the model's clock:
@@ -54,6 +59,30 @@ TEST(Adapt, AWideOperatorsSessionMakesTheirOtherClipsBetter) {
     auto other = session("W2", 12);
     for (DatasetClip& c : other) ASSERT_TRUE(put_on_operator_clock(&c));
     EXPECT_LT(evaluate(r.model, other).overall.mpjpe_cm, evaluate(shipped_seated(), other).overall.mpjpe_cm);
+}
+
+// The input adapter alone (a gain and an offset per tracked axis): W2 is a short user with small
+// gestures (arm gain 0.43, docs/operator-model.md), so the fit gains are above 1 for the hands.
+TEST(Adapt, TheInputAdapterAloneMapsAWideOperatorOntoWhatTheNetworkKnows) {
+    AdaptOptions o;
+    o.fit = AdaptFit::kInputs;
+    const AdaptResult r = adapt_model(shipped_seated(), session("W2", 11), mpjpe, o);
+    std::printf("W2, the input adapter alone: pose MSE on the fit clips %.3f -> %.3f, check clips %.2f -> %.2f cm\n",
+                r.input_fit_mse_before, r.input_fit_mse_after, r.base_check_mpjpe_cm, r.adapted_check_mpjpe_cm);
+    ASSERT_TRUE(r.accepted);
+    EXPECT_LT(r.adapted_check_mpjpe_cm, 0.7 * r.base_check_mpjpe_cm);
+    EXPECT_LT(r.input_fit_mse_after, 0.5 * r.input_fit_mse_before);
+    ASSERT_EQ(r.input_gain.size(), 12u);
+    ASSERT_EQ(r.input_offset.size(), 12u);
+    double hands = 0;
+    for (int k = 6; k < 12; ++k) hands += r.input_gain[size_t(k)] / 6.0;  // x, y, z of both hands
+    EXPECT_GT(hands, 1.05);
+    for (float g : r.input_gain) EXPECT_TRUE(g >= 0.25f && g <= 4.f) << g;
+    // Only the pose network's input normalisation changed.
+    EXPECT_EQ(r.model.pose.fc.weight, shipped_seated().pose.fc.weight);
+    EXPECT_EQ(r.model.root.fc.weight, shipped_seated().root.fc.weight);
+    EXPECT_EQ(r.model.pose.lstm[0].w_ih, shipped_seated().pose.lstm[0].w_ih);
+    EXPECT_FALSE(r.model.pose.in_mean.isApprox(shipped_seated().pose.in_mean));
 }
 
 TEST(Adapt, ASessionThatMakesThingsWorseIsRefused) {
@@ -65,7 +94,9 @@ TEST(Adapt, ASessionThatMakesThingsWorseIsRefused) {
     const MotionClip first = clips[fit.front()].target;
     for (size_t k = 0; k + 1 < fit.size(); ++k) clips[fit[k]].target = clips[fit[k + 1]].target;
     clips[fit.back()].target = first;
-    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
+    AdaptOptions o;
+    o.fit = AdaptFit::kReadouts;  // the refusal is the same for any fit; the readouts are the quickest
+    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe, o);
     EXPECT_FALSE(r.accepted) << r.base_check_mpjpe_cm << " -> " << r.adapted_check_mpjpe_cm;
     EXPECT_GE(r.adapted_check_mpjpe_cm, r.base_check_mpjpe_cm);
     EXPECT_EQ(r.model.pose.fc.weight, shipped_seated().pose.fc.weight);  // the base, untouched
@@ -93,10 +124,12 @@ TEST(Adapt, APersonsSessionIsFitOnTheirOwnClock) {
         c.operator_id = "me";  // nobody operator_sim knows
         c.input = simulate_operator(c.target, person, OperatorMode::kSeated, SimOptions{});
     }
-    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe);
+    AdaptOptions o;
+    o.fit = AdaptFit::kReadouts;  // the delay is searched before any fit
+    const AdaptResult r = adapt_model(shipped_seated(), clips, mpjpe, o);
     std::printf("the person's reaction delay: 0.40 s, found %.2f s; check clips %.2f -> %.2f cm\n", r.user_delay_s,
                 r.base_check_mpjpe_cm, r.adapted_check_mpjpe_cm);
     EXPECT_NEAR(r.user_delay_s, 0.4, 0.1);
     // Simulated operators' clips carry their clock: nothing is searched.
-    EXPECT_EQ(adapt_model(shipped_seated(), session("W2", 11), mpjpe).user_delay_s, -1);
+    EXPECT_EQ(adapt_model(shipped_seated(), session("W2", 11), mpjpe, o).user_delay_s, -1);
 }
