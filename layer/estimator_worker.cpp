@@ -41,7 +41,7 @@ class AdaptationWatch {
 public:
     AdaptationWatch(std::string path, const Model& base, double poll_s)
         : path_(std::move(path)), base_(base), poll_s_(poll_s) {}
-    // Applies a new, changed or removed file to `est`; true when its readouts changed. Checks the
+    // Applies a new, changed or removed file to `est`; true when its weights changed. Checks the
     // file at most every poll_s unless `now_please`. Never throws (a bad file is logged once).
     bool poll(Estimator& est, bool now_please) {
         if (path_.empty()) return false;
@@ -52,11 +52,11 @@ public:
         if (stamp == seen_ && !now_please) return false;
         seen_ = stamp;
         if (!stamp) {
-            if (now_please) IB_INFO("body tracking: no adaptation at '%s' yet: the model's own readouts run", path_.c_str());
+            if (now_please) IB_INFO("body tracking: no adaptation at '%s' yet: the model's own weights run", path_.c_str());
             if (!applied_) return false;
             est.set_adapted_weights(base_.weights);
             applied_ = false;
-            IB_INFO("body tracking: adaptation '%s' removed: back to the model's own readouts", path_.c_str());
+            IB_INFO("body tracking: adaptation '%s' removed: back to the model's own weights", path_.c_str());
             return true;
         }
         try {
@@ -66,7 +66,7 @@ public:
             IB_INFO("body tracking: adaptation '%s' applied (%s)", path_.c_str(), a.about_json.substr(0, 300).c_str());
             return true;
         } catch (const std::exception& e) {
-            IB_ERROR("body tracking: adaptation not applied, %s: %s", applied_ ? "the previous one stays" : "the model's own readouts run",
+            IB_ERROR("body tracking: adaptation not applied, %s: %s", applied_ ? "the previous one stays" : "the model's own weights run",
                      e.what());
         }
         return false;

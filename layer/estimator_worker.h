@@ -46,7 +46,7 @@ struct WorkerOptions {
     std::function<Model()> model_source, standing_model_source;
     // A user's adaptation of the model (config "adaptation", model_file.h); "" = none. Watched while
     // the worker runs: a new or changed file is applied within adaptation_poll_s without a restart
-    // of the body, a removed one puts the model's own readouts back, a bad one is logged and ignored.
+    // of the body, a removed one puts the model's own weights back, a bad one is logged and ignored.
     std::string adaptation_path;
     double adaptation_poll_s = 1.0;
     // The live view (layer/live_view.h): 0 = off, else every published body is also sent to
@@ -100,7 +100,7 @@ public:
     }
 
     uint64_t frames_published() const { return frames_.load(std::memory_order_relaxed); }
-    // How many times the readouts changed (an adaptation applied or removed) since the model loaded.
+    // How many times the adapted weights changed (an adaptation applied or removed) since the model loaded.
     uint64_t adaptation_changes() const { return adaptation_changes_.load(std::memory_order_relaxed); }
     uint64_t samples_skipped() const { return skipped_.load(std::memory_order_relaxed); }
     // Blocks until the worker has consumed every sample pushed so far (or timeout); for tests/tools.

@@ -1,7 +1,7 @@
 // intentbody adapt --model BASE.safetensors --data SESSION --out USER.adapt.safetensors
-//                  [--config CONFIG.json] [--json]
-// Adapts a model to one user from a session of their own data (training/adapt.h): the readouts
-// refit on part of the session, checked on the rest, refused when they make it worse. The result
+//                  [--config CONFIG.json] [--fit inputs|readouts|both] [--json]
+// Adapts a model to one user from a session of their own data (training/adapt.h): an input adapter
+// and the readouts fit on part of the session, checked on the rest, refused when they make it worse. The result
 // is an adaptation file beside the base model (model_file.h); --config points the layer at it.
 #include <cstdio>
 
@@ -26,10 +26,12 @@ const cli::Spec kSpec{
         cli::flag("--json", "print the result as a JSON object"),
     },
     .about =
-        "  Refits the model's two readouts to one user's session (training/adapt.h) and writes them to an\n"
-        "  adaptation file that the layer loads beside the model (config key \"adaptation\"; a running app\n"
-        "  picks up a new one within a second). A quarter of the session's clips is kept back to check: an\n"
-        "  adaptation that does not lower their MPJPE is refused (exit code 3, nothing written).\n",
+        "  Fits the model to one user's session (training/adapt.h): an input adapter (a gain and an offset\n"
+        "  per tracked axis, how far they lean, reach and turn), then the two readouts on it. Writes the\n"
+        "  result to an adaptation file that the layer loads beside the model (config key \"adaptation\"; a\n"
+        "  running app picks up a new one within a second). A quarter of the session's clips is kept back\n"
+        "  to check: it chooses between the adapter alone and with the readouts, and an adaptation that\n"
+        "  does not lower their MPJPE is refused (exit code 3, nothing written).\n",
 };
 
 int run_adapt(const cli::Parsed& args) {

@@ -58,8 +58,9 @@ const cli::Spec kSpec{
         "  \"live_view\": true in the layer config, open the printed page on the desktop, start your app and\n"
         "  sit as you will use it. Each motion is shown after a countdown: do it as you would express it\n"
         "  seated, while the avatar does it. Your headset and controllers are recorded from the layer's\n"
-        "  live stream (kept in --session); the model's readouts are then refit to you and checked on a\n"
-        "  quarter of the session they were not fit on (refused, exit code 3, when that is worse).\n",
+        "  live stream (kept in --session); the model is then fit to you as `intentbody adapt` does (an\n"
+        "  input adapter, then the readouts) and checked on a quarter of the session it was not fit on\n"
+        "  (refused, exit code 3, when that is worse).\n",
     .forms = {"calibrate --recording REC.csv [--config CONFIG.json] [--json]",
               "calibrate --guide --model M.safetensors --out USER.adapt.safetensors [--config CONFIG.json]\n"
               "           [--session DIR] [--motions A,B,...] [--repeats N] [--countdown S] [--lead-in S] [--wait S]\n"

@@ -295,6 +295,8 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given
     for (size_t i = 0; i < seqs.size(); ++i)
         if (!is_check[i]) fit.push_back(&seqs[i]);
     if (opt.fit != AdaptFit::kReadouts) fit_input_adapter(base.pose, fit, opt, &r, &r.model.pose);
+    Model inputs_only;  // kBoth: the adapter alone, the other candidate
+    if (opt.fit == AdaptFit::kBoth) inputs_only = r.model;
     if (opt.fit != AdaptFit::kInputs) {
         // Pose readout on the (adapted) pose LSTM's hidden states, fit to the fit clips only.
         std::vector<Eigen::MatrixXf> pz;  // every clip's pose hidden states
@@ -320,6 +322,16 @@ AdaptResult adapt_model(const Model& base, const std::vector<DatasetClip>& given
     // Refused unless the check clips, run as the layer runs them, come out better.
     r.base_check_mpjpe_cm = score(base, check_clips);
     r.adapted_check_mpjpe_cm = score(r.model, check_clips);
+    r.fitted = opt.fit;
+    if (opt.fit == AdaptFit::kBoth) {
+        // The readouts refit on top of the adapter is kept only when the check clips say it helps.
+        if (const double s = score(inputs_only, check_clips); s <= r.adapted_check_mpjpe_cm) {
+            r.model = std::move(inputs_only);
+            r.adapted_check_mpjpe_cm = s;
+            r.fitted = AdaptFit::kInputs;
+            r.pose_lambda = r.root_lambda = 0;
+        }
+    }
     r.adaptation.weights = adapted_weights(r.model);
     r.adaptation.base_fingerprint = model_fingerprint(base);
     r.accepted = r.adapted_check_mpjpe_cm < r.base_check_mpjpe_cm;

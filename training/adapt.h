@@ -1,17 +1,22 @@
 // Adapting a trained model to one user from a short session of their own data (the published
 // method's remedy for users the model never saw): the user's recorded expression of target motions
 // they watched, paired with those targets (a dataset, as `intentbody synth` or a guided session
-// writes it). Only the two readouts change (each network's output Linear, fc); the LSTMs stay as
-// trained. The readouts are refit in closed form, a ridge regression pulled towards the base
-// weights:
-//   W = argmin |W Z - Y|^2 + lambda N |W - W0|^2
-// with Z the base LSTM's hidden states (plus a constant 1 for the bias) over the session's frames,
-// Y the targets in the network's normalised output units and N the frames. The pose readout comes
-// first; the root readout is then fit on the root LSTM run over the adapted pose outputs, as the
-// estimator feeds it. lambda is chosen per readout by 4-fold cross-validation over the fit clips
-// (held-back clips predicted best). `check_fraction` of the session's clips are never fit: the
-// adaptation is refused when it does not lower their score (the caller's: the tools pass the
-// evaluator's MPJPE, evaluation/eval.h, the model run as the layer runs it).
+// writes it). The LSTMs stay as trained; what changes (model.h AdaptedWeights) is
+// - the input adapter (AdaptOptions): a gain and an offset per tracked axis that map how far this
+//   user leans, reaches and turns onto what the network knows, folded into the pose network's
+//   input normalisation and fit by gradient descent through the frozen pose network; then
+// - the two readouts (each network's output Linear, fc), refit in closed form on the adapted
+//   network's hidden states, a ridge regression pulled towards the base weights:
+//     W = argmin |W Z - Y|^2 + lambda N |W - W0|^2
+//   with Z the LSTM's hidden states (plus a constant 1 for the bias) over the session's frames,
+//   Y the targets in the network's normalised output units and N the frames. The pose readout
+//   comes first; the root readout is then fit on the root LSTM run over the adapted pose outputs,
+//   as the estimator feeds it. lambda is chosen per readout by 4-fold cross-validation over the
+//   fit clips (held-back clips predicted best).
+// `check_fraction` of the session's clips are never fit: they choose between the adapter alone and
+// the adapter with the readouts, and the adaptation is refused when it does not lower their score
+// (the caller's: the tools pass the evaluator's MPJPE, evaluation/eval.h, the model run as the
+// layer runs it).
 #pragma once
 #include <functional>
 #include <string>
@@ -54,6 +59,9 @@ struct AdaptResult {
     Adaptation adaptation;  // the adapted weights, for save_adaptation (about_json left "{}")
     Model model;            // the base with them applied (the base itself when refused)
     bool accepted = false;  // false: the adaptation did not lower the check clips' score
+    // What the adaptation holds: AdaptOptions::fit, but kBoth gives kInputs when the readouts
+    // refit on top of the adapter scores no better on the check clips than the adapter alone.
+    AdaptFit fitted = AdaptFit::kBoth;
     double pose_lambda = 0, root_lambda = 0;  // 0 when the readouts were not refit
     std::vector<float> input_gain, input_offset;  // per axis (head rotation x, y, z; head, left, right x, y, z); empty when not fit
     double input_fit_mse_before = 0, input_fit_mse_after = 0;  // the pose network's MSE on the fit clips

@@ -539,7 +539,7 @@ TEST(EstimatorWorker, PicksUpAnAdaptationWhileRunning) {
     run_for(0.3);
     EXPECT_EQ(w.adaptation_changes(), 1u);
     EXPECT_EQ(w.status(), EstimatorWorker::Status::kActive);
-    // Removed: back to the model's own readouts.
+    // Removed: back to the model's own weights.
     std::filesystem::remove(path);
     for (int i = 0; i < 20 && w.adaptation_changes() < 2; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(30));
