@@ -58,7 +58,7 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       pose_out_(size_t(pose_net_.output_size())),
       root_out_(size_t(kRootDims)),
       fit_(skeleton_),
-      smoother_(options.smoothing),
+      smoother_(smoothing_for(options)),
       height_(model_.skeleton) {
     foot_plant_.configure(skeleton_, fit_);
     if (!opt_.seated && opt_.still_body > 0.f) {

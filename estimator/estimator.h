@@ -26,6 +26,12 @@ namespace intentbody {
 // The user height the layer assumes until one is configured or measured (layer/config.h).
 inline constexpr float kDefaultUserHeightM = 1.70f;
 
+// Output smoothing by mode (EstimatorOptions::smoothing = kModeSmoothing, the default): the seated
+// intent body is smoothed more than the standing one, whose hands are on the controllers and whose
+// head is on the headset (docs/results.md, "Seated smoothing").
+inline constexpr float kModeSmoothing = -1.f;
+inline constexpr float kSeatedSmoothing = 0.65f, kStandingSmoothing = 0.5f;
+
 struct EstimatorOptions {
     float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion
     // The height of the person whose head and hands are tracked, for a model with input_scale
@@ -48,7 +54,9 @@ struct EstimatorOptions {
     float head_follow_s = 0.f;
     bool head_follow_vertical = true;
     bool hands_follow_controllers = true;
-    float smoothing = 0.5f;  // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1
+    // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1; kModeSmoothing:
+    // the mode's own (smoothing_for below).
+    float smoothing = kModeSmoothing;
     bool foot_lock = true;   // feet on the floor stay where they touched it (body_fit.h FootLock)
     // Standing direct only (ignored when seated): while the user stands still, a foot on the floor
     // is pinned where it is whatever the network's legs do, and steps only when the pelvis moves
@@ -66,6 +74,11 @@ struct EstimatorOptions {
     KernelLevel kernels = KernelLevel::kAuto;
     ResamplerOptions resampler;
 };
+
+// The smoothing an estimator with these options runs: EstimatorOptions::smoothing, or the mode's own.
+inline float smoothing_for(const EstimatorOptions& o) {
+    return o.smoothing >= 0.f ? o.smoothing : (o.seated ? kSeatedSmoothing : kStandingSmoothing);
+}
 
 class Estimator {
 public:

@@ -142,8 +142,19 @@ const Key kKeys[] = {
              r.bad("kernels", "one of the strings \"auto\", \"generic\", \"avx2\", \"avx512\", \"avx512-vnni\"", v);
      },
      [](const Config& c) { return std::string(kernel_name(c.estimator.kernels)); }},
-    {"smoothing", [](const Reader& r, const json& v, Config* c) { r.number("smoothing", v, 0.0, 1.0, &c->estimator.smoothing); },
-     [](const Config& c) { return num(c.estimator.smoothing); }},
+    {"smoothing",
+     [](const Reader& r, const json& v, Config* c) {
+         if (v == "auto")
+             c->estimator.smoothing = kModeSmoothing;
+         else if (v.is_number() && v.get<double>() >= 0.0 && v.get<double>() <= 1.0)
+             c->estimator.smoothing = float(v.get<double>());
+         else
+             r.bad("smoothing", "a number in [0, 1] or \"auto\"", v);
+     },
+     [](const Config& c) {
+         return c.estimator.smoothing >= 0.f ? num(c.estimator.smoothing)
+                                             : "auto (" + num(kSeatedSmoothing) + " seated, " + num(kStandingSmoothing) + " standing)";
+     }},
     {"foot_lock", [](const Reader& r, const json& v, Config* c) { r.boolean("foot_lock", v, &c->estimator.foot_lock); },
      [](const Config& c) { return yes(c.estimator.foot_lock); }},
     {"still_feet", [](const Reader& r, const json& v, Config* c) { r.boolean("still_feet", v, &c->estimator.still_feet); },

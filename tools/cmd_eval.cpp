@@ -37,7 +37,10 @@ const cli::Spec kSpec{
         cli::flag("--json", "print the report as JSON"),
         cli::choice("--baseline", {"mean", "ik"},
                     "mean: the mean pose (the networks' outputs zeroed) with the same head and hand fitting; ik: the IK peer"),
-        cli::number("--smoothing", "S", 0, 1, "One-Euro smoothing of the output body, 0 = off").fallback(kLayerDefaults.smoothing),
+        cli::text("--smoothing", "auto|S",
+                  "One-Euro smoothing of the output body, 0 = off, up to 1; auto: the mode's own, as the layer's\n"
+                  "default (0.65 seated intent, 0.5 standing direct)")
+            .fallback("auto"),
         cli::number("--head-follow", "SECONDS", 0, 1e6, "time constant of the body following the head, 0 = at once")
             .fallback(kLayerDefaults.head_follow_s),
         cli::flag("--head-follow-horizontal", "the body follows the head horizontally only"),
@@ -97,7 +100,7 @@ int run_eval(const cli::Parsed& args) {
     const std::string model_path = args.text("--model"), data = args.text("--data");
     EvalOptions eo;
     EstimatorOptions& est = eo.estimator;
-    est.smoothing = float(args.number("--smoothing"));
+    if (const std::string sm = args.text("--smoothing"); sm != "auto") est.smoothing = float(cli::parse_number(sm, "--smoothing", 0.0, 1.0));
     est.head_follow_s = float(args.number("--head-follow"));
     if (args.flag("--head-follow-horizontal")) est.head_follow_vertical = false;
     if (args.flag("--no-hand-ik")) est.hands_follow_controllers = false;
@@ -128,10 +131,12 @@ int run_eval(const cli::Parsed& args) {
     if (args.flag("--json")) {
         std::printf("%s\n", report_json(rep).c_str());
     } else {
-        std::printf("model %s%s, data %s (%zu clips); %s weights, smoothing %.2f, head follow %.2f s%s%s%s%s%s\n\n%s",
+        const std::string smoothing = est.smoothing >= 0.f ? strprintf("%.2f", est.smoothing)
+                                                           : strprintf("auto (%.2f seated, %.2f standing)", kSeatedSmoothing, kStandingSmoothing);
+        std::printf("model %s%s, data %s (%zu clips); %s weights, smoothing %s, head follow %.2f s%s%s%s%s%s\n\n%s",
                     model_path.c_str(),
                     baseline == "mean" ? " (mean-pose baseline)" : eo.ik_peer ? " (IK peer instead)" : "", data.c_str(),
-                    clips.size(), storage_name(est.storage), est.smoothing, est.head_follow_s,
+                    clips.size(), storage_name(est.storage), smoothing.c_str(), est.head_follow_s,
                     est.head_follow_vertical ? "" : " (horizontal only)", est.hands_follow_controllers ? "" : ", no hand IK",
                     est.foot_lock ? "" : ", no foot lock", est.still_feet ? "" : ", no still feet",
                     !eo.scale_to_target ? strprintf(", user height %.2f m%s", est.user_height_m, est.auto_height ? " then measured" : "").c_str()

@@ -13,6 +13,11 @@
 using intentbody::layer::Config;
 using intentbody::layer::LogLevel;
 using intentbody::layer::parse_config;
+using intentbody::EstimatorOptions;
+using intentbody::kModeSmoothing;
+using intentbody::kSeatedSmoothing;
+using intentbody::kStandingSmoothing;
+using intentbody::smoothing_for;
 
 namespace {
 
@@ -92,6 +97,27 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_EQ(c.estimator.still_body, d.estimator.still_body);
     EXPECT_EQ(c.override_runtime_body_tracking, d.override_runtime_body_tracking);
     EXPECT_EQ(c.model, d.model);
+}
+
+// "smoothing" is the mode's own unless a number is given (estimator.h smoothing_for).
+TEST(LayerConfig, SmoothingIsTheModesOwnUnlessANumberIsGiven) {
+    EXPECT_EQ(Config{}.estimator.smoothing, kModeSmoothing);
+    std::vector<std::string> msgs;
+    const Config a = parse_config(R"({"smoothing": 0.3})", "s.json", "/", &msgs);
+    const Config b = parse_config(R"({"smoothing": "auto"})", "s.json", "/", &msgs);
+    const Config c = parse_config(R"({"smoothing": "smooth"})", "s.json", "/", &msgs);
+    EXPECT_FLOAT_EQ(a.estimator.smoothing, 0.3f);
+    EXPECT_EQ(b.estimator.smoothing, kModeSmoothing);
+    EXPECT_EQ(c.estimator.smoothing, kModeSmoothing);
+    ASSERT_EQ(msgs.size(), 1u);
+    EXPECT_NE(msgs[0].find("s.json: key \"smoothing\" must be a number in [0, 1] or \"auto\" (found \"smooth\")"), std::string::npos)
+        << msgs[0];
+    EstimatorOptions seated, standing;
+    standing.seated = false;
+    EXPECT_FLOAT_EQ(smoothing_for(seated), kSeatedSmoothing);
+    EXPECT_FLOAT_EQ(smoothing_for(standing), kStandingSmoothing);
+    seated.smoothing = 0.3f;
+    EXPECT_FLOAT_EQ(smoothing_for(seated), 0.3f);
 }
 
 TEST(LayerConfig, RangeEndsAreAcceptedAndJustOutsideIsNot) {

@@ -149,13 +149,19 @@ TEST(CliOptions, DefaultShownInHelpIsTheOneUsed) {
     const intentbody::EstimatorOptions layer;
     ASSERT_FALSE(smoothing.empty());
     ASSERT_FALSE(follow.empty());
-    EXPECT_EQ(float(std::stod(smoothing)), layer.smoothing);
+    EXPECT_EQ(smoothing, "auto");  // the mode's own, as the layer's
+    EXPECT_EQ(layer.smoothing, intentbody::kModeSmoothing);
     EXPECT_EQ(float(std::stod(follow)), layer.head_follow_s);
     const auto eval = run_cli({"eval", "--model", INTENTBODY_SOURCE_DIR "/models/standing-direct.safetensors", "--data", ds});
     ASSERT_EQ(eval.exit_code, 0) << eval.err;
-    char used[64];
-    std::snprintf(used, sizeof used, "smoothing %.2f, head follow %.2f s\n", std::stod(smoothing), std::stod(follow));
+    char used[96];
+    std::snprintf(used, sizeof used, "smoothing auto (%.2f seated, %.2f standing), head follow %.2f s\n",
+                  intentbody::kSeatedSmoothing, intentbody::kStandingSmoothing, std::stod(follow));
     EXPECT_NE(eval.out.find(used), std::string::npos) << used << "\n" << eval.out;
+    const auto fixed = run_cli({"eval", "--model", INTENTBODY_SOURCE_DIR "/models/standing-direct.safetensors", "--data", ds,
+                                "--smoothing", "0.25"});
+    ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+    EXPECT_NE(fixed.out.find("smoothing 0.25, head follow"), std::string::npos) << fixed.out;
 
     EXPECT_EQ(help_default({"bvh"}, "--units"), "0.01");  // bvh retarget's, under its subcommand
     EXPECT_EQ(help_default({"synth"}, "--latency-ms"), "");  // no one default: each operator its own
