@@ -6,9 +6,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "estimator/features.h"
 #include "estimator/network.h"
 #include "motion/operator_sim.h"
-#include "estimator/features.h"
 #include "training/train_data.h"
 #include "training/train_lstm.h"
 #include "training/train_model.h"
@@ -139,13 +139,13 @@ double shift_by_user_delay(const Model& base, const std::vector<DatasetClip*>& c
 // The input adapter's axes: the head's three rotation axes, then x, y, z of head, left hand and
 // right hand (features.h's layout: rotation [0, 3), positions [3, 12), velocities [12, 21),
 // accelerations [21, 30); dimensions past 30 are left alone).
-constexpr int kAdapterAxes = 12;
+constexpr int kRotationAxes = 3, kPositionAxes = 9, kAdapterAxes = kRotationAxes + kPositionAxes;
 int adapter_axis(int dim) {  // -1: not adapted
-    if (dim < 3) return dim;
-    if (dim < kPaperFeatureDims) return 3 + (dim - 3) % 9;
+    if (dim < kRotationAxes) return dim;
+    if (dim < kPaperFeatureDims) return kRotationAxes + (dim - kRotationAxes) % kPositionAxes;
     return -1;
 }
-bool has_offset(int dim) { return dim < 12; }  // rotations and positions; derivatives only scale
+bool has_offset(int dim) { return dim < kAdapterAxes; }  // rotations and positions; derivatives only scale
 
 // The pose network's input normalisation for gains g and offsets c: (g x + c - m) / s.
 void fold_adapter(const NetworkWeights& base, const Eigen::VectorXd& g, const Eigen::VectorXd& c, NetworkWeights* out) {
