@@ -6,7 +6,8 @@
 #   builtin:seated:2:7:OP   the paper's classes (the clips seated_strangers.sh evaluates)
 #   FOLD/heldout, OP only   real capture of people no model trained on (seated_strangers.sh's fold)
 # CLOCK=operator scores against the target on each operator's clock (eval --target-clock, docs/metrics.md).
-# FIT=inputs|readouts|both: what `adapt --fit` fits (default: adapt's own, both).
+# FIT=inputs|readouts|both: what `adapt --fit` fits (default: adapt's own, both); STEPS=N: `adapt
+# --adapter-steps`; SMOOTHING=S: `eval --smoothing` (default: eval's own, the mode's).
 # Usage: [MOCAP=DIR] models/calibrated_strangers.sh [BUILD_DIR] [FOLD_DIR] [OUT_DIR] [OPERATORS] [N]
 # FOLD_DIR: a fold folder of models/seated_strangers.sh (its heldout/ is used; missing: classes only).
 # MOCAP (optional): a BVH folder of people other than FOLD's held-out ones (e.g. links to the CMU
@@ -48,7 +49,7 @@ json.dump(d, open(sys.argv[1] + "/dataset.json", "w"), indent=1)
 print("session %s: %d clips, %.0f s" % (sys.argv[1], len(keep), total))
 PY
   fi
-  [ -f "$OUT/$op.adapt.json" ] || { "$BIN" adapt --model "$MODEL" --data "$s" ${FIT:+--fit "$FIT"} --out "$OUT/$op.adapt.safetensors" --json > "$OUT/$op.adapt.json" || true; }
+  [ -f "$OUT/$op.adapt.json" ] || { "$BIN" adapt --model "$MODEL" --data "$s" ${FIT:+--fit "$FIT"} ${STEPS:+--adapter-steps "$STEPS"} --out "$OUT/$op.adapt.safetensors" --json > "$OUT/$op.adapt.json" || true; }
   if [ -f "$FOLD/heldout/dataset.json" ] && [ ! -f "$OUT/real-$op/dataset.json" ]; then
     mkdir -p "$OUT/real-$op"
     ln -sfn "$(realpath "$FOLD/heldout/inputs")" "$OUT/real-$op/inputs"
@@ -61,9 +62,9 @@ json.dump(d, open(sys.argv[3], 'w'), indent=1)" "$FOLD/heldout/dataset.json" "$o
   for data in classes real; do
     spec=builtin:seated:2:7:$op; [ $data = real ] && spec=$OUT/real-$op
     [ $data = real ] && [ ! -f "$spec/dataset.json" ] && continue
-    [ -s "$OUT/$op-$data-base.json" ] || "$BIN" eval --model "$MODEL" --data "$spec" --target-clock "$CLOCK" --json > "$OUT/$op-$data-base.json"
+    [ -s "$OUT/$op-$data-base.json" ] || "$BIN" eval --model "$MODEL" --data "$spec" --target-clock "$CLOCK" ${SMOOTHING:+--smoothing "$SMOOTHING"} --json > "$OUT/$op-$data-base.json"
     if [ -f "$OUT/$op.adapt.safetensors" ] && [ ! -s "$OUT/$op-$data-adapted.json" ]; then
-      "$BIN" eval --model "$MODEL" --adaptation "$OUT/$op.adapt.safetensors" --data "$spec" --target-clock "$CLOCK" --json > "$OUT/$op-$data-adapted.json"
+      "$BIN" eval --model "$MODEL" --adaptation "$OUT/$op.adapt.safetensors" --data "$spec" --target-clock "$CLOCK" ${SMOOTHING:+--smoothing "$SMOOTHING"} --json > "$OUT/$op-$data-adapted.json"
     fi
   done
 done

@@ -45,6 +45,7 @@ AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const 
                   {"adapted_check_mpjpe_cm", r.adapted_check_mpjpe_cm},
                   {"seconds", r.seconds}};
     if (!r.input_gain.empty()) {
+        run.report["adapter_steps"] = options.input_iterations;
         run.report["input_gain"] = r.input_gain;
         run.report["input_offset"] = r.input_offset;
         run.report["input_fit_mse"] = {r.input_fit_mse_before, r.input_fit_mse_after};

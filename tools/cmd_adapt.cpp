@@ -1,5 +1,5 @@
 // intentbody adapt --model BASE.safetensors --data SESSION --out USER.adapt.safetensors
-//                  [--config CONFIG.json] [--fit inputs|readouts|both] [--json]
+//                  [--config CONFIG.json] [--fit inputs|readouts|both] [--adapter-steps N] [--json]
 // Adapts a model to one user from a session of their own data (training/adapt.h): an input adapter
 // and the readouts fit on part of the session, checked on the rest, refused when they make it worse. The result
 // is an adaptation file beside the base model (model_file.h); --config points the layer at it.
@@ -23,6 +23,8 @@ const cli::Spec kSpec{
         cli::text("--config", "CONFIG.json",
                   "set \"adaptation\" in that layer config file to --out (created when missing; other keys kept)"),
         cli::text("--fit", "inputs|readouts|both", "what is fit to the user (training/adapt.h); default both"),
+        cli::integer("--adapter-steps", "N", 1, 10000, "optimisation steps of the input adapter")
+            .fallback(AdaptOptions{}.input_iterations),
         cli::flag("--json", "print the result as a JSON object"),
     },
     .about =
@@ -39,6 +41,7 @@ int run_adapt(const cli::Parsed& args) {
     AdaptOptions options;
     if (const std::string fit = args.text("--fit"); !fit.empty() && !parse_adapt_fit(fit, &options.fit))
         throw cli::UsageError("--fit: expected inputs, readouts or both, found '" + fit + "'");
+    options.input_iterations = int(args.integer("--adapter-steps"));
     const cli::AdaptRun run = cli::adapt_and_save(model_path, load_model(model_path), load_clips(data), data,
                                                   args.text("--out"), args.text("--config"), options);
     if (args.flag("--json"))
