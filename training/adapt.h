@@ -44,7 +44,7 @@ struct AdaptOptions {
     // layer runs it at no cost. Fit by Adam on the pose network's MSE through the frozen network
     // (backpropagation through time), with a pull of `input_pull` x ((g - 1)^2 + (c / 0.1 m)^2)
     // per axis towards no change; g is kept in [0.25, 4].
-    int input_iterations = 150;
+    int input_iterations = 60;  // 150 fit no better (docs/results.md, "Calibration with an input adapter")
     float input_learning_rate = 0.02f;
     float input_pull = 0.01f;
     int threads = 2;

@@ -65,7 +65,6 @@ TEST(Adapt, AWideOperatorsSessionMakesTheirOtherClipsBetter) {
 TEST(Adapt, TheInputAdapterAloneMapsAWideOperatorOntoWhatTheNetworkKnows) {
     AdaptOptions o;
     o.fit = AdaptFit::kInputs;
-    o.input_iterations = 60;  // of the default 150: this test runs under the address sanitizer in CI too
     const AdaptResult r = adapt_model(shipped_seated(), session("W2", 11), mpjpe, o);
     std::printf("W2, the input adapter alone: pose MSE on the fit clips %.3f -> %.3f, check clips %.2f -> %.2f cm\n",
                 r.input_fit_mse_before, r.input_fit_mse_after, r.base_check_mpjpe_cm, r.adapted_check_mpjpe_cm);
