@@ -51,6 +51,17 @@ struct Reader {
         if (v.is_number() && v.get<double>() >= lo && v.get<double>() <= hi) *out = float(v.get<double>());
         else bad(key, "a number in [" + trim(lo) + ", " + trim(hi) + "]", v);
     }
+    // A number in [lo, hi] (`unit` follows the range in the message), or the string "auto".
+    enum class NumberOrAuto { kNumber, kAuto, kBad };
+    NumberOrAuto number_or_auto(const char* key, const json& v, double lo, double hi, const char* unit, float* out) const {
+        if (v == "auto") return NumberOrAuto::kAuto;
+        if (v.is_number() && v.get<double>() >= lo && v.get<double>() <= hi) {
+            *out = float(v.get<double>());
+            return NumberOrAuto::kNumber;
+        }
+        bad(key, "a number in [" + trim(lo) + ", " + trim(hi) + "]" + unit + " or \"auto\"", v);
+        return NumberOrAuto::kBad;
+    }
     void boolean(const char* key, const json& v, bool* out) const {
         if (v.is_boolean()) *out = v.get<bool>();
         else bad(key, "true or false", v);
@@ -115,14 +126,13 @@ const Key kKeys[] = {
      [](const Config& c) { return or_none(c.standing_model, "(none)"); }},
     {"user_height_m",
      [](const Reader& r, const json& v, Config* c) {
-         if (v == "auto") {
-             c->estimator.user_height_m = kDefaultUserHeightM;
-             c->estimator.auto_height = true;
-         } else if (v.is_number() && v.get<double>() >= 0.5 && v.get<double>() <= 3.0) {
-             c->estimator.user_height_m = float(v.get<double>());
-             c->estimator.auto_height = false;
-         } else {
-             r.bad("user_height_m", "a number in [0.5, 3] (metres) or \"auto\"", v);
+         switch (r.number_or_auto("user_height_m", v, 0.5, 3.0, " (metres)", &c->estimator.user_height_m)) {
+             case Reader::NumberOrAuto::kAuto:
+                 c->estimator.user_height_m = kDefaultUserHeightM;
+                 c->estimator.auto_height = true;
+                 break;
+             case Reader::NumberOrAuto::kNumber: c->estimator.auto_height = false; break;
+             case Reader::NumberOrAuto::kBad: break;
          }
      },
      [](const Config& c) {
@@ -144,12 +154,8 @@ const Key kKeys[] = {
      [](const Config& c) { return std::string(kernel_name(c.estimator.kernels)); }},
     {"smoothing",
      [](const Reader& r, const json& v, Config* c) {
-         if (v == "auto")
+         if (r.number_or_auto("smoothing", v, 0.0, 1.0, "", &c->estimator.smoothing) == Reader::NumberOrAuto::kAuto)
              c->estimator.smoothing = kModeSmoothing;
-         else if (v.is_number() && v.get<double>() >= 0.0 && v.get<double>() <= 1.0)
-             c->estimator.smoothing = float(v.get<double>());
-         else
-             r.bad("smoothing", "a number in [0, 1] or \"auto\"", v);
      },
      [](const Config& c) {
          return c.estimator.smoothing >= 0.f ? num(c.estimator.smoothing)
