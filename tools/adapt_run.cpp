@@ -11,17 +11,6 @@
 
 namespace intentbody::cli {
 
-namespace {
-const char* method_of(AdaptFit f) {
-    switch (f) {
-        case AdaptFit::kInputs: return "input adapter (a gain and an offset per tracked axis)";
-        case AdaptFit::kReadouts: return "readouts refit (ridge towards the base)";
-        case AdaptFit::kBoth: break;
-    }
-    return "input adapter, then the readouts refit on it (ridge towards the base)";
-}
-}  // namespace
-
 AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const std::vector<DatasetClip>& session,
                         const std::string& data, const std::string& out, const std::string& config,
                         const AdaptOptions& options) {
@@ -33,8 +22,8 @@ AdaptRun adapt_and_save(const std::string& model_path, const Model& base, const 
     run.report = {{"model", model_path},
                   {"data", data},
                   {"date", utc_now()},
-                  {"method", method_of(r.fitted)},
-                  {"fit", adapt_fit_name(r.fitted)},
+                  {"method", adapt_fit_info(r.fitted).method},
+                  {"fit", adapt_fit_info(r.fitted).name},
                   {"pose_lambda", r.pose_lambda},
                   {"root_lambda", r.root_lambda},
                   {"fit_clips", r.fit_clips},

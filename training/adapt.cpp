@@ -249,18 +249,15 @@ void fit_input_adapter(const NetworkWeights& base, const std::vector<const Train
 
 }  // namespace
 
-const char* adapt_fit_name(AdaptFit f) {
-    switch (f) {
-        case AdaptFit::kInputs: return "inputs";
-        case AdaptFit::kReadouts: return "readouts";
-        case AdaptFit::kBoth: break;
-    }
-    return "both";
+const AdaptFitInfo& adapt_fit_info(AdaptFit f) {
+    for (const AdaptFitInfo& i : kAdaptFits)
+        if (i.fit == f) return i;
+    return kAdaptFits[2];  // every AdaptFit is in the table
 }
 
 bool parse_adapt_fit(const std::string& s, AdaptFit* out) {
-    for (AdaptFit f : {AdaptFit::kInputs, AdaptFit::kReadouts, AdaptFit::kBoth})
-        if (s == adapt_fit_name(f)) return *out = f, true;
+    for (const AdaptFitInfo& i : kAdaptFits)
+        if (s == i.name) return *out = i.fit, true;
     return false;
 }
 

@@ -31,7 +31,17 @@ namespace intentbody {
 // What adapt_model fits: the input adapter (the pose network's input normalisation), the two
 // readouts, or the adapter first and then the readouts on top of it.
 enum class AdaptFit { kInputs, kReadouts, kBoth };
-const char* adapt_fit_name(AdaptFit f);                  // "inputs" | "readouts" | "both"
+// Each fit by name ("inputs" | "readouts" | "both", adapt --fit) and what it does (reports), one table.
+struct AdaptFitInfo {
+    AdaptFit fit;
+    const char* name;
+    const char* method;
+};
+inline constexpr AdaptFitInfo kAdaptFits[] = {
+    {AdaptFit::kInputs, "inputs", "input adapter (a gain and an offset per tracked axis)"},
+    {AdaptFit::kReadouts, "readouts", "readouts refit (ridge towards the base)"},
+    {AdaptFit::kBoth, "both", "input adapter, then the readouts refit on it (ridge towards the base)"}};
+const AdaptFitInfo& adapt_fit_info(AdaptFit f);
 bool parse_adapt_fit(const std::string& s, AdaptFit* out);
 
 struct AdaptOptions {
