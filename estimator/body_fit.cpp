@@ -11,6 +11,8 @@ using Eigen::Vector3f;
 
 FitJoints::FitJoints(const Skeleton& s) {
     head = s.index_of("Head");
+    head_top = s.index_of("HeadTop_End");
+    if (head < 0 || head_top < 0 || s.parents[size_t(head_top)] != head) head_top = -1;
     const char* arms[2] = {"LeftArm", "RightArm"};
     const char* forearms[2] = {"LeftForeArm", "RightForeArm"};
     const char* hands[2] = {"LeftHand", "RightHand"};
@@ -37,6 +39,7 @@ FitJoints::FitJoints(const Skeleton& s) {
         if (arm[k] < 0 || forearm[k] < 0 || hand[k] < 0 || s.parents[size_t(forearm[k])] != arm[k] ||
             s.parents[size_t(hand[k])] != forearm[k])
             arm[k] = forearm[k] = hand[k] = -1;
+        if (hand[k] >= 0 && s.offsets[size_t(hand[k])].norm() > 1e-6f) forearm_rest[k] = s.offsets[size_t(hand[k])].normalized();
         // The clavicle helps only when the skeleton has one as the arm's parent (LeftShoulder -> LeftArm).
         shoulder[k] = s.index_of(shoulders[k]);
         if (arm[k] < 0 || shoulder[k] < 0 || s.parents[size_t(arm[k])] != shoulder[k]) shoulder[k] = -1;
@@ -59,6 +62,22 @@ Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool v
     if (!d.allFinite()) return Vector3f::Zero();
     for (int k = 0; k < body->joint_count; ++k) body->positions[size_t(k)] += d;
     return d;
+}
+
+void face_headset(const TrackingSample& in, const FitJoints& j, BodyFrame* body) {
+    const Quaternionf& q = in.head.orientation;
+    if (j.head < 0 || j.head >= body->joint_count || !(in.flags & kHeadValid) || !q.coeffs().allFinite() ||
+        std::fabs(q.squaredNorm() - 1.f) > 1e-2f)
+        return;
+    auto& P = body->positions;
+    auto& Q = body->orientations;
+    const Quaternionf to = q.normalized();
+    if (j.head_top >= 0 && j.head_top < body->joint_count) {
+        const Quaternionf turn = to * Q[size_t(j.head)].conjugate();
+        P[size_t(j.head_top)] = P[size_t(j.head)] + turn * (P[size_t(j.head_top)] - P[size_t(j.head)]);
+        Q[size_t(j.head_top)] = (turn * Q[size_t(j.head_top)]).normalized();
+    }
+    Q[size_t(j.head)] = to;
 }
 
 bool two_bone_ik(const Vector3f& a, const Vector3f& b, const Vector3f& c, const Vector3f& target, const Vector3f& bend,
@@ -116,19 +135,37 @@ void turn_clavicle(BodyFrame* s, int clavicle, int arm, int forearm, int hand, c
     }
 }
 
+// The elbow's bend direction for reach_hand: the estimate's elbow (relative to the shoulder joint
+// a), turned by `share` towards the elbow a straight wrist implies, `forearm` (elbow to wrist, unit)
+// back from the wrist target. Both are taken orthogonal to the line a-target, as two_bone_ik does.
+Vector3f elbow_bend(const Vector3f& a, const Vector3f& elbow, const Vector3f& target, const Vector3f& forearm,
+                    float forearm_length, float share) {
+    const Vector3f estimate = elbow - a;
+    const Vector3f line = target - a;
+    if (!(share > 0.f) || !(line.norm() > 1e-4f) || !forearm.allFinite()) return estimate;
+    const Vector3f u = line.normalized();
+    Vector3f from_net = estimate - u * u.dot(estimate);
+    Vector3f from_hand = target - forearm * forearm_length - a;
+    from_hand -= u * u.dot(from_hand);
+    if (!(from_hand.norm() > 1e-5f)) return estimate;
+    if (!(from_net.norm() > 1e-5f)) return from_hand;
+    return (1.f - share) * from_net.normalized() + share * from_hand.normalized();
+}
+
 void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, const Vector3f& target,
-                const Quaternionf& controller) {
+                const Quaternionf& controller, const Vector3f& forearm_rest, float elbow_from_hand) {
     auto& P = s->positions;
     auto& Q = s->orientations;
     if (clavicle >= 0) turn_clavicle(s, clavicle, arm, forearm, hand, target);
+    // `controller` is the wrist orientation its grip pose stands for (skeleton.h wrist_from_grip):
+    // the hand turns as the controller does, and the forearm follows it where elbow_from_hand says.
+    const bool unit = std::fabs(controller.squaredNorm() - 1.f) < 1e-2f && controller.coeffs().allFinite();
+    const Vector3f bend = elbow_bend(P[size_t(arm)], P[size_t(forearm)], target, controller.normalized() * forearm_rest,
+                                     (P[size_t(hand)] - P[size_t(forearm)]).norm(), unit ? elbow_from_hand : 0.f);
     TwoBoneResult r;
-    if (!two_bone_ik(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, P[size_t(forearm)] - P[size_t(arm)], &r))
-        return;
+    if (!two_bone_ik(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, bend, &r)) return;
     Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
     Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
-    // `controller` is the wrist orientation its grip pose stands for (skeleton.h wrist_from_grip):
-    // the hand turns as the controller does.
-    const bool unit = std::fabs(controller.squaredNorm() - 1.f) < 1e-2f && controller.coeffs().allFinite();
     Q[size_t(hand)] = unit ? controller.normalized() : (r.lower * Q[size_t(hand)]).normalized();
     P[size_t(forearm)] = r.b;
     P[size_t(hand)] = r.c;
@@ -136,13 +173,13 @@ void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, cons
 
 }  // namespace
 
-void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body) {
+void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, float elbow_from_hand, BodyFrame* body) {
     const Pose* c[2] = {&in.left, &in.right};
     const uint32_t valid[2] = {kLeftValid, kRightValid};
     for (int k = 0; k < 2; ++k)
         if ((in.flags & valid[k]) && j.hand[k] >= 0 && j.hand[k] < body->joint_count)
             reach_hand(body, j.shoulder[k], j.arm[k], j.forearm[k], j.hand[k], wrist_target(*c[k], k == 0, scale),
-                       wrist_from_grip(c[k]->orientation, k == 0));
+                       wrist_from_grip(c[k]->orientation, k == 0), j.forearm_rest[k], elbow_from_hand);
 }
 
 void FootLock::reset() {

@@ -28,10 +28,13 @@ struct BodyFrame {
 // fit is skipped).
 struct FitJoints {
     int head = -1;
+    int head_top = -1;  // HeadTop_End, when it is the head's child: carried with the head
     int arm[2] = {-1, -1}, forearm[2] = {-1, -1}, hand[2] = {-1, -1};  // [0] left, [1] right
     int shoulder[2] = {-1, -1};  // the clavicle (Left/RightShoulder), when it is the arm's parent
     int up_leg[2] = {-1, -1}, leg[2] = {-1, -1}, foot[2] = {-1, -1}, toe[2] = {-1, -1};
     int toe_end[2] = {-1, -1};  // optional
+    // Each forearm's direction (elbow to wrist) at rest, unit: the hand joint's rest offset.
+    Eigen::Vector3f forearm_rest[2] = {Eigen::Vector3f::UnitX(), -Eigen::Vector3f::UnitX()};
     explicit FitJoints(const Skeleton& s);
 };
 
@@ -45,6 +48,11 @@ Eigen::Vector3f wrist_target(const Pose& controller, bool left, float scale);
 // Returns the offset applied (zero when the head is not valid or the result would not be finite).
 Eigen::Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool vertical, const FitJoints& j,
                             BodyFrame* body);
+
+// The Head joint takes the headset's orientation (the headset's frame is the head's: skeleton.h
+// hmd_offset), turning head_top with it about the Head joint; nothing else moves. No-op when the
+// head is not tracked or its orientation is not a rotation.
+void face_headset(const TrackingSample& in, const FitJoints& j, BodyFrame* body);
 
 // Two-bone IK: joint c (child of b, child of a) onto `target`, keeping |ab| and |bc|; the knee or
 // elbow b bends towards `bend` (any vector; its part orthogonal to the line a-target is used; when
@@ -62,10 +70,13 @@ bool two_bone_ik(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen
 Eigen::Vector3f knee_bend(const BodyFrame& body, int hip, int knee, float scale);
 
 // Two-bone IK on each arm with a valid controller: the wrist onto wrist_target, keeping the bone
-// lengths and the elbow in the plane the estimator chose. Out of reach, the clavicle first turns
-// the shoulder towards it (at most about 26 degrees), then the arm straightens towards it. The hand
-// takes the controller's orientation.
-void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, BodyFrame* body);
+// lengths. The elbow's side: the plane the estimator chose, turned by `elbow_from_hand` (0-1) of
+// the way towards the one the controller's orientation implies (the forearm continuing the hand as
+// at rest, a wrist that does not bend; kElbowFromHand; docs/body-tracking.md "Head and hands"). Out of reach,
+// the clavicle first turns the shoulder towards it (at most about 26 degrees), then the arm
+// straightens towards it. The hand takes the controller's orientation.
+inline constexpr float kElbowFromHand = 1.f;
+void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, float elbow_from_hand, BodyFrame* body);
 
 // Keeps feet that touch the floor where they touched it (no foot skating). A foot is in contact
 // while its toe joint is below contact_height_m and moves slower than contact_speed_m_s; then the

@@ -54,6 +54,9 @@ struct EstimatorOptions {
     float head_follow_s = 0.f;
     bool head_follow_vertical = true;
     bool hands_follow_controllers = true;
+    // Standing direct: how far the elbow's side turns from the network's towards the one the
+    // controller's orientation implies (body_fit.h reach_hands; 0 = the network's, 1 = the hand's).
+    float elbow_from_hand = kElbowFromHand;
     // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1; kModeSmoothing:
     // the mode's own (smoothing_for below).
     float smoothing = kModeSmoothing;

@@ -208,7 +208,7 @@ void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
     }
 
     // Arms by two-bone IK to the controllers.
-    reach_hands(s, scale_, fit_, out);
+    reach_hands(s, scale_, fit_, opt_.elbow_from_hand, out);
     started_ = true;
     out->valid = finite_body(*out);
     if (!out->valid) reset();

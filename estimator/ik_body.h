@@ -5,7 +5,8 @@
 //    share of the head's tilt and the pelvis hangs below the head at the user's proportions (so it
 //    leans and drops with the head).
 //  - Arms by two-bone IK to the controllers (body_fit.h reach_hands), from a hanging arm whose
-//    elbow points back and down.
+//    elbow points back and down, turned to the side the controller's orientation implies as VRIK
+//    turns its elbows by the hand's.
 //  - Feet planted under the hips; a foot steps only when the pelvis has moved (or turned) away
 //    from it: when it is farther than a threshold from its rest spot under its hip, it moves there
 //    over a fraction of a second with a small lift, one foot at a time. Knees bend forward.
@@ -56,6 +57,7 @@ struct IkBodyOptions {
     float neck_tilt_share = 0.2f;   // ... and in the neck; the head takes the rest
     float heading_follow_s = 0.15f; // the body's heading follows the head's with this time constant
     float step_lead_s = 0.1f;       // a step aims where the hips will be this much later
+    float elbow_from_hand = kElbowFromHand;  // reach_hands' elbow side (body_fit.h)
 };
 
 class IkBody {

@@ -84,7 +84,9 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     Estimator est(model, eo);
     // The IK peer: the estimator's resampler and user-sized skeleton, the body from IkBody.
     const float ik_scale = eo.user_height_m > 0.f ? eo.user_height_m / model.skeleton.height() : 1.f;
-    IkBody ik(model.skeleton.scaled(ik_scale), ik_scale);
+    IkBodyOptions ik_options;
+    ik_options.elbow_from_hand = eo.elbow_from_hand;
+    IkBody ik(model.skeleton.scaled(ik_scale), ik_scale, ik_options);
     Resampler ik_resampler(model.meta.frame_rate_hz, eo.resampler);
     std::vector<ResampledSample> resampled(size_t(Resampler::kMaxOutputsPerPush));
     const float ik_dt = float(1.0 / model.meta.frame_rate_hz);

@@ -167,6 +167,9 @@ const Key kKeys[] = {
      [](const Config& c) { return yes(c.estimator.still_feet); }},
     {"still_body", [](const Reader& r, const json& v, Config* c) { r.number("still_body", v, 0.0, 1.0, &c->estimator.still_body); },
      [](const Config& c) { return num(c.estimator.still_body); }},
+    {"elbow_from_hand",
+     [](const Reader& r, const json& v, Config* c) { r.number("elbow_from_hand", v, 0.0, 1.0, &c->estimator.elbow_from_hand); },
+     [](const Config& c) { return num(c.estimator.elbow_from_hand); }},
     {"extensions",
      [](const Reader& r, const json& v, Config* c) {
          bool ok = v.is_array();

@@ -45,6 +45,10 @@ const cli::Spec kSpec{
             .fallback(kLayerDefaults.head_follow_s),
         cli::flag("--head-follow-horizontal", "the body follows the head horizontally only"),
         cli::flag("--no-hand-ik", "the hands do not follow the controllers"),
+        cli::number("--elbow-from-hand", "SHARE", 0, 1,
+                    "standing direct: how far the elbow's side turns from the network's towards the one the\n"
+                    "controller's orientation implies (0 = the network's)")
+            .fallback(kLayerDefaults.elbow_from_hand),
         cli::flag("--no-foot-lock", "no foot locking"),
         cli::flag("--no-still-feet", "standing direct: the network's legs even while the user stands still"),
         cli::number("--still-body", "SHARE", 0, 1, "standing direct: how far a still user's pelvis and legs move toward the IK peer's")
@@ -104,6 +108,7 @@ int run_eval(const cli::Parsed& args) {
     est.head_follow_s = float(args.number("--head-follow"));
     if (args.flag("--head-follow-horizontal")) est.head_follow_vertical = false;
     if (args.flag("--no-hand-ik")) est.hands_follow_controllers = false;
+    est.elbow_from_hand = float(args.number("--elbow-from-hand"));
     if (args.flag("--no-foot-lock")) est.foot_lock = false;
     if (args.flag("--no-still-feet")) est.still_feet = false;
     est.still_body = float(args.number("--still-body"));

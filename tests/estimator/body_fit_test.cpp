@@ -121,6 +121,36 @@ TEST(BodyFit, AnchorHeadMovesTheWholeBodyUnderTheHeadset) {
     EXPECT_EQ(k.positions[kHead], before.positions[kHead]);
 }
 
+// The head looks where the headset does (the headset's frame is the head's), its top turning with
+// it about the Head joint; the rest of the body stays; an untracked or broken headset changes nothing.
+TEST(BodyFit, FaceHeadsetTurnsTheHeadAsTheHeadsetIs) {
+    const BodyFrame before = body_from(bent_left_arm());
+    const FitJoints j(default_skeleton());
+    TrackingSample in;
+    in.flags = kAllValid;
+    in.head.orientation = quat_from_axis_angle(Vector3f(0.4f, -0.6f, 0.2f));
+    BodyFrame f = before;
+    face_headset(in, j, &f);
+    EXPECT_LT(f.orientations[kHead].angularDistance(in.head.orientation), 1e-5f);
+    const Vector3f top = f.positions[kHeadTopEnd] - f.positions[kHead];
+    EXPECT_NEAR(top.norm(), (before.positions[kHeadTopEnd] - before.positions[kHead]).norm(), 1e-5f);
+    EXPECT_LT((top - in.head.orientation * default_skeleton().offsets[kHeadTopEnd]).norm(), 1e-5f);
+    EXPECT_LT(f.orientations[kHeadTopEnd].angularDistance(in.head.orientation), 1e-5f);
+    for (int k = 0; k < kNumAvatarJoints; ++k) {
+        if (k == kHeadTopEnd) continue;
+        EXPECT_EQ(f.positions[size_t(k)], before.positions[size_t(k)]) << k;
+    }
+    for (const uint32_t flags : {uint32_t(kLeftValid | kRightValid), uint32_t(kAllValid)}) {
+        TrackingSample bad = in;
+        bad.flags = flags;
+        if (flags == uint32_t(kAllValid)) bad.head.orientation.coeffs() << 0.f, std::nanf(""), 0.f, 1.f;
+        BodyFrame g = before;
+        face_headset(bad, j, &g);
+        EXPECT_EQ(g.positions[kHeadTopEnd], before.positions[kHeadTopEnd]);
+        EXPECT_EQ(g.orientations[kHead].coeffs(), before.orientations[kHead].coeffs());
+    }
+}
+
 TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     const Skeleton& s = default_skeleton();
     BodyFrame f = body_from(bent_left_arm());
@@ -131,7 +161,7 @@ TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     const Vector3f left_goal = before.positions[kLeftArm] + Vector3f(-0.1f, -0.2f, -0.3f);  // 0.37 m: reachable
     in.left.position = left_goal + wrist_from_grip(in.left.orientation, true) * grip_offset(true);
     in.right.position = before.positions[kRightArm] + Vector3f(0.3f, 0.9f, -0.5f);  // 1.07 m up-forward: out of reach
-    reach_hands(in, 1.f, FitJoints(s), &f);
+    reach_hands(in, 1.f, FitJoints(s), 0.f, &f);
     const auto& P = f.positions;
     EXPECT_LT((P[kLeftHand] - left_goal).norm(), 1e-3f);
     EXPECT_NEAR((P[kLeftForeArm] - P[kLeftArm]).norm(), s.offsets[kLeftForeArm].norm(), 1e-4f);
@@ -160,8 +190,42 @@ TEST(BodyFit, ReachHandsPutsWristsOnReachableControllers) {
     // An untracked controller leaves its arm alone.
     BodyFrame g = before;
     in.flags = kHeadValid;
-    reach_hands(in, 1.f, FitJoints(s), &g);
+    reach_hands(in, 1.f, FitJoints(s), 0.f, &g);
     EXPECT_EQ(g.positions[kLeftHand], before.positions[kLeftHand]);
+}
+
+// The elbow's side: a true arm, the estimate's turned about the shoulder-wrist line (the same
+// wrist, the elbow elsewhere on its circle, the wrist straight in both). The controller says how
+// the hand is turned: with elbow_from_hand 1 the served elbow is the true one, with 0 the
+// estimate's, half-way between them with 0.5.
+TEST(BodyFit, ReachHandsTurnsTheElbowToTheSideTheControllerImplies) {
+    const Skeleton& s = default_skeleton();
+    const BodyFrame estimate = body_from(bent_left_arm());
+    const Vector3f a = estimate.positions[kLeftArm], wrist = estimate.positions[kLeftHand];
+    const Quaternionf swivel(Eigen::AngleAxisf(1.4f, (wrist - a).normalized()));
+    const Vector3f true_elbow = a + swivel * (estimate.positions[kLeftForeArm] - a);
+    const Quaternionf true_hand = swivel * estimate.orientations[kLeftHand];
+    ASSERT_GT((true_elbow - estimate.positions[kLeftForeArm]).norm(), 0.1f);
+    TrackingSample in;
+    in.flags = kHeadValid | kLeftValid;
+    in.left.orientation = grip_from_wrist(true_hand, true);
+    in.left.position = wrist + true_hand * grip_offset(true);
+    auto served_elbow = [&](float share) {
+        BodyFrame f = estimate;
+        reach_hands(in, 1.f, FitJoints(s), share, &f);
+        EXPECT_LT((f.positions[kLeftHand] - wrist).norm(), 1e-3f) << share;
+        EXPECT_NEAR((f.positions[kLeftForeArm] - a).norm(), s.offsets[kLeftForeArm].norm(), 1e-4f) << share;
+        return f.positions[kLeftForeArm];
+    };
+    EXPECT_LT((served_elbow(1.f) - true_elbow).norm(), 1e-3f);
+    EXPECT_LT((served_elbow(0.f) - estimate.positions[kLeftForeArm]).norm(), 1e-3f);
+    const Vector3f half = a + Quaternionf(Eigen::AngleAxisf(0.7f, (wrist - a).normalized())) * (estimate.positions[kLeftForeArm] - a);
+    EXPECT_LT((served_elbow(0.5f) - half).norm(), 1e-3f);
+    // A controller orientation that is no rotation: the estimate's side, nothing that is not finite.
+    in.left.orientation.coeffs() << 0.f, 0.f, 0.f, 0.f;
+    BodyFrame g = estimate;
+    reach_hands(in, 1.f, FitJoints(s), 1.f, &g);
+    for (int k = 0; k < kNumAvatarJoints; ++k) EXPECT_TRUE(g.positions[size_t(k)].allFinite());
 }
 
 TEST(BodyFit, SmootherCutsNoiseAndHoldsStillBodies) {

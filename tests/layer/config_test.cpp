@@ -32,7 +32,8 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     const Config c = parse_config(R"({
         "record": "rec.csv", "log_level": "debug", "log_file": "logs/x.log", "model": "../models/m.safetensors",
         "mode": "standing-direct", "user_height_m": 1.82, "smoothing": 0.25, "weights": "bf16", "foot_lock": false,
-        "still_feet": false, "still_body": 0.5, "kernels": "generic", "extensions": ["XR_FB_body_tracking"], "override_runtime_body_tracking": true, "_comment": "ok"})",
+        "still_feet": false, "still_body": 0.5, "elbow_from_hand": 0.25, "kernels": "generic", "extensions": ["XR_FB_body_tracking"],
+        "override_runtime_body_tracking": true, "_comment": "ok"})",
                                   "cfg.json", "/etc/ib", &msgs);
     EXPECT_TRUE(msgs.empty()) << msgs.front();
     EXPECT_EQ(c.record, "/etc/ib/rec.csv");
@@ -57,6 +58,8 @@ TEST(LayerConfig, GoodFileIsReadCompletely) {
     EXPECT_EQ(c.estimator.kernels, intentbody::KernelLevel::kGeneric);
     EXPECT_FLOAT_EQ(c.estimator.still_body, 0.5f);
     EXPECT_FLOAT_EQ(Config{}.estimator.still_body, 1.f);
+    EXPECT_FLOAT_EQ(c.estimator.elbow_from_hand, 0.25f);
+    EXPECT_FLOAT_EQ(Config{}.estimator.elbow_from_hand, 1.f);
     EXPECT_EQ(Config{}.estimator.kernels, intentbody::KernelLevel::kAuto);
     ASSERT_EQ(c.extensions.size(), 1u);
     EXPECT_EQ(c.extensions[0], "XR_FB_body_tracking");
@@ -68,9 +71,10 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     const Config d;
     const Config c = parse_config(R"({"record": 3, "log_level": "loud", "mode": "flying", "user_height_m": "tall",
         "smoothing": 2, "extensions": ["XR_FOO"], "override_runtime_body_tracking": "yes", "model": [],
-        "weights": "fp16", "foot_lock": 1, "kernels": "avx1024", "still_body": -0.1})",
+        "weights": "fp16", "foot_lock": 1, "kernels": "avx1024", "still_body": -0.1,
+        "elbow_from_hand": "yes"})",
                                   "bad.json", "/x", &msgs);
-    EXPECT_EQ(msgs.size(), 12u);
+    EXPECT_EQ(msgs.size(), 13u);
     EXPECT_TRUE(any_contains(msgs, "bad.json: key \"record\" must be a string (found 3)"));
     EXPECT_TRUE(any_contains(msgs, "key \"log_level\" must be one of the strings"));
     EXPECT_TRUE(any_contains(msgs, "key \"mode\" must be one of the strings \"auto\", \"seated-intent\", \"standing-direct\""));
@@ -82,6 +86,7 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_TRUE(any_contains(msgs, "key \"weights\" must be one of the strings \"fp32\", \"bf16\", \"int8\""));
     EXPECT_TRUE(any_contains(msgs, "key \"foot_lock\" must be true or false"));
     EXPECT_TRUE(any_contains(msgs, "key \"still_body\" must be a number in [0, 1]"));
+    EXPECT_TRUE(any_contains(msgs, "key \"elbow_from_hand\" must be a number in [0, 1]"));
     EXPECT_TRUE(any_contains(msgs, "key \"kernels\" must be one of the strings \"auto\", \"generic\", \"avx2\""));
     EXPECT_EQ(c.record, "");
     EXPECT_EQ(c.log_level, d.log_level);
@@ -95,6 +100,7 @@ TEST(LayerConfig, WrongTypesNameTheKeyAndKeepDefaults) {
     EXPECT_EQ(c.estimator.foot_lock, d.estimator.foot_lock);
     EXPECT_EQ(c.estimator.kernels, d.estimator.kernels);
     EXPECT_EQ(c.estimator.still_body, d.estimator.still_body);
+    EXPECT_EQ(c.estimator.elbow_from_hand, d.estimator.elbow_from_hand);
     EXPECT_EQ(c.override_runtime_body_tracking, d.override_runtime_body_tracking);
     EXPECT_EQ(c.model, d.model);
 }
@@ -298,7 +304,7 @@ TEST(LayerConfig, DescribeShowsEveryKeyWithItsValue) {
     std::map<std::string, std::string> by_key(rows.begin(), rows.end());
     EXPECT_EQ(by_key.size(), rows.size());  // each key once
     for (const char* key : {"record", "log_level", "log_file", "model", "mode", "user_height_m", "weights", "kernels",
-                            "smoothing", "foot_lock", "still_feet", "still_body", "extensions",
+                            "smoothing", "foot_lock", "still_feet", "still_body", "elbow_from_hand", "extensions",
                             "override_runtime_body_tracking"})
         EXPECT_EQ(by_key.count(key), 1u) << key;
     EXPECT_EQ(by_key["mode"], "standing-direct");
