@@ -82,7 +82,8 @@ void reach_hands(const TrackingSample& in, float scale, const FitJoints& j, floa
 // while its toe joint is below contact_height_m and moves slower than contact_speed_m_s; then the
 // toe's horizontal position is pinned and two-bone IK on the leg (thigh, shin) moves the ankle by
 // the same horizontal offset, the foot keeping its orientation. A pin is let go when contact ends or
-// the leg would have to stretch more than release_m, easing out over release_s.
+// the leg would have to stretch more than release_m, easing out over release_s. The defaults are
+// standing direct's; seated intent has its own (kSeatedFootLock below).
 class FootLock {
 public:
     struct Options {
@@ -104,6 +105,13 @@ private:
         bool have_prev = false;
     } feet_[2];
 };
+
+// Seated intent's foot lock: a foot pinned up to 0.4 m/s and let go only beyond 20 cm, easing out
+// over 0.3 s. The seated avatar's feet are the network's alone (no tracked point, no still feet),
+// and its foot sliding on real motion was 2.4x the truth's with the standing defaults; this makes
+// it 1.3x and costs nothing (docs/results.md, "The seated foot lock"). Standing, it costs up to
+// 0.15 cm, so that mode keeps the defaults.
+inline constexpr FootLock::Options kSeatedFootLock{0.05f, 0.4f, 0.2f, 0.3f};
 
 // One-Euro filter (Casiez et al. 2012) on one scalar: a low-pass whose cutoff rises with the
 // signal's speed, so slow motion is smoothed and fast motion is not lagged.

@@ -59,6 +59,7 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       root_out_(size_t(kRootDims)),
       fit_(skeleton_),
       smoother_(smoothing_for(options)),
+      foot_lock_(options.seated ? kSeatedFootLock : FootLock::Options{}),
       height_(model_.skeleton) {
     foot_plant_.configure(skeleton_, fit_);
     if (!opt_.seated && opt_.still_body > 0.f) {

@@ -60,7 +60,7 @@ struct EstimatorOptions {
     // One-Euro on the output body (body_fit.h BodySmoother); 0 = off, up to 1; kModeSmoothing:
     // the mode's own (smoothing_for below).
     float smoothing = kModeSmoothing;
-    bool foot_lock = true;   // feet on the floor stay where they touched it (body_fit.h FootLock)
+    bool foot_lock = true;   // feet on the floor stay where they touched it (body_fit.h FootLock; kSeatedFootLock when seated)
     // Standing direct only (ignored when seated): while the user stands still, a foot on the floor
     // is pinned where it is whatever the network's legs do, and steps only when the pelvis moves
     // away from it (ik_body.h FootPlant). The network alone swings a leg of a still user.

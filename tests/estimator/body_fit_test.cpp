@@ -264,6 +264,39 @@ TEST(BodyFit, SmootherCutsNoiseAndHoldsStillBodies) {
     EXPECT_FALSE(BodySmoother(0.f).enabled());
 }
 
+// Seated intent's lock (kSeatedFootLock) holds a foot the estimate slides at 0.3 m/s, up to 20 cm
+// of stretch; the standing lock lets it slide (faster than its 0.25 m/s contact).
+TEST(BodyFit, SeatedFootLockHoldsASlowerSlideLonger) {
+    const Skeleton& s = default_skeleton();
+    const FitJoints j(s);
+    std::array<Quaternionf, kNumAvatarJoints> local;
+    local.fill(Quaternionf::Identity());
+    local[kLeftUpLeg] = quat_from_axis_angle(Vector3f(0.5f, 0.f, 0.f));  // knee bent: room to stretch
+    local[kLeftLeg] = quat_from_axis_angle(Vector3f(-1.0f, 0.f, 0.f));
+    local[kLeftFoot] = quat_from_axis_angle(Vector3f(0.5f, 0.f, 0.f));
+    auto slid = [&](const FootLock::Options& o, int frames) {  // the toe's horizontal distance from its first place
+        FootLock lock(o);
+        Vector3f first = Vector3f::Zero();
+        float d = 0.f;
+        for (int k = 0; k < frames; ++k) {
+            BodyFrame f;
+            f.valid = true;
+            f.joint_count = s.size();
+            Vector3f root = s.offsets[0];
+            root.x() += 0.01f * float(k);  // 0.3 m/s at 30 Hz
+            forward_kinematics(s, local.data(), root, f.positions.data(), f.orientations.data());
+            const Vector3f down(0.f, f.positions[kLeftToeBase].y() - 0.02f, 0.f);  // the bent leg's toe 2 cm up
+            for (int i = 0; i < f.joint_count; ++i) f.positions[size_t(i)] -= down;
+            lock.apply(j, 1.f, 1.f / 30.f, &f);
+            if (k == 0) first = f.positions[kLeftToeBase];
+            d = Vector3f(f.positions[kLeftToeBase] - first).cwiseProduct(Vector3f(1, 0, 1)).norm();
+        }
+        return d;
+    };
+    EXPECT_LT(slid(kSeatedFootLock, 16), 2e-3f);  // 15 cm of the estimate's slide: still pinned
+    EXPECT_GT(slid(FootLock::Options{}, 16), 0.05f);  // let go: eased most of the way to the estimate
+}
+
 TEST(BodyFit, FootLockKeepsAPlantedFootWhereItTouched) {
     // A standing body whose root slides 0.5 cm per frame (15 cm/s at 30 Hz): the feet, on the
     // floor, are pinned, the legs bend to keep them there (bone lengths kept); beyond release_m the
