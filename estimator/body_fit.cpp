@@ -64,14 +64,16 @@ Vector3f anchor_head(const TrackingSample& in, float scale, float amount, bool v
     return d;
 }
 
+namespace {
+// A tracked orientation the fitting may take: finite and of unit norm within 1 %.
+bool is_rotation(const Quaternionf& q) { return q.coeffs().allFinite() && std::fabs(q.squaredNorm() - 1.f) < 1e-2f; }
+}  // namespace
+
 void face_headset(const TrackingSample& in, const FitJoints& j, BodyFrame* body) {
-    const Quaternionf& q = in.head.orientation;
-    if (j.head < 0 || j.head >= body->joint_count || !(in.flags & kHeadValid) || !q.coeffs().allFinite() ||
-        std::fabs(q.squaredNorm() - 1.f) > 1e-2f)
-        return;
+    if (j.head < 0 || j.head >= body->joint_count || !(in.flags & kHeadValid) || !is_rotation(in.head.orientation)) return;
     auto& P = body->positions;
     auto& Q = body->orientations;
-    const Quaternionf to = q.normalized();
+    const Quaternionf to = in.head.orientation.normalized();
     if (j.head_top >= 0 && j.head_top < body->joint_count) {
         const Quaternionf turn = to * Q[size_t(j.head)].conjugate();
         P[size_t(j.head_top)] = P[size_t(j.head)] + turn * (P[size_t(j.head_top)] - P[size_t(j.head)]);
@@ -159,14 +161,15 @@ void reach_hand(BodyFrame* s, int clavicle, int arm, int forearm, int hand, cons
     if (clavicle >= 0) turn_clavicle(s, clavicle, arm, forearm, hand, target);
     // `controller` is the wrist orientation its grip pose stands for (skeleton.h wrist_from_grip):
     // the hand turns as the controller does, and the forearm follows it where elbow_from_hand says.
-    const bool unit = std::fabs(controller.squaredNorm() - 1.f) < 1e-2f && controller.coeffs().allFinite();
-    const Vector3f bend = elbow_bend(P[size_t(arm)], P[size_t(forearm)], target, controller.normalized() * forearm_rest,
+    const bool unit = is_rotation(controller);
+    const Quaternionf wrist = controller.normalized();
+    const Vector3f bend = elbow_bend(P[size_t(arm)], P[size_t(forearm)], target, wrist * forearm_rest,
                                      (P[size_t(hand)] - P[size_t(forearm)]).norm(), unit ? elbow_from_hand : 0.f);
     TwoBoneResult r;
     if (!two_bone_ik(P[size_t(arm)], P[size_t(forearm)], P[size_t(hand)], target, bend, &r)) return;
     Q[size_t(arm)] = (r.upper * Q[size_t(arm)]).normalized();
     Q[size_t(forearm)] = (r.lower * Q[size_t(forearm)]).normalized();
-    Q[size_t(hand)] = unit ? controller.normalized() : (r.lower * Q[size_t(hand)]).normalized();
+    Q[size_t(hand)] = unit ? wrist : (r.lower * Q[size_t(hand)]).normalized();
     P[size_t(forearm)] = r.b;
     P[size_t(hand)] = r.c;
 }
