@@ -1,5 +1,6 @@
 #include "motion/retarget.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -227,6 +228,22 @@ PoseTargets frame_targets(const SourceRig& rig, const std::vector<Eigen::Vector3
 
 }  // namespace
 
+float floor_lift(const MotionClip& clip) {
+    const int frames = clip.num_frames();
+    if (frames == 0) return 0.f;
+    std::array<Vec, kNumAvatarJoints> pos;
+    std::array<Quat, kNumAvatarJoints> ori;
+    std::vector<float> low(static_cast<size_t>(frames));
+    for (int f = 0; f < frames; ++f) {
+        forward_kinematics(clip.skeleton, clip.frame_rotations(f), clip.root[size_t(f)], pos.data(), ori.data());
+        low[size_t(f)] = std::min(pos[kLeftToeBase].y(), pos[kRightToeBase].y());
+    }
+    const size_t at = size_t(kFloorPercentile * float(frames - 1));
+    std::nth_element(low.begin(), low.begin() + std::ptrdiff_t(at), low.end());
+    const float rest_toe = rest_positions(clip.skeleton)[kLeftToeBase].y();
+    return rest_toe - low[at];
+}
+
 MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& opt, RetargetStats* out_stats) {
     check_joint_map(map, bvh, "the BVH");
     const SourceRig rig = measure_source(bvh, map);
@@ -272,6 +289,10 @@ MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& 
         clip = heading_rotated(clip, -heading_of(clip.frame_rotations(0)[0]));
         const Vec shift(-clip.root[0].x(), 0.f, -clip.root[0].z());
         for (auto& r : clip.root) r += shift;
+    }
+    if (opt.feet_on_floor && frames > 0) {
+        const float lift = floor_lift(clip);
+        for (auto& r : clip.root) r.y() += lift;
     }
     return clip;
 }

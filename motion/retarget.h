@@ -47,7 +47,16 @@ void check_joint_map(const JointMap& map, const Bvh& bvh, const std::string& bvh
 struct RetargetOptions {
     bool keep_source_size = false;  // skeleton = avatar scaled to the source's size (else default size)
     bool start_at_origin = true;    // first frame: Hips above (0, 0), facing -Z
+    bool feet_on_floor = true;      // the clip raised or lowered by floor_lift(): its feet on y = 0
 };
+
+// How far `clip` must be raised (negative: lowered) for its feet to stand on the floor y = 0: the
+// avatar's rest toe-base height minus the kFloorPercentile-th percentile over the frames of the
+// lower toe base. A source's own floor is not the avatar's: the rigs of shared/data/mocap put the
+// retargeted toes 7-18 cm below the floor (cmu/) to 5-8 cm above it (cmu_amc2bvh/, HDM05), which
+// the tracked head (the headset's height above the floor) cannot tell from a crouch.
+inline constexpr float kFloorPercentile = 0.05f;
+float floor_lift(const MotionClip& clip);
 
 // Per end effector (kEndEffectors order: head, left wrist, right wrist, left ankle, right ankle),
 // metres, over all frames:

@@ -37,6 +37,48 @@ DatasetClip still_clip(const MotionClip& target, const OperatorStyle& op, unsign
 
 }  // namespace
 
+int standing_frame(const MotionClip& clip) {
+    const Skeleton& sk = clip.skeleton;
+    const int head = sk.index_of("Head");
+    const int feet[4] = {sk.index_of("LeftFoot"), sk.index_of("LeftToeBase"), sk.index_of("RightFoot"),
+                         sk.index_of("RightToeBase")};
+    if (head < 0 || std::any_of(feet, feet + 4, [](int j) { return j < 0; }) || clip.num_frames() < 3) return -1;
+    const float scale = sk.height() / default_skeleton().height();
+    const float head_rest = rest_positions(sk)[size_t(head)].y();
+    const size_t n = size_t(clip.num_joints());
+    std::vector<Eigen::Vector3f> pos(size_t(clip.num_frames()) * n);
+    std::vector<Eigen::Quaternionf> q(n);
+    for (int f = 0; f < clip.num_frames(); ++f) clip_pose(clip, f, pos.data() + size_t(f) * n, q.data());
+    auto at = [&](int f, int j) -> const Eigen::Vector3f& { return pos[size_t(f) * n + size_t(j)]; };
+    float floor_y[4];
+    for (int k = 0; k < 4; ++k) {
+        floor_y[k] = at(0, feet[k]).y();
+        for (int f = 1; f < clip.num_frames(); ++f) floor_y[k] = std::min(floor_y[k], at(f, feet[k]).y());
+    }
+    int best = -1;
+    float best_speed = 0.f;
+    for (int f = 1; f + 1 < clip.num_frames(); ++f) {
+        // Central differences over two frames, in m/s.
+        auto speed = [&](int j, bool horizontal) {
+            Eigen::Vector3f d = at(f + 1, j) - at(f - 1, j);
+            if (horizontal) d.y() = 0.f;
+            return d.norm() * float(clip.fps) / 2.f;
+        };
+        float s = speed(head, false);
+        bool ok = at(f, head).y() >= kStandingHeadShare * head_rest && s < kStandingSpeed;
+        for (int k = 0; k < 4; ++k) {
+            const float v = speed(feet[k], true);
+            ok = ok && at(f, feet[k]).y() < floor_y[k] + kStandingFootLift * scale && v < kStandingSpeed;
+            s += v;
+        }
+        if (ok && (best < 0 || s < best_speed)) {
+            best = f;
+            best_speed = s;
+        }
+    }
+    return best;
+}
+
 MotionClip still_stance_clip(const MotionClip& stand, int stand_frame, const MotionClip& arms) {
     if (stand.num_joints() != arms.num_joints() || stand.skeleton.parents != arms.skeleton.parents)
         throw std::invalid_argument("still_stance_clip: the stance and the arm clip differ in their joint layout (" +
@@ -62,16 +104,6 @@ MotionClip still_stance_clip(const MotionClip& stand, int stand_frame, const Mot
     return out;
 }
 
-const MotionClip& builtin_stance() {
-    static const MotionClip stance = [] {
-        MotionParams p;
-        p.rest_seconds = 0.1;
-        p.hold_seconds = 0.1;
-        return sub_clip(generate_motion(MotionClass::kRaiseBothHands, p), 0, 1);
-    }();
-    return stance;
-}
-
 std::vector<DatasetClip> make_still_stance_dataset(const BuiltinDatasetOptions& o) {
     const std::vector<const OperatorStyle*> ops = operators_or_all(o.operators, "make_still_stance_dataset");
     std::mt19937 rng(o.seed);
@@ -95,12 +127,10 @@ std::vector<DatasetClip> still_stance_from_clips(const std::vector<DatasetClip>&
     for (const DatasetClip& src : clips) {
         const OperatorStyle* op = find_operator(src.operator_id);
         if (!op) op = find_operator("C1");
-        MotionClip arms = src.target;
-        if (arms.num_frames() == 0) continue;
-        arms = sub_clip(arms, 0, std::max(1, int(std::floor(max_seconds * arms.fps)) + 1));
-        MotionClip stand = builtin_stance();
-        if (std::abs(stand.fps - arms.fps) > 1e-9) stand.fps = arms.fps;  // one frame: only its pose is used
-        DatasetClip c = still_clip(still_stance_clip(stand, 0, arms), *op, unsigned(rng()));
+        const int stand = standing_frame(src.target);
+        if (stand < 0) continue;
+        const MotionClip arms = sub_clip(src.target, 0, std::max(1, int(std::floor(max_seconds * src.target.fps)) + 1));
+        DatasetClip c = still_clip(still_stance_clip(src.target, stand, arms), *op, unsigned(rng()));
         c.operator_id = src.operator_id.empty() ? op->id : src.operator_id;
         c.group = src.group.empty() ? op->group : src.group;
         c.label = "still_" + src.label;

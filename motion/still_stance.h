@@ -18,9 +18,13 @@ namespace intentbody {
 // not a frame of `stand`, or an arm joint is missing.
 MotionClip still_stance_clip(const MotionClip& stand, int stand_frame, const MotionClip& arms);
 
-// The standing pose every still-stance clip here uses: the built-in motions' first frame (upright,
-// arms hanging, feet under the hips), on the default skeleton.
-const MotionClip& builtin_stance();
+// A frame of `clip` where its person stands upright and still on both feet, in their own stance:
+// the head at least kStandingHeadShare of its rest height and slower than kStandingSpeed, every
+// ankle and toe within kStandingFootLift (x the skeleton's size) of its lowest in the clip and
+// slower than kStandingSpeed horizontally (central differences). The stillest such frame (the
+// least summed speed); -1 when there is none (or the skeleton lacks a foot or the head).
+inline constexpr float kStandingHeadShare = 0.95f, kStandingSpeed = 0.15f, kStandingFootLift = 0.03f;
+int standing_frame(const MotionClip& clip);
 
 // The built-in still-stance set: for each operator (options.operators; empty: the 9 default ones)
 // and each of the 11 published motion classes, options.clips_per_class clips whose arms do that
@@ -31,7 +35,9 @@ const MotionClip& builtin_stance();
 std::vector<DatasetClip> make_still_stance_dataset(const BuiltinDatasetOptions& options);
 
 // Still-stance clips from any clips: each clip's target arms (at most max_seconds of it, from its
-// start) over builtin_stance() sized to the clip's skeleton, inputs simulated in direct mode for
+// start) over the clip's own standing_frame() (its person's stance, as real people stand: wider
+// and with the ankles behind the hips, unlike the built-in motions' feet under the hips); a clip
+// without a standing frame gives none, inputs simulated in direct mode for
 // the clip's operator (C1 when its id is not a built-in operator). Names and labels get "still_".
 std::vector<DatasetClip> still_stance_from_clips(const std::vector<DatasetClip>& clips, unsigned seed,
                                                  double max_seconds = 10.0);

@@ -73,7 +73,8 @@ const cli::Spec kSpec{
         "  builtin:MODE[:N[:SEED[:OPS]]]: the built-in generator, N clips per class and operator (default 1), MODE\n"
         "  seated, direct or still (the still-stance set), OPS the operators (default all: C1-C3, H1-H6; wide,\n"
         "  strategy, unseen: operators unlike the creators, docs/operator-model.md); still:SPEC = SPEC's arms over a still stance\n"
-        "  (docs/training.md). The post-processing options default to what the layer runs.\n",
+        "  (the person's own, from the clip's stillest standing frame; clips without one are left out;\n"
+        "  docs/training.md). The post-processing options default to what the layer runs.\n",
 };
 
 // DIR/CLIP.json: the clip's scored frames as a replay (tools/view_page.h): the estimate, the

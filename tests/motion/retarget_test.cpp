@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "motion/motion_library.h"
@@ -78,6 +79,25 @@ TEST(Retarget, CustomJointMapReproducesTheSourceWithinAMillimetre) {
     EXPECT_NEAR(k.skeleton.height(), default_skeleton().height(), 1e-3f);
 }
 
+// A source whose floor is not at y = 0 (its feet above or below it, as the rigs of shared/data/mocap
+// have them) still gives a clip standing on the floor; feet_on_floor = false keeps the source's height.
+TEST(Retarget, PutsTheFeetOnTheFloorWhereverTheSourcesFloorIs) {
+    const MotionClip c = generate_motion(MotionClass::kSquat, {});
+    EXPECT_NEAR(floor_lift(c), 0.f, 1e-4f) << "the built-in motions stand on the floor";
+    const JointMap map = parse_joint_map(map_json(), "map.json");
+    for (double floor_y : {0.2, -0.15}) {
+        Bvh src = renamed_rig(c, 1.0);  // centimetres, the map's default unit
+        for (int f = 0; f < src.num_frames(); ++f) src.values[size_t(f) * src.num_channels + 1] += floor_y * 100.0;
+        const MotionClip r = retarget(src, map);
+        ASSERT_EQ(r.num_frames(), c.num_frames());
+        for (int f = 0; f < r.num_frames(); f += 10)
+            EXPECT_NEAR(r.root[size_t(f)].y(), c.root[size_t(f)].y(), 1e-3f) << "floor " << floor_y << ", frame " << f;
+        RetargetOptions keep;
+        keep.feet_on_floor = false;
+        EXPECT_NEAR(retarget(src, map, keep).root[0].y(), c.root[0].y() + floor_y, 1e-3f) << "floor " << floor_y;
+    }
+}
+
 TEST(Retarget, DetectsNoBuiltInRigForAnUnknownSkeleton) {
     const Bvh b = renamed_rig(generate_motion(MotionClass::kSquat, {}), 1.0);
     EXPECT_EQ(detect_joint_map(b), nullptr);
@@ -138,6 +158,10 @@ TEST(RetargetSharedData, EveryRigWithinOneCentimetre) {
         clip_pose(clip, 0, pos.data(), q.data());
         EXPECT_GT(pos[kHead].y(), 1.2f) << c.file << ": standing at the start";
         EXPECT_LT(std::min(pos[kLeftFoot].y(), pos[kRightFoot].y()), 0.25f) << c.file;
+        EXPECT_NEAR(floor_lift(clip), 0.f, 1e-4f) << c.file << ": the feet on the floor";
+        RetargetOptions source_floor;
+        source_floor.feet_on_floor = false;
+        std::printf("%-50s source floor %+.3f m\n", c.file, -floor_lift(retarget(bvh, *map, source_floor)));
         if (c.moves_forward) {
             EXPECT_LT(clip.root.back().z(), -0.3f) << c.file << ": moves towards -Z";
         }
