@@ -182,7 +182,8 @@ void Estimator::step_model_frame(const TrackingSample& s, BodyFrame* out) {
         }
     }
     if (opt_.foot_lock) foot_lock_.apply(fit_, scale_, 1.f / rate, out);
-    if (!opt_.seated && opt_.still_feet) foot_plant_.apply(s, head_speed_, fit_, scale_, 1.f / rate, out);
+    if (!opt_.seated && opt_.still_feet)
+        foot_plant_.apply(s, head_speed_, fit_, scale_, 1.f / rate, still_peer_ ? &peer_frame_ : nullptr, out);
     if (!opt_.seated) face_headset(s, fit_, out);
     if (!opt_.seated && opt_.hands_follow_controllers) reach_hands(s, scale_, fit_, opt_.elbow_from_hand, out);
     if (measured && std::abs(height_.height_m() - skeleton_.height()) > 0.005f) {

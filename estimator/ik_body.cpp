@@ -119,7 +119,10 @@ IkBody::IkBody(const Skeleton& skeleton, float scale, IkBodyOptions options)
     forearm_rest_[0] = Quaternionf(Eigen::AngleAxisf(-kBend, Vector3f::UnitY()));
     forearm_rest_[1] = Quaternionf(Eigen::AngleAxisf(kBend, Vector3f::UnitY()));
     const std::vector<Vector3f> rest = rest_positions(skeleton_);
-    for (int k = 0; k < 2; ++k) ankle_rest_y_[k] = rest[size_t(fit_.foot[k])].y();
+    for (int k = 0; k < 2; ++k) {
+        ankle_rest_y_[k] = rest[size_t(fit_.foot[k])].y();
+        stance_[k] = opt_.stance.offset(k, scale_);
+    }
     reset();
 }
 
@@ -176,16 +179,17 @@ void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
         hips_velocity_ += (horizontal(hips - prev_hips_) / dt - hips_velocity_) * follow(dt, 0.1f);
     prev_hips_ = hips;
 
-    // Feet: planted under the hips, stepping when the pelvis has moved away from them.
+    // Feet: planted at the stance from the hips, stepping when the pelvis has moved away from them.
     Vector3f rest[2];
     Vector3f lead = hips_velocity_ * opt_.step_lead_s;
     const float max_lead = 0.3f * scale_;
     if (lead.norm() > max_lead) lead *= max_lead / lead.norm();
     for (int k = 0; k < 2; ++k) {
         const Vector3f hip = out->positions[size_t(fit_.up_leg[k])];
-        rest[k] = Vector3f(hip.x(), ankle_rest_y_[k], hip.z()) + lead;
+        const Vector3f under = Vector3f(hip.x(), ankle_rest_y_[k], hip.z()) + body_yaw * stance_[k];
+        rest[k] = under + lead;
         if (!started_) {
-            feet_[k].p = Vector3f(hip.x(), ankle_rest_y_[k], hip.z());
+            feet_[k].p = under;
             feet_[k].q = body_yaw;
         }
     }
@@ -265,7 +269,8 @@ void FootPlant::configure(const Skeleton& skeleton, const FitJoints& j) {
     const std::vector<Vector3f> rest = rest_positions(skeleton);
     for (int k = 0; k < 2; ++k) {
         ankle_rest_y_[k] = rest[size_t(j.foot[k])].y();
-        ankle_from_head_[k] = horizontal(rest[size_t(j.foot[k])] - rest[size_t(j.head)]);
+        ankle_from_head_[k] = horizontal(rest[size_t(j.foot[k])] - rest[size_t(j.head)]) +
+                              opt_.stance.offset(k, skeleton.height() / default_skeleton().height());
     }
 }
 
@@ -302,7 +307,8 @@ void FootPlant::rescale(float factor, const Vector3f& floor_point) {
     }
 }
 
-void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body) {
+void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJoints& j, float scale, float dt,
+                      const BodyFrame* peer, BodyFrame* body) {
     auto& P = body->positions;
     auto& Q = body->orientations;
     // The first pin stands under the tracked head; a lost head makes no new pins and keeps the
@@ -332,15 +338,16 @@ void FootPlant::apply(const TrackingSample& s, const HeadSpeed& head, const FitJ
             return std::max(ankle_rest_y_[side], hp.y() - std::sqrt(std::max(0.f, r * r - dh * dh)));
         };
         if (f.state == State::kFree) {
-            // The first pin after a restart is where the IK peer stands (under the hip as the
-            // standing skeleton has it below the tracked head, facing the head's heading; the
-            // network's heading for the foot, upright): the network's first
-            // frames, before its state has settled, put the feet anywhere.
+            // The first pin after a restart is where the IK peer stands (`peer`'s foot; without
+            // one, at the Stance from the hip as the standing skeleton has it below the tracked
+            // head, facing the head's heading; the network's heading for the foot, upright): the
+            // network's first frames, before its state has settled, put the feet anywhere.
             const bool first = f.first;
             if (still && (first || ankle.y() < ankle_rest_y_[k] + opt_.plant_height_m * scale) && ankle.allFinite()) {
                 f.state = State::kPinned;
                 f.first = false;
-                const Vector3f under = head_h + yaw_quat(head_heading) * ankle_from_head_[k];
+                const Vector3f under = peer && peer->valid ? horizontal(peer->positions[size_t(an)])
+                                                           : Vector3f(head_h + yaw_quat(head_heading) * ankle_from_head_[k]);
                 f.pin = first ? Vector3f(under.x(), stand_height(k, under), under.z()) : ankle;
                 f.pin_q = first ? yaw_quat(heading_of_frame(foot_q)) : foot_q.normalized();
                 f.hips_at_pin = hips;

@@ -7,9 +7,10 @@
 //  - Arms by two-bone IK to the controllers (body_fit.h reach_hands), from a hanging arm whose
 //    elbow points back and down, turned to the side the controller's orientation implies as VRIK
 //    turns its elbows by the hand's.
-//  - Feet planted under the hips; a foot steps only when the pelvis has moved (or turned) away
-//    from it: when it is farther than a threshold from its rest spot under its hip, it moves there
-//    over a fraction of a second with a small lift, one foot at a time. Knees bend forward.
+//  - Feet planted as people stand (Stance: a little wider than the hips and behind them); a foot
+//    steps only when the pelvis has moved (or turned) away from it: when it is farther than a
+//    threshold from its rest spot, it moves there over a fraction of a second with a small lift,
+//    one foot at a time. Knees bend forward.
 // World = the input samples' base space (floor y = 0). Nothing here allocates after construction.
 #pragma once
 #include <Eigen/Core>
@@ -51,8 +52,22 @@ struct StepOptions {
     float lift_m = 0.05f;         // lift at mid-step (x scale)
 };
 
+// Where a standing person's ankles stand relative to the hip joints above them, beyond the avatar's
+// rest pose (whose ankles are straight under the hips), at the 1.75 m avatar's size: outward and
+// backward, metres. The default is the people of ../shared/data/mocap (`intentbody bvh check`,
+// "stance over all rigs": 178 files with a standing frame, 3.3 cm out, 8.1 cm back). The IK peer
+// stands so, and so does a still user's first pin (FootPlant).
+struct Stance {
+    float out_m = 0.033f, back_m = 0.081f;
+    // Leg k's (0 left, 1 right) ankle offset in the body's frame (facing -Z, its left at -X) at `scale`.
+    Eigen::Vector3f offset(int k, float scale) const {
+        return Eigen::Vector3f(k == 0 ? -out_m : out_m, 0.f, back_m) * scale;
+    }
+};
+
 struct IkBodyOptions {
     StepOptions step;
+    Stance stance;
     float spine_tilt_share = 0.3f;  // share of the head's tilt (relative to the body's heading) in Spine..Spine2
     float neck_tilt_share = 0.2f;   // ... and in the neck; the head takes the rest
     float heading_follow_s = 0.15f; // the body's heading follows the head's with this time constant
@@ -86,6 +101,7 @@ private:
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     std::array<Eigen::Quaternionf, 2> arm_rest_, forearm_rest_;
     float ankle_rest_y_[2] = {0.f, 0.f};
+    Eigen::Vector3f stance_[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
     bool started_ = false;
     float heading_ = 0.f;
     Eigen::Vector3f last_head_ = Eigen::Vector3f::Zero();
@@ -163,6 +179,7 @@ public:
         StepOptions step{0.15f, 1.0f, 0.25f, 0.03f};  // threshold = how far the pelvis may move; angle = how far it may turn
         int first_check_frames = 5;     // model frames after a restart (1/6 s at 30 Hz)
         float first_check_m = 0.13f;    // horizontal (x scale)
+        Stance stance;                  // where the first pin stands
     };
     FootPlant() = default;
     explicit FootPlant(Options o) : opt_(o) {}
@@ -176,8 +193,10 @@ public:
     // new legs reach), so a still user's feet stay pinned, on the floor.
     void rescale(float factor, const Eigen::Vector3f& floor_point);
     // After the head anchoring (and the foot lock) of a standing-direct body; `head` has been
-    // updated with this sample.
-    void apply(const TrackingSample& sample, const HeadSpeed& head, const FitJoints& j, float scale, float dt, BodyFrame* body);
+    // updated with this sample. `peer` (may be null): the IK peer's body for this sample, where a
+    // first pin stands (Estimator: its still-body peer).
+    void apply(const TrackingSample& sample, const HeadSpeed& head, const FitJoints& j, float scale, float dt,
+               const BodyFrame* peer, BodyFrame* body);
     bool pinned(int foot) const { return feet_[foot].state == State::kPinned; }
 
 private:

@@ -163,6 +163,7 @@ ClipEval evaluate_clip(const Model& model, const DatasetClip& clip, const EvalOp
     StillStanceOptions so;
     so.head = kHead;
     so.feet = {{kLeftFoot, kLeftToeBase}, {kRightFoot, kRightToeBase}};
+    so.settle_s = kStillSettleSeconds;
     const StillStance still = still_stance(pred, gt, so);
     m.still_frames = still.frames;
     m.still_drift_cm = m.still_drift_mean_cm = still.drift_cm;
@@ -260,7 +261,7 @@ std::string report_table(const EvalReport& r) {
     add("\nper operator\n");
     for (const auto& [op, m] : r.by_operator) row(op, m);
     add("\n(cm; upper = Spine to the hands, lower = Hips and legs; MPJRE deg; jitter m/s^3; foot sliding cm/s; GT = the target's own value;\n");
-    add(" still = frames where the true feet are planted and the true head slower than 5 cm/s; drift / lift = the\n");
+    add(" still = frames after a clip's first 0.5 s where the true feet are planted and the true head slower than 5 cm/s;\n drift / lift = the");
     add(" avatar's largest ankle/toe drift (horizontal) / lift (vertical) over such an interval, worst clip, cm;\n");
     add(" driftAv / liftAv = the same, mean over clips weighted by still frames)\n");
     return out;

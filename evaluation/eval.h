@@ -48,10 +48,14 @@ struct EvalMetrics {
     // Still stance (metrics.h still_stance: the true feet planted, the true head slower than
     // 5 cm/s): frames, and the avatar's foot drift (horizontal) and lift (vertical) from where each
     // ankle / toe was when the interval began; worst clip (max) and the mean over clips weighted
-    // by their still frames.
+    // by their still frames. A clip's first kStillSettleSeconds are left out: the estimator's start,
+    // when a still user's first pin (placed at the average person's stance before the network has
+    // settled) steps once to the network's stance for them (ik_body.h FootPlant).
     long long still_frames = 0;
     double still_drift_cm = 0, still_lift_cm = 0, still_drift_mean_cm = 0, still_lift_mean_cm = 0;
 };
+
+inline constexpr float kStillSettleSeconds = 0.5f;
 
 struct ClipEval {
     std::string name, operator_id, label, group;

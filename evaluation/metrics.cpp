@@ -136,6 +136,7 @@ StillStance still_stance(const JointSequence& p, const JointSequence& g, const S
         return double(d.norm()) * g.fps;
     };
     auto still = [&](int f) {
+        if (double(f) < double(o.settle_s) * g.fps) return false;
         if (!(speed(f, o.head, false) < o.head_speed_m_s)) return false;
         for (const StillStanceFoot& ft : o.feet)
             if (!(at(g, f, ft.ankle).y() < o.ankle_height_m) || !(at(g, f, ft.toe).y() < o.toe_height_m) ||

@@ -49,6 +49,9 @@ struct StillStanceOptions {
     int head = -1;
     std::vector<StillStanceFoot> feet;
     float ankle_height_m = 0.12f, toe_height_m = 0.05f, foot_speed_m_s = 0.10f, head_speed_m_s = 0.05f;
+    // The sequence's first settle_s seconds are not still frames (eval: the estimator's start, when
+    // a still user's first pin steps once to their own stance; ik_body.h FootPlant).
+    float settle_s = 0.f;
 };
 struct StillStance {
     int frames = 0, intervals = 0;  // still frames, still intervals

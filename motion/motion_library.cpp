@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "motion/pose_solver.h"
+#include "estimator/ik_body.h"
 #include "estimator/rotation.h"
 
 namespace intentbody {
@@ -160,8 +161,13 @@ MotionClip generate_motion(MotionClass c, const MotionParams& prm) {
     const int frames = int(std::floor(total * prm.fps)) + 1;
     clip.resize(frames);
 
-    const Vec rest_hips = sk.offsets[kHips];
-    const Vec ankle[2] = {rest_positions(sk)[kLeftFoot], rest_positions(sk)[kRightFoot]};
+    // The feet stand as people stand (ik_body.h Stance: wider than the rest pose's, behind the hips),
+    // the knees a little bent (the hips kStandingKneeDrop lower than the rest pose's): a straight
+    // leg would not reach a foot that far from under its hip.
+    constexpr float kStandingKneeDrop = 0.015f;
+    const Vec rest_hips = sk.offsets[kHips] - Vec(0.f, kStandingKneeDrop * s, 0.f);
+    const Stance stance;
+    const Vec ankle[2] = {rest_positions(sk)[kLeftFoot] + stance.offset(0, s), rest_positions(sk)[kRightFoot] + stance.offset(1, s)};
     for (int f = 0; f < frames; ++f) {
         const double t = f / prm.fps - prm.rest_seconds;
         // e: 0 standing .. 1 key pose (twist: -1 .. 1, through the left then the right).

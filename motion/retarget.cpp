@@ -284,7 +284,6 @@ MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& 
         st.mean_error[e] = frames ? st.mean_error[e] / frames : 0.0;
         st.mean_global[e] = frames ? st.mean_global[e] / frames : 0.0;
     }
-    if (out_stats) *out_stats = st;
     if (opt.start_at_origin && frames > 0) {
         clip = heading_rotated(clip, -heading_of(clip.frame_rotations(0)[0]));
         const Vec shift(-clip.root[0].x(), 0.f, -clip.root[0].z());
@@ -293,7 +292,9 @@ MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& 
     if (opt.feet_on_floor && frames > 0) {
         const float lift = floor_lift(clip);
         for (auto& r : clip.root) r.y() += lift;
+        st.floor_lift_m = lift;
     }
+    if (out_stats) *out_stats = st;
     return clip;
 }
 

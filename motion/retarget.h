@@ -71,6 +71,7 @@ struct RetargetStats {
     int frames = 0;
     double leg_ratio = 1.0;      // source units -> output metres for the root trajectory
     double source_height_m = 0;  // head joint above the lower ankle in the calibration pose, metres
+    double floor_lift_m = 0;     // how far feet_on_floor raised the clip (negative: lowered)
 };
 
 MotionClip retarget(const Bvh& bvh, const JointMap& map, const RetargetOptions& options = {},

@@ -79,6 +79,36 @@ int standing_frame(const MotionClip& clip) {
     return best;
 }
 
+std::optional<Stance> stance_of(const MotionClip& clip) {
+    const int f = standing_frame(clip);
+    if (f < 0) return std::nullopt;
+    const Skeleton& sk = clip.skeleton;
+    const int up[2] = {sk.index_of("LeftUpLeg"), sk.index_of("RightUpLeg")};
+    const int ankle[2] = {sk.index_of("LeftFoot"), sk.index_of("RightFoot")};
+    if (up[0] < 0 || up[1] < 0) return std::nullopt;
+    const size_t n = size_t(clip.num_joints());
+    std::vector<Eigen::Vector3f> p(n), rest = rest_positions(sk);
+    std::vector<Eigen::Quaternionf> q(n);
+    clip_pose(clip, f, p.data(), q.data());
+    Eigen::Vector3f left = p[size_t(up[0])] - p[size_t(up[1])];
+    left.y() = 0.f;
+    if (left.norm() < 1e-6f) return std::nullopt;
+    left.normalize();
+    const Eigen::Vector3f back = Eigen::Vector3f::UnitY().cross(left);
+    // The rest pose faces -Z, its left at -X, its back at +Z.
+    const Eigen::Vector3f rest_left(-1.f, 0.f, 0.f), rest_back(0.f, 0.f, 1.f);
+    const float to_avatar = default_skeleton().height() / sk.height();
+    Stance s{0.f, 0.f};
+    for (int k = 0; k < 2; ++k) {
+        const float side = k == 0 ? 1.f : -1.f;  // outward: towards the leg's own side
+        const Eigen::Vector3f d = p[size_t(ankle[k])] - p[size_t(up[k])];
+        const Eigen::Vector3f r = rest[size_t(ankle[k])] - rest[size_t(up[k])];
+        s.out_m += 0.5f * to_avatar * side * (d.dot(left) - r.dot(rest_left));
+        s.back_m += 0.5f * to_avatar * (d.dot(back) - r.dot(rest_back));
+    }
+    return s;
+}
+
 MotionClip still_stance_clip(const MotionClip& stand, int stand_frame, const MotionClip& arms) {
     if (stand.num_joints() != arms.num_joints() || stand.skeleton.parents != arms.skeleton.parents)
         throw std::invalid_argument("still_stance_clip: the stance and the arm clip differ in their joint layout (" +

@@ -3,8 +3,10 @@
 // spine and head are frozen in one standing frame; the arm chains (clavicles, upper arms,
 // forearms, hands) move as in any other clip, on that still chest.
 #pragma once
+#include <optional>
 #include <vector>
 
+#include "estimator/ik_body.h"
 #include "motion/dataset.h"
 #include "motion/motion.h"
 
@@ -25,6 +27,13 @@ MotionClip still_stance_clip(const MotionClip& stand, int stand_frame, const Mot
 // least summed speed); -1 when there is none (or the skeleton lacks a foot or the head).
 inline constexpr float kStandingHeadShare = 0.95f, kStandingSpeed = 0.15f, kStandingFootLift = 0.03f;
 int standing_frame(const MotionClip& clip);
+
+// Where `clip`'s person stands at its standing_frame(): each ankle relative to the hip joint above
+// it (UpLeg), in the pelvis's heading frame, beyond the avatar's rest pose (whose ankles are
+// straight under the hips), averaged over both legs and given at the 1.75 m avatar's size: outward
+// (away from the other foot) and backward, metres (what estimator/ik_body.h Stance's default is
+// measured with). nullopt without a standing frame.
+std::optional<Stance> stance_of(const MotionClip& clip);
 
 // The built-in still-stance set: for each operator (options.operators; empty: the 9 default ones)
 // and each of the 11 published motion classes, options.clips_per_class clips whose arms do that

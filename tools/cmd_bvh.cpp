@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "cli.h"
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/retarget.h"
+#include "motion/still_stance.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -104,6 +106,9 @@ int check(const cli::Parsed& args) {
         long frames = 0;
         double max_e[5] = {}, sum_e[5] = {}, max_g[5] = {}, sum_g[5] = {};
         double seconds = 0;
+        double floor_lift = 0;  // summed over files
+        int stances = 0;        // files with a standing frame
+        double out = 0, back = 0;
     };
     std::map<std::string, Acc> acc;
     int worst = 0;
@@ -118,9 +123,15 @@ int check(const cli::Parsed& args) {
         if (a.files >= per_rig) continue;
         const auto t0 = std::chrono::steady_clock::now();
         RetargetStats st;
-        retarget(bvh, *m, {}, &st);
+        const MotionClip clip = retarget(bvh, *m, {}, &st);
         a.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ++a.files;
+        a.floor_lift += st.floor_lift_m;
+        if (const std::optional<Stance> s = stance_of(clip)) {
+            ++a.stances;
+            a.out += s->out_m;
+            a.back += s->back_m;
+        }
         a.frames += st.frames;
         for (int e = 0; e < 5; ++e) {
             a.max_e[e] = std::max(a.max_e[e], st.max_error[e]);
@@ -131,7 +142,11 @@ int check(const cli::Parsed& args) {
     }
     std::printf("end-effector error, cm, max/mean over all frames: avatar joint vs the source joint scaled chain by\n"
                 "chain to the avatar (root by leg ratio, head from hips, wrist from shoulder, ankle from hip).\n"
-                "'global' = avatar joint vs the whole source pose scaled by the leg ratio (proportion differences).\n");
+                "'global' = avatar joint vs the whole source pose scaled by the leg ratio (proportion differences).\n"
+                "'floor' = how far the clips were raised to stand on the floor (mean, cm); 'stance' = where the\n"
+                "people stand (files with a standing frame: the ankles' mean offset from under the hips, cm at\n"
+                "the 1.75 m avatar's size; motion/still_stance.h stance_of).\n");
+    Acc all;
     for (const auto& [name, a] : acc) {
         std::printf("%-12s %3d files %7ld frames %5.1f s\n", name.c_str(), a.files, a.frames, a.seconds);
         std::printf("    error  ");
@@ -142,8 +157,14 @@ int check(const cli::Parsed& args) {
         std::printf("\n    global ");
         for (int e = 0; e < 5; ++e)
             std::printf(" %s %.1f/%.1f", kEffectorNames[e], a.max_g[e] * 100, a.frames ? a.sum_g[e] / a.frames * 100 : 0.0);
-        std::printf("\n");
+        std::printf("\n    floor %+.1f  stance %d files: out %.1f back %.1f\n", 100 * a.floor_lift / std::max(1, a.files), a.stances,
+                    100 * a.out / std::max(1, a.stances), 100 * a.back / std::max(1, a.stances));
+        all.stances += a.stances;
+        all.out += a.out;
+        all.back += a.back;
     }
+    std::printf("stance over all rigs, %d files: out %.1f back %.1f cm\n", all.stances, 100 * all.out / std::max(1, all.stances),
+                100 * all.back / std::max(1, all.stances));
     std::printf(worst ? "FAIL: some end effector is more than 1 cm off\n" : "OK: every end effector within 1 cm\n");
     return worst;
 }

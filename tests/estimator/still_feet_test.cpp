@@ -127,16 +127,25 @@ TEST(IkBody, StandsUnderTheHeadAndStepsOnlyWhenThePelvisMovesAway) {
         }
     };
     run(10, Eigen::Vector3f::Zero());
-    // Standing as the rest pose: head joint on its target, feet under the hips on the floor.
+    // Standing as the rest pose: head joint on its target, hips below it, feet on the floor as
+    // people stand (Stance: wider than the rest pose's and behind the hips). The rest pose's leg is
+    // straight, so it reaches a foot set 8.7 cm from under its hip 4.4 mm short (kReachGap).
+    constexpr float kReachGap = 0.005f;
     EXPECT_NEAR((b.positions[kHead] - rest[kHead]).norm(), 0.f, 1e-4f);
-    for (int j : {kLeftFoot, kRightFoot, kLeftToeBase, kRightToeBase, kHips})
-        EXPECT_NEAR((b.positions[size_t(j)] - rest[size_t(j)]).norm(), 0.f, 2e-3f) << sk.names[size_t(j)];
+    EXPECT_NEAR((b.positions[kHips] - rest[kHips]).norm(), 0.f, 2e-3f);
+    const Stance stance;
+    for (int j : {kLeftFoot, kRightFoot, kLeftToeBase, kRightToeBase}) {
+        const Eigen::Vector3f at = rest[size_t(j)] + stance.offset(j == kLeftFoot || j == kLeftToeBase ? 0 : 1, 1.f);
+        EXPECT_NEAR((b.positions[size_t(j)] - at).norm(), 0.f, kReachGap) << sk.names[size_t(j)];
+    }
+    EXPECT_LT(b.positions[kLeftFoot].x(), rest[kLeftFoot].x() - 0.02f) << "the left foot stands out to the left (-X)";
+    EXPECT_GT(b.positions[kLeftFoot].z(), rest[kLeftFoot].z() + 0.05f) << "and behind the hips (+Z)";
     // The head moves 10 cm forward and 5 cm down slowly (within the legs' reach): below the step
     // threshold, the feet stay; the knees bend.
     const Eigen::Vector3f left0 = b.positions[kLeftFoot], right0 = b.positions[kRightFoot];
     run(30, Eigen::Vector3f(0, -0.05f, -0.10f));
-    EXPECT_NEAR((b.positions[kLeftFoot] - left0).norm(), 0.f, 1e-4f);
-    EXPECT_NEAR((b.positions[kRightFoot] - right0).norm(), 0.f, 1e-4f);
+    EXPECT_NEAR((b.positions[kLeftFoot] - left0).norm(), 0.f, kReachGap);  // the bent leg reaches all of it
+    EXPECT_NEAR((b.positions[kRightFoot] - right0).norm(), 0.f, kReachGap);
     EXPECT_NEAR(b.positions[kHips].z(), rest[kHips].z() - 0.10f, 2e-3f);
     EXPECT_NEAR(b.positions[kHips].y(), rest[kHips].y() - 0.05f, 2e-3f);
     EXPECT_LT(b.positions[kLeftLeg].z(), rest[kLeftLeg].z() - 0.05f);  // the knee went forward
@@ -144,7 +153,7 @@ TEST(IkBody, StandsUnderTheHeadAndStepsOnlyWhenThePelvisMovesAway) {
     run(30, Eigen::Vector3f(0, 0, -0.40f));
     run(30, Eigen::Vector3f::Zero());
     for (int j : {kLeftFoot, kRightFoot}) {
-        EXPECT_NEAR(b.positions[size_t(j)].z(), rest[size_t(j)].z() - 0.50f, 0.16f) << sk.names[size_t(j)];
+        EXPECT_NEAR(b.positions[size_t(j)].z(), rest[size_t(j)].z() + stance.back_m - 0.50f, 0.16f) << sk.names[size_t(j)];
         EXPECT_NEAR(b.positions[size_t(j)].y(), rest[size_t(j)].y(), 1e-3f) << sk.names[size_t(j)];
     }
 }
@@ -184,7 +193,7 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
         BodyFrame b = rest_body();
         s.t = f * dt;
         speed.update(s, 1.f, dt);
-        plant.apply(s, speed, fj, 1.f, dt, &b);
+        plant.apply(s, speed, fj, 1.f, dt, nullptr, &b);
         pinned_at[0] = b.positions[kLeftFoot];
         pinned_at[1] = b.positions[kRightFoot];
     }
@@ -196,7 +205,7 @@ TEST(FootPlant, PinnedFeetStayWhileTheHeadIsLostEvenIfThePelvisTurns) {
         b.orientations[kHips] = Eigen::Quaternionf(Eigen::AngleAxisf(1.2f, Eigen::Vector3f::UnitY()));
         s.t = f * dt;
         speed.update(s, 1.f, dt);
-        plant.apply(s, speed, fj, 1.f, dt, &b);
+        plant.apply(s, speed, fj, 1.f, dt, nullptr, &b);
         EXPECT_TRUE(plant.pinned(0)) << "frame " << f;
         EXPECT_TRUE(plant.pinned(1)) << "frame " << f;
         EXPECT_NEAR((b.positions[kLeftFoot] - pinned_at[0]).norm(), 0.f, 1e-4f) << "frame " << f;
@@ -212,6 +221,7 @@ TEST(FootPlant, FirstPinStepsToTheUsersOwnStanceOnlyWhenFarFromIt) {
     const FitJoints fj(sk);
     const std::vector<Eigen::Vector3f> rest = rest_positions(sk);
     const float dt = 1.f / 30.f;
+    const Stance stance;
     for (const float out : {0.20f, 0.05f}) {
         FootPlant plant;
         HeadSpeed speed;
@@ -227,16 +237,18 @@ TEST(FootPlant, FirstPinStepsToTheUsersOwnStanceOnlyWhenFarFromIt) {
             for (int j : {kLeftLeg, kLeftFoot, kLeftToeBase, kLeftToeEnd}) b.positions[size_t(j)] += wide;
             s.t = f * dt;
             speed.update(s, 1.f, dt);
-            plant.apply(s, speed, fj, 1.f, dt, &b);
+            plant.apply(s, speed, fj, 1.f, dt, nullptr, &b);
             left = b.positions[kLeftFoot];
             right = b.positions[kRightFoot];
-            EXPECT_LT((right - rest[kRightFoot]).norm(), 0.005f) << "out " << out << ", frame " << f;
+            // The first pins stand at the Stance, as low as the rest pose's straight leg reaches
+            // there (7 mm above the floor).
+            EXPECT_LT((right - (rest[kRightFoot] + stance.offset(1, 1.f))).norm(), 0.008f) << "out " << out << ", frame " << f;
             if (out < 0.1f) {
-                EXPECT_LT((left - rest[kLeftFoot]).norm(), 0.005f) << "out " << out << ", frame " << f;
+                EXPECT_LT((left - (rest[kLeftFoot] + stance.offset(0, 1.f))).norm(), 0.008f) << "out " << out << ", frame " << f;
             }
         }
         EXPECT_TRUE(plant.pinned(0)) << "out " << out;
-        const Eigen::Vector3f want = out < 0.1f ? rest[kLeftFoot] : Eigen::Vector3f(rest[kLeftFoot] + wide);
+        const Eigen::Vector3f want = out < 0.1f ? Eigen::Vector3f(rest[kLeftFoot] + stance.offset(0, 1.f)) : Eigen::Vector3f(rest[kLeftFoot] + wide);
         EXPECT_LT((left - want).norm(), 0.01f) << "out " << out << ": the left foot at " << left.transpose();
     }
 }

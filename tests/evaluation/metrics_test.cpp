@@ -113,6 +113,21 @@ TEST(Metrics, StillStanceDriftAndLiftPerStillInterval) {
     EXPECT_NEAR(r2.lift_cm, 0.0, 1e-6);
 }
 
+// settle_s leaves the sequence's start out: a foot that steps in the first 0.3 s (the estimator's
+// first pin moving to the user's stance) does not count; one that moves later does.
+TEST(Metrics, StillStanceLeavesTheSettlingStartOut) {
+    JointSequence gt = standing(30), early = standing(30), late = standing(30);
+    for (int f = 5; f < 30; ++f) early.positions[size_t(f * 3 + 1)] += Eigen::Vector3f(0.1f, 0, 0);  // at 0.17 s
+    for (int f = 20; f < 30; ++f) late.positions[size_t(f * 3 + 1)] += Eigen::Vector3f(0.1f, 0, 0);  // at 0.67 s
+    StillStanceOptions o = three_joints();
+    EXPECT_NEAR(still_stance(early, gt, o).drift_cm, 10.0, 1e-3) << "without settle_s, every frame counts";
+    o.settle_s = 0.5f;
+    const StillStance e = still_stance(early, gt, o), l = still_stance(late, gt, o);
+    EXPECT_EQ(e.frames, 15);  // frames 15..29
+    EXPECT_NEAR(e.drift_cm, 0.0, 1e-6);
+    EXPECT_NEAR(l.drift_cm, 10.0, 1e-3);
+}
+
 TEST(Metrics, StillStanceNeedsASlowTrueHeadAndSlowTrueFeet) {
     JointSequence gt = standing(10), pr = standing(10);
     for (int f = 0; f < 10; ++f) pr.positions[size_t(f * 3 + 1)].z() = 0.01f * float(f);  // 9 cm drift

@@ -45,6 +45,7 @@ TEST(TrainEval, TinyModelBeatsTheMeanPoseOnUnseenClips) {
     raw.estimator.smoothing = 0.f;  // hands to the controllers (it would give the baseline the same hands)
     raw.estimator.hands_follow_controllers = false;
     raw.estimator.still_feet = false;  // nor the feet kept where they stand
+    raw.estimator.still_body = 0.f;    // nor a still user's legs from the IK peer
     const EvalReport model = evaluate(r.model, test, raw);
     const EvalReport base = evaluate(mean_pose_model(r.model), test, raw);
     std::printf("toy held-out MPJPE: model %.2f cm, mean pose %.2f cm; MPJRE %.2f vs %.2f deg\n", model.overall.mpjpe_cm,

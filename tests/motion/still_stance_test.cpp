@@ -19,14 +19,15 @@ std::vector<Eigen::Vector3f> pose(const MotionClip& clip, int f) {
     return p;
 }
 
-// A raise-both-hands clip whose person stands with the feet wider apart and behind the hips than
-// the built-in motions' (legs turned out and back at the hip, the shins turned back in), so the
-// feet stay flat and the person's own stance differs from the built-in one by several cm.
+// A raise-both-hands clip whose person stands with the feet wider apart and further behind the
+// hips than the built-in motions' (legs turned out and back at the hip, the feet turned back in,
+// flat), so the person's own stance differs from the built-in one by several cm.
 MotionClip wide_stance_clip() {
     MotionClip c = generate_motion(MotionClass::kRaiseBothHands, {});
-    const Eigen::Quaternionf out_l(Eigen::AngleAxisf(0.12f, Eigen::Vector3f::UnitZ()) *
+    // About +Z a hanging leg swings towards +X: the left leg (at -X) turns out by a negative angle.
+    const Eigen::Quaternionf out_l(Eigen::AngleAxisf(-0.12f, Eigen::Vector3f::UnitZ()) *
                                    Eigen::AngleAxisf(-0.08f, Eigen::Vector3f::UnitX()));
-    const Eigen::Quaternionf out_r(Eigen::AngleAxisf(-0.12f, Eigen::Vector3f::UnitZ()) *
+    const Eigen::Quaternionf out_r(Eigen::AngleAxisf(0.12f, Eigen::Vector3f::UnitZ()) *
                                    Eigen::AngleAxisf(-0.08f, Eigen::Vector3f::UnitX()));
     for (int f = 0; f < c.num_frames(); ++f) {
         Eigen::Quaternionf* r = c.frame_rotations(f);
@@ -52,6 +53,22 @@ TEST(StillStance, StandingFrameIsAStillUprightFrameAndNoneInAWalk) {
     MotionClip walk = c;
     for (int i = 0; i < walk.num_frames(); ++i) walk.root[size_t(i)].z() -= 0.5f * float(i / walk.fps);
     EXPECT_EQ(standing_frame(walk), -1);
+}
+
+// stance_of measures where the ankles stand from under the hips; the built-in motions stand as the
+// people of the mocap data do (ik_body.h Stance), a clip with its legs turned out stands wider.
+TEST(StillStance, StanceOfMeasuresTheAnklesFromUnderTheHips) {
+    const std::optional<Stance> built_in = stance_of(generate_motion(MotionClass::kRaiseBothHands, {}));
+    ASSERT_TRUE(built_in.has_value());
+    const Stance people;
+    EXPECT_NEAR(built_in->out_m, people.out_m, 0.003f);
+    EXPECT_NEAR(built_in->back_m, people.back_m, 0.003f);
+    const std::optional<Stance> wide = stance_of(wide_stance_clip());
+    ASSERT_TRUE(wide.has_value());
+    EXPECT_GT(wide->out_m, built_in->out_m + 0.05f);
+    MotionClip walk = generate_motion(MotionClass::kRaiseBothHands, {});
+    for (int i = 0; i < walk.num_frames(); ++i) walk.root[size_t(i)].z() -= 0.5f * float(i / walk.fps);
+    EXPECT_FALSE(stance_of(walk).has_value());
 }
 
 TEST(StillStance, ClipsFromClipsKeepTheirPersonsOwnStanceUnderTheirArms) {
