@@ -160,7 +160,9 @@ std::vector<DatasetClip> make_builtin_dataset(const BuiltinDatasetOptions& o) {
                 c.group = op->group;
                 c.mode = o.mode;
                 c.name = op->id + "_" + o.mode + "_" + c.label + "_" + std::to_string(k);
-                c.target = generate_motion(mc, random_motion_params(rng, o.fps));
+                MotionParams mp = random_motion_params(rng, o.fps);
+                mp.people_stance = mode == OperatorMode::kDirect;
+                c.target = generate_motion(mc, mp);
                 SimOptions so;
                 so.seed = rng();
                 c.input = simulate_operator(c.target, *op, mode, so);

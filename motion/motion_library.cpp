@@ -161,12 +161,9 @@ MotionClip generate_motion(MotionClass c, const MotionParams& prm) {
     const int frames = int(std::floor(total * prm.fps)) + 1;
     clip.resize(frames);
 
-    // The feet stand as people stand (ik_body.h Stance: wider than the rest pose's, behind the hips),
-    // the knees a little bent (the hips kStandingKneeDrop lower than the rest pose's): a straight
-    // leg would not reach a foot that far from under its hip.
-    constexpr float kStandingKneeDrop = 0.015f;
-    const Vec rest_hips = sk.offsets[kHips] - Vec(0.f, kStandingKneeDrop * s, 0.f);
-    const Stance stance;
+    // people_stance: the feet as people stand (ik_body.h Stance), the knees a little bent.
+    const Vec rest_hips = sk.offsets[kHips] - Vec(0.f, prm.people_stance ? kStandingKneeDrop * s : 0.f, 0.f);
+    const Stance stance = prm.people_stance ? Stance{} : Stance{0.f, 0.f};
     const Vec ankle[2] = {rest_positions(sk)[kLeftFoot] + stance.offset(0, s), rest_positions(sk)[kRightFoot] + stance.offset(1, s)};
     for (int f = 0; f < frames; ++f) {
         const double t = f / prm.fps - prm.rest_seconds;

@@ -36,8 +36,16 @@ struct MotionParams {
     double hold_seconds = 0.6;  // at the key pose
     float body_scale = 1.f;     // skeleton = default_skeleton().scaled(body_scale)
     unsigned seed = 0;          // small per-clip variation of the key pose (0: none)
+    // Stand as people stand (the standing-direct clips) rather than in the rest pose, feet under the
+    // hips (the paper's classes as the seated-intent model was trained and measured on them).
+    bool people_stance = false;
 };
 
+// With MotionParams::people_stance the generated people stand as the people of the mocap data do:
+// the feet at ik_body.h's Stance from under the hips, the knees a little bent, the hips
+// kStandingKneeDrop (x body_scale) lower than the rest pose's (a straight leg would not reach a
+// foot that far from under its hip), so the head stands that much lower too.
+inline constexpr float kStandingKneeDrop = 0.015f;
 MotionClip generate_motion(MotionClass c, const MotionParams& params = {});
 // Amplitude in [0.75, 1.25], tempo in [0.8, 1.25], hold in [0.3, 0.9] s, a fresh seed.
 MotionParams random_motion_params(std::mt19937& rng, double fps);

@@ -141,7 +141,9 @@ std::vector<DatasetClip> make_still_stance_dataset(const BuiltinDatasetOptions& 
     for (const OperatorStyle* op : ops)
         for (MotionClass mc : paper_motion_classes())
             for (int k = 0; k < o.clips_per_class; ++k) {
-                const MotionClip moving = generate_motion(mc, random_motion_params(rng, o.fps));
+                MotionParams mp = random_motion_params(rng, o.fps);
+                mp.people_stance = true;  // standing-direct
+                const MotionClip moving = generate_motion(mc, mp);
                 DatasetClip c = still_clip(still_stance_clip(moving, 0, moving), *op, unsigned(rng()));
                 c.label = std::string("still_") + motion_label(mc);
                 c.name = op->id + "_still_" + motion_label(mc) + "_" + std::to_string(k);

@@ -134,10 +134,15 @@ std::vector<Target> arm_swapped_targets(const std::vector<Target>& pieces, const
 
 std::vector<Target> builtin_targets(const SynthOptions& opt, std::mt19937& rng) {
     std::vector<Target> builtins;
+    // A target serves every mode: people's stance where it is standing-direct data.
+    const bool direct = std::find(opt.modes.begin(), opt.modes.end(), OperatorMode::kDirect) != opt.modes.end();
     for (MotionClass mc : opt.classes)
-        for (int k = 0; k < opt.builtin; ++k)
+        for (int k = 0; k < opt.builtin; ++k) {
+            MotionParams mp = random_motion_params(rng, opt.fps);
+            mp.people_stance = direct;
             builtins.push_back({std::string("builtin_") + motion_label(mc) + "_" + std::to_string(k), motion_label(mc),
-                                generate_motion(mc, random_motion_params(rng, opt.fps))});
+                                generate_motion(mc, mp)});
+        }
     return builtins;
 }
 

@@ -55,17 +55,23 @@ TEST(StillStance, StandingFrameIsAStillUprightFrameAndNoneInAWalk) {
     EXPECT_EQ(standing_frame(walk), -1);
 }
 
-// stance_of measures where the ankles stand from under the hips; the built-in motions stand as the
-// people of the mocap data do (ik_body.h Stance), a clip with its legs turned out stands wider.
+// stance_of measures where the ankles stand from under the hips: 0 for the rest pose's stance,
+// ik_body.h's Stance for the built-in motions with people_stance, more for legs turned out.
 TEST(StillStance, StanceOfMeasuresTheAnklesFromUnderTheHips) {
-    const std::optional<Stance> built_in = stance_of(generate_motion(MotionClass::kRaiseBothHands, {}));
+    const std::optional<Stance> rest = stance_of(generate_motion(MotionClass::kRaiseBothHands, {}));
+    ASSERT_TRUE(rest.has_value());
+    EXPECT_NEAR(rest->out_m, 0.f, 0.002f);
+    EXPECT_NEAR(rest->back_m, 0.f, 0.002f);
+    MotionParams mp;
+    mp.people_stance = true;
+    const std::optional<Stance> built_in = stance_of(generate_motion(MotionClass::kRaiseBothHands, mp));
     ASSERT_TRUE(built_in.has_value());
     const Stance people;
     EXPECT_NEAR(built_in->out_m, people.out_m, 0.003f);
     EXPECT_NEAR(built_in->back_m, people.back_m, 0.003f);
     const std::optional<Stance> wide = stance_of(wide_stance_clip());
     ASSERT_TRUE(wide.has_value());
-    EXPECT_GT(wide->out_m, built_in->out_m + 0.05f);
+    EXPECT_GT(wide->out_m, 0.05f);
     MotionClip walk = generate_motion(MotionClass::kRaiseBothHands, {});
     for (int i = 0; i < walk.num_frames(); ++i) walk.root[size_t(i)].z() -= 0.5f * float(i / walk.fps);
     EXPECT_FALSE(stance_of(walk).has_value());

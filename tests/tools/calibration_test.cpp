@@ -125,6 +125,12 @@ TEST(Calibration, SimulatedOperatorStandingBeforeAMotion) {
         const Recording rec = simulate_operator(clip, style, OperatorMode::kDirect);
         const CalibrationResult r = calibrate_height(rec, "sim.csv");
         EXPECT_NEAR(r.user_height_m, h, 0.01) << h;
+        // A person standing as people do (the knees a little bent, the head kStandingKneeDrop
+        // below the rest pose's): the headset measures that standing height.
+        mp.people_stance = true;
+        const Recording bent = simulate_operator(generate_motion(MotionClass::kRaiseBothHands, mp), style, OperatorMode::kDirect);
+        const float standing = h * (1.f - kStandingKneeDrop / rest_positions(default_skeleton())[kHead].y());
+        EXPECT_NEAR(calibrate_height(bent, "sim.csv").user_height_m, standing, 0.01) << h;
     }
 }
 
