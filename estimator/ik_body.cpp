@@ -119,10 +119,7 @@ IkBody::IkBody(const Skeleton& skeleton, float scale, IkBodyOptions options)
     forearm_rest_[0] = Quaternionf(Eigen::AngleAxisf(-kBend, Vector3f::UnitY()));
     forearm_rest_[1] = Quaternionf(Eigen::AngleAxisf(kBend, Vector3f::UnitY()));
     const std::vector<Vector3f> rest = rest_positions(skeleton_);
-    for (int k = 0; k < 2; ++k) {
-        ankle_rest_y_[k] = rest[size_t(fit_.foot[k])].y();
-        stance_[k] = opt_.stance.offset(k, scale_);
-    }
+    for (int k = 0; k < 2; ++k) ankle_rest_y_[k] = rest[size_t(fit_.foot[k])].y();
     reset();
 }
 
@@ -186,7 +183,7 @@ void IkBody::solve(const TrackingSample& s, float dt, BodyFrame* out) {
     if (lead.norm() > max_lead) lead *= max_lead / lead.norm();
     for (int k = 0; k < 2; ++k) {
         const Vector3f hip = out->positions[size_t(fit_.up_leg[k])];
-        const Vector3f under = Vector3f(hip.x(), ankle_rest_y_[k], hip.z()) + body_yaw * stance_[k];
+        const Vector3f under = Vector3f(hip.x(), ankle_rest_y_[k], hip.z()) + body_yaw * opt_.stance.offset(k, scale_);
         rest[k] = under + lead;
         if (!started_) {
             feet_[k].p = under;

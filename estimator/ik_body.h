@@ -101,7 +101,6 @@ private:
     std::array<Eigen::Quaternionf, kMaxBodyJoints> local_;
     std::array<Eigen::Quaternionf, 2> arm_rest_, forearm_rest_;
     float ankle_rest_y_[2] = {0.f, 0.f};
-    Eigen::Vector3f stance_[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
     bool started_ = false;
     float heading_ = 0.f;
     Eigen::Vector3f last_head_ = Eigen::Vector3f::Zero();

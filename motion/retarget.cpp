@@ -235,7 +235,7 @@ float floor_lift(const MotionClip& clip) {
     std::array<Quat, kNumAvatarJoints> ori;
     std::vector<float> low(static_cast<size_t>(frames));
     for (int f = 0; f < frames; ++f) {
-        forward_kinematics(clip.skeleton, clip.frame_rotations(f), clip.root[size_t(f)], pos.data(), ori.data());
+        clip_pose(clip, f, pos.data(), ori.data());
         low[size_t(f)] = std::min(pos[kLeftToeBase].y(), pos[kRightToeBase].y());
     }
     const size_t at = size_t(kFloorPercentile * float(frames - 1));

@@ -52,9 +52,9 @@ struct RetargetOptions {
 
 // How far `clip` must be raised (negative: lowered) for its feet to stand on the floor y = 0: the
 // avatar's rest toe-base height minus the kFloorPercentile-th percentile over the frames of the
-// lower toe base. A source's own floor is not the avatar's: the rigs of shared/data/mocap put the
-// retargeted toes 7-18 cm below the floor (cmu/) to 5-8 cm above it (cmu_amc2bvh/, HDM05), which
-// the tracked head (the headset's height above the floor) cannot tell from a crouch.
+// lower toe base. A source's own floor is not the avatar's (docs/data.md, step 6; `intentbody bvh
+// check` prints each rig's mean lift), and the tracked head (the headset's height above the floor)
+// cannot tell that from a crouch.
 inline constexpr float kFloorPercentile = 0.05f;
 float floor_lift(const MotionClip& clip);
 
