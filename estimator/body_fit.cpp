@@ -236,60 +236,68 @@ void FootLock::apply(const FitJoints& j, float scale, float dt, BodyFrame* body)
     }
 }
 
-void OneEuro::configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {
+void OneEuroChannels::configure(float min_cutoff_hz, float beta, float d_cutoff_hz) {
     min_cutoff_ = min_cutoff_hz;
     beta_ = beta;
     d_cutoff_ = d_cutoff_hz;
     started_ = false;
 }
 
-float OneEuro::filter(float x, float dt) {
-    auto alpha = [dt](float cutoff) {
-        const float tau = 1.f / (2.f * std::numbers::pi_v<float> * cutoff);
-        return 1.f / (1.f + tau / dt);
-    };
+void OneEuroChannels::filter(float* x, int n, float dt) {
+    n = std::clamp(n, 0, kMaxChannels);
     if (!started_ || !(dt > 0.f)) {
         started_ = true;
-        x_ = x;
-        dx_ = 0.f;
-        return x;
+        std::copy(x, x + n, x_.begin());
+        std::fill(dx_.begin(), dx_.begin() + n, 0.f);
+        return;
     }
-    const float dx = (x - x_) / dt;
-    dx_ += alpha(d_cutoff_) * (dx - dx_);
-    x_ += alpha(min_cutoff_ + beta_ * std::fabs(dx_)) * (x - x_);
-    return x_;
+    // The smoothing factor of a cutoff c: 1 / (1 + tau / dt) with tau = 1 / (2 pi c), i.e.
+    // w c / (w c + 1) with w = 2 pi dt.
+    const float w = 2.f * std::numbers::pi_v<float> * dt, inv_dt = 1.f / dt;
+    const float a_d = w * d_cutoff_ / (w * d_cutoff_ + 1.f);
+    float* xs = x_.data();
+    float* dxs = dx_.data();
+    for (int i = 0; i < n; ++i) {
+        const float dx = dxs[i] + a_d * ((x[i] - xs[i]) * inv_dt - dxs[i]);
+        const float wc = w * (min_cutoff_ + beta_ * std::fabs(dx));
+        dxs[i] = dx;
+        xs[i] += wc / (wc + 1.f) * (x[i] - xs[i]);
+        x[i] = xs[i];
+    }
 }
 
 BodySmoother::BodySmoother(float strength) : enabled_(strength > 0.f) {
     const float min_cutoff = 24.f * std::pow(0.05f, std::min(strength, 1.f));
     for (int k = 0; k < kStages; ++k) {
-        for (auto& f : p_[size_t(k)]) f.configure(min_cutoff, 0.5f, 1.f);
-        for (auto& f : q_[size_t(k)]) f.configure(min_cutoff, 0.5f, 1.f);
+        p_[size_t(k)].configure(min_cutoff, 0.5f, 1.f);
+        q_[size_t(k)].configure(min_cutoff, 0.5f, 1.f);
     }
 }
 
 void BodySmoother::reset() {
     for (int k = 0; k < kStages; ++k) {
-        for (auto& f : p_[size_t(k)]) f.reset();
-        for (auto& f : q_[size_t(k)]) f.reset();
+        p_[size_t(k)].reset();
+        q_[size_t(k)].reset();
     }
     have_prev_ = false;
 }
 
 void BodySmoother::apply(BodyFrame* body, float dt) {
     if (!enabled_) return;
-    for (int j = 0; j < body->joint_count; ++j) {
-        const size_t J = size_t(j);
-        Vector3f& p = body->positions[J];
-        for (auto& stage : p_)
-            for (int c = 0; c < 3; ++c) p[c] = stage[3 * J + size_t(c)].filter(p[c], dt);
-        Quaternionf q = body->orientations[J];
-        if (have_prev_ && q.dot(prev_q_[J]) < 0.f) q.coeffs() = -q.coeffs();
-        for (auto& stage : q_)
-            for (int c = 0; c < 4; ++c) q.coeffs()[c] = stage[4 * J + size_t(c)].filter(q.coeffs()[c], dt);
+    const int J = std::clamp(body->joint_count, 0, kMaxBodyJoints);
+    // Positions and orientations are contiguous floats (Vector3f: x y z, Quaternionf: x y z w).
+    static_assert(sizeof(Vector3f) == 3 * sizeof(float) && sizeof(Quaternionf) == 4 * sizeof(float));
+    for (int j = 0; have_prev_ && j < J; ++j) {
+        Quaternionf& q = body->orientations[size_t(j)];
+        if (q.dot(prev_q_[size_t(j)]) < 0.f) q.coeffs() = -q.coeffs();
+    }
+    for (auto& stage : p_) stage.filter(body->positions[0].data(), 3 * J, dt);
+    for (auto& stage : q_) stage.filter(body->orientations[0].coeffs().data(), 4 * J, dt);
+    for (int j = 0; j < J; ++j) {
+        Quaternionf& q = body->orientations[size_t(j)];
         const float n = q.norm();
         q = n > 1e-6f ? Quaternionf(q.coeffs() / n) : Quaternionf::Identity();
-        body->orientations[J] = prev_q_[J] = q;
+        prev_q_[size_t(j)] = q;
     }
     have_prev_ = true;
 }

@@ -113,18 +113,23 @@ private:
 // 0.15 cm, so that mode keeps the defaults.
 inline constexpr FootLock::Options kSeatedFootLock{0.05f, 0.4f, 0.2f, 0.3f};
 
-// One-Euro filter (Casiez et al. 2012) on one scalar: a low-pass whose cutoff rises with the
-// signal's speed, so slow motion is smoothed and fast motion is not lagged.
-class OneEuro {
+// One-Euro filter (Casiez et al. 2012) on up to kMaxChannels scalars that share their parameters
+// and time step (a body's coordinates): per channel a low-pass whose cutoff rises with that
+// channel's speed, so slow motion is smoothed and fast motion is not lagged. Laid out channel by
+// channel in arrays so the loop runs in vector registers (docs/performance.md).
+class OneEuroChannels {
 public:
+    static constexpr int kMaxChannels = 4 * kMaxBodyJoints;
     void configure(float min_cutoff_hz, float beta, float d_cutoff_hz);
     void reset() { started_ = false; }
-    float filter(float x, float dt);
+    // Filters x[0, n) in place; n at most kMaxChannels and the same from one reset to the next.
+    // The first call after a reset (or a dt that is not positive) passes x through and starts there.
+    void filter(float* x, int n, float dt);
 
 private:
     float min_cutoff_ = 1.f, beta_ = 0.f, d_cutoff_ = 1.f;
     bool started_ = false;
-    float x_ = 0.f, dx_ = 0.f;
+    std::array<float, kMaxChannels> x_{}, dx_{};
 };
 
 // One-Euro on a whole body, two stages in a row: 3 channels per joint position, 4 per orientation
@@ -142,8 +147,7 @@ public:
 private:
     bool enabled_ = false;
     static constexpr int kStages = 2;
-    std::array<std::array<OneEuro, 3 * kMaxBodyJoints>, kStages> p_;
-    std::array<std::array<OneEuro, 4 * kMaxBodyJoints>, kStages> q_;
+    std::array<OneEuroChannels, kStages> p_, q_;
     std::array<Eigen::Quaternionf, kMaxBodyJoints> prev_q_;
     bool have_prev_ = false;
 };

@@ -228,6 +228,51 @@ TEST(BodyFit, ReachHandsTurnsTheElbowToTheSideTheControllerImplies) {
     for (int k = 0; k < kNumAvatarJoints; ++k) EXPECT_TRUE(g.positions[size_t(k)].allFinite());
 }
 
+// The channel bank is the One-Euro filter of Casiez et al. (2012) on every channel: each channel
+// as the paper's scalar filter (written out here) has it, whatever the other channels do.
+TEST(BodyFit, OneEuroChannelsIsTheOneEuroFilterOnEachChannel) {
+    struct Scalar {  // the paper's filter: alpha = 1 / (1 + tau / dt), tau = 1 / (2 pi cutoff)
+        float min_cutoff, beta, d_cutoff;
+        bool started = false;
+        float x = 0.f, dx = 0.f;
+        float filter(float v, float dt) {
+            auto alpha = [dt](float cutoff) { return 1.f / (1.f + 1.f / (2.f * 3.14159265f * cutoff) / dt); };
+            if (!started) {
+                started = true;
+                x = v;
+                return v;
+            }
+            dx += alpha(d_cutoff) * ((v - x) / dt - dx);
+            x += alpha(min_cutoff + beta * std::fabs(dx)) * (v - x);
+            return x;
+        }
+    };
+    constexpr int n = 7;  // not a multiple of any vector width
+    OneEuroChannels bank;
+    bank.configure(2.f, 0.7f, 1.f);
+    std::array<Scalar, n> ref;
+    ref.fill(Scalar{2.f, 0.7f, 1.f});
+    std::mt19937 rng(5);
+    std::normal_distribution<float> noise(0.f, 0.01f);
+    float worst = 0.f;
+    for (int k = 0; k < 200; ++k) {
+        const float dt = k % 3 ? 1.f / 30.f : 1.f / 90.f, t = float(k) / 30.f;
+        std::array<float, n> x;
+        for (int c = 0; c < n; ++c) x[size_t(c)] = float(c) * std::sin(float(c + 1) * t) + (c % 2 ? noise(rng) : 0.f);
+        std::array<float, n> expected;
+        for (int c = 0; c < n; ++c) expected[size_t(c)] = ref[size_t(c)].filter(x[size_t(c)], dt);
+        bank.filter(x.data(), n, dt);
+        for (int c = 0; c < n; ++c) worst = std::max(worst, std::fabs(x[size_t(c)] - expected[size_t(c)]));
+    }
+    EXPECT_LT(worst, 1e-5f);
+    // After a reset the bank starts again at its input.
+    bank.reset();
+    std::array<float, n> x;
+    x.fill(3.f);
+    bank.filter(x.data(), n, 1.f / 30.f);
+    for (float v : x) EXPECT_EQ(v, 3.f);
+}
+
 TEST(BodyFit, SmootherCutsNoiseAndHoldsStillBodies) {
     std::array<Quaternionf, kNumAvatarJoints> local;
     local.fill(Quaternionf::Identity());
