@@ -47,9 +47,12 @@ struct LayerStep {
     float* h_new;         // [padded] out
 };
 using StepFn = void (*)(const LayerStep&);
+// The readout y[r] = sum_k w[r * cols + k] h[k] for r < rows (w row-major, fp32, any alignment).
+using ReadoutFn = void (*)(const float* w, const float* h, int rows, int cols, float* y);
 
 struct KernelSet {
     StepFn f32, bf16, int8;
+    ReadoutFn readout;
     int panel_units;   // kPanelUnits, or kBlock where one panel's accumulators fill the registers
     bool paired_int8;  // int8 panels in pair layout (VNNI), the input part padded to even
 };

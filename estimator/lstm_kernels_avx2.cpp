@@ -131,10 +131,29 @@ IB_AVX2 void step_int8_paired(const LayerStep& s) {
     }
 }
 
+// One row at a time, two accumulators of 8 lanes, the columns past the last 16 one by one.
+IB_AVX2 void readout(const float* w, const float* h, int rows, int cols, float* y) {
+    const int vec = cols / 16 * 16;
+    for (int r = 0; r < rows; ++r, w += cols) {
+        __m256 a0 = _mm256_setzero_ps(), a1 = _mm256_setzero_ps();
+        for (int k = 0; k < vec; k += 16) {
+            a0 = _mm256_fmadd_ps(_mm256_loadu_ps(w + k), _mm256_loadu_ps(h + k), a0);
+            a1 = _mm256_fmadd_ps(_mm256_loadu_ps(w + k + 8), _mm256_loadu_ps(h + k + 8), a1);
+        }
+        const __m256 a = _mm256_add_ps(a0, a1);
+        __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(a), _mm256_extractf128_ps(a, 1));
+        s4 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+        s4 = _mm_add_ss(s4, _mm_shuffle_ps(s4, s4, 1));
+        float sum = _mm_cvtss_f32(s4);
+        for (int k = vec; k < cols; ++k) sum += w[k] * h[k];
+        y[r] = sum;
+    }
+}
+
 }  // namespace
 
 const KernelSet& avx2_kernels() {
-    static const KernelSet k{step<float>, step<uint16_t>, step_int8_paired, kBlock, true};
+    static const KernelSet k{step<float>, step<uint16_t>, step_int8_paired, readout, kBlock, true};
     return k;
 }
 

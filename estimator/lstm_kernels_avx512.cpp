@@ -146,15 +146,27 @@ IB_AVX512_VNNI void step_int8_paired(const LayerStep& s) {
     }
 }
 
+// One row at a time, 16 lanes, the last columns under a mask.
+IB_AVX512 void readout(const float* w, const float* h, int rows, int cols, float* y) {
+    const int vec = cols / 16 * 16;
+    const __mmask16 tail = __mmask16((1u << (cols - vec)) - 1u);
+    for (int r = 0; r < rows; ++r, w += cols) {
+        __m512 a = _mm512_setzero_ps();
+        for (int k = 0; k < vec; k += 16) a = _mm512_fmadd_ps(_mm512_loadu_ps(w + k), _mm512_loadu_ps(h + k), a);
+        if (tail) a = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(tail, w + vec), _mm512_maskz_loadu_ps(tail, h + vec), a);
+        y[r] = _mm512_reduce_add_ps(a);
+    }
+}
+
 }  // namespace
 
 const KernelSet& avx512_kernels() {
-    static const KernelSet k{step<float>, step<uint16_t>, step<int8_t>, kPanelUnits, false};
+    static const KernelSet k{step<float>, step<uint16_t>, step<int8_t>, readout, kPanelUnits, false};
     return k;
 }
 
 const KernelSet& avx512_vnni_kernels() {
-    static const KernelSet k{step<float>, step<uint16_t>, step_int8_paired, kPanelUnits, true};
+    static const KernelSet k{step<float>, step<uint16_t>, step_int8_paired, readout, kPanelUnits, true};
     return k;
 }
 

@@ -44,10 +44,18 @@ void step(const LayerStep& s) {
     }
 }
 
+void readout(const float* w, const float* h, int rows, int cols, float* y) {
+    for (int r = 0; r < rows; ++r, w += cols) {
+        float sum = 0.f;
+        for (int k = 0; k < cols; ++k) sum += w[k] * h[k];
+        y[r] = sum;
+    }
+}
+
 }  // namespace
 
 const KernelSet& generic_kernels() {
-    static const KernelSet k{step<float>, step<uint16_t>, step<int8_t>, kPanelUnits, false};
+    static const KernelSet k{step<float>, step<uint16_t>, step<int8_t>, readout, kPanelUnits, false};
     return k;
 }
 

@@ -49,6 +49,7 @@ LstmNetwork::LstmNetwork(const NetworkWeights& nw, WeightStorage storage, Kernel
     : storage_(storage), kernels_(resolve_kernels(kernels)) {
     const kernels::KernelSet& ks = kernels::kernel_set(kernels_);
     step_ = storage == WeightStorage::kFloat32 ? ks.f32 : storage == WeightStorage::kBFloat16 ? ks.bf16 : ks.int8;
+    readout_ = ks.readout;
     if (nw.lstm.empty()) throw std::invalid_argument("lstm: expected at least one layer, found 0");
     in_ = nw.input_size();
     int layer_in = in_;
@@ -210,8 +211,8 @@ void LstmNetwork::step(const float* in, float* out) {
         if (l + 1 < layers_.size()) std::memcpy(layers_[l + 1].xh.data(), L.h_new.data(), sizeof(float) * size_t(L.hidden));
     }
     const Layer& last = layers_.back();
+    readout_(fc_w_.data(), last.h_new.data(), out_, hidden_, out);
     Eigen::Map<Eigen::VectorXf> y(out, out_);
-    y.noalias() = fc_w_ * Eigen::Map<const Eigen::VectorXf>(last.h_new.data(), hidden_);
     y = (y + fc_b_).cwiseProduct(out_std_) + out_mean_;
 }
 

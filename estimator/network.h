@@ -23,6 +23,7 @@
 namespace intentbody {
 namespace kernels {
 struct LayerStep;
+using ReadoutFn = void (*)(const float* w, const float* h, int rows, int cols, float* y);  // lstm_kernels.h
 }
 
 enum class WeightStorage { kFloat32, kBFloat16, kInt8 };
@@ -109,6 +110,7 @@ private:
     WeightStorage storage_;
     KernelLevel kernels_;
     void (*step_)(const kernels::LayerStep&) = nullptr;  // the kernel of kernels_ for storage_
+    kernels::ReadoutFn readout_ = nullptr;               // the readout of kernels_
     std::vector<Layer> layers_;
     Eigen::VectorXf in_mean_, in_inv_std_, out_mean_, out_std_;
     MatrixRM fc_w_;  // [out, H]
