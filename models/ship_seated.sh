@@ -7,9 +7,10 @@
 # Usage: models/ship_seated.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]; then copy
 # OUT_DIR/seated-intent.safetensors to models/. DATA_DIR from: intentbody synth --out DATA_DIR
 #   --mode seated --builtin 30 --in-place 0.5 --operators C1-C24,H1-H6,W1-W6,S1-S3
-# (only the creators' clips train). A step whose output exists is not run again. The shipped model
-# was made before retargeting put every clip on the floor; on today's data this recipe gives 2.57 /
-# 2.52 cm on the classes instead of 2.47 / 2.38 (docs/results.md, "People's stance"), not shipped.
+# (only the creators' clips train). A step whose output exists is not run again. Both configs take
+# the controllers' orientations as input (paper30+ori); the shipped model is this script on data
+# made with every clip on the floor (docs/results.md, "The controllers' orientations as seated
+# input, on the floor").
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${1:-build}/tools/intentbody
