@@ -30,7 +30,7 @@ inline constexpr float kDefaultUserHeightM = 1.70f;
 // intent body is smoothed more than the standing one, whose hands are on the controllers and whose
 // head is on the headset (docs/results.md, "Seated smoothing").
 inline constexpr float kModeSmoothing = -1.f;
-inline constexpr float kSeatedSmoothing = 0.65f, kStandingSmoothing = 0.5f;
+inline constexpr float kSeatedSmoothing = 0.7f, kStandingSmoothing = 0.5f;
 
 struct EstimatorOptions {
     float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion

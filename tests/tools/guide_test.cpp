@@ -144,8 +144,9 @@ TEST(Guide, SessionClipsTakeTheSamplesSentDuringEachMotionOnTheRuntimesClock) {
     }
 }
 
-// The command as a user meets it: the page is served, a simulated seated user (operator W1, whose
-// style is far from the creators') sends head and hands as the layer's live view does while
+// The command as a user meets it: the page is served, a simulated seated user (operator W2, whose
+// style is far from the creators' and whom the shipped model serves worst: 6.5 cm on the classes,
+// docs/results.md) sends head and hands as the layer's live view does while
 // expressing each motion as it is shown, the session is kept and the model adapted to them.
 TEST(CalibrateGuide, RecordsTheUsersExpressionFromTheStreamKeepsItAndAdapts) {
     const std::string dir = ts::make_temp_dir("calibrate-guide");
@@ -163,9 +164,9 @@ TEST(CalibrateGuide, RecordsTheUsersExpressionFromTheStreamKeepsItAndAdapts) {
     o.lead_in_s = o.countdown_s = 0.5;
     const guide::GuidePlan plan = guide::make_plan(o);
     const int shown = int(plan.clips.size());
-    const OperatorStyle* w1 = find_operator("W1");
-    ASSERT_NE(w1, nullptr);
-    const Recording user = user_expressing(plan, *w1, 72.0);
+    const OperatorStyle* w2 = find_operator("W2");
+    ASSERT_NE(w2, nullptr);
+    const Recording user = user_expressing(plan, *w2, 72.0);
     // The page, once the command serves it.
     std::string page;
     for (int i = 0; i < 100 && page.empty(); ++i) {
