@@ -266,11 +266,11 @@ void OneEuroChannels::filter(float* x, int n, float dt) {
     }
 }
 
-BodySmoother::BodySmoother(float strength) : enabled_(strength > 0.f) {
+BodySmoother::BodySmoother(float strength, float beta) : enabled_(strength > 0.f) {
     const float min_cutoff = 24.f * std::pow(0.05f, std::min(strength, 1.f));
     for (int k = 0; k < kStages; ++k) {
-        p_[size_t(k)].configure(min_cutoff, 0.5f, 1.f);
-        q_[size_t(k)].configure(min_cutoff, 0.5f, 1.f);
+        p_[size_t(k)].configure(min_cutoff, beta, 1.f);
+        q_[size_t(k)].configure(min_cutoff, beta, 1.f);
     }
 }
 

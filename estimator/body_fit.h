@@ -134,12 +134,15 @@ private:
 
 // One-Euro on a whole body, two stages in a row: 3 channels per joint position, 4 per orientation
 // (sign-aligned to the previous output, renormalised). Strength s in (0, 1] maps to each stage's
-// minimum cutoff 24 Hz * 0.05^s (s = 0.5: 5.4 Hz, s = 1: 1.2 Hz), speed coefficient beta = 0.5
-// (per m/s); s <= 0: off. Two stages at three times the cutoff of one lag the motion less and damp
-// frame-to-frame noise more (it falls off as frequency squared): docs/results.md, "Smoothing".
+// minimum cutoff 24 Hz * 0.05^s (s = 0.5: 5.4 Hz, s = 1: 1.2 Hz); the cutoff rises by `beta` Hz
+// per m/s (per unit/s of a quaternion coefficient) of the channel's speed; s <= 0: off. Two stages
+// at three times the cutoff of one lag the motion less and damp frame-to-frame noise more (it falls
+// off as frequency squared): docs/results.md, "Smoothing". Each mode has its own s and beta
+// (estimator.h kSeatedSmoothing).
+inline constexpr float kSmoothingBeta = 0.5f;
 class BodySmoother {
 public:
-    explicit BodySmoother(float strength = 0.f);
+    explicit BodySmoother(float strength = 0.f, float beta = kSmoothingBeta);
     bool enabled() const { return enabled_; }
     void reset();
     void apply(BodyFrame* body, float dt);

@@ -58,7 +58,7 @@ Estimator::Estimator(Model model, EstimatorOptions options)
       pose_out_(size_t(pose_net_.output_size())),
       root_out_(size_t(kRootDims)),
       fit_(skeleton_),
-      smoother_(smoothing_for(options)),
+      smoother_(smoothing_for(options), options.seated ? kSeatedSmoothingBeta : kStandingSmoothingBeta),
       foot_lock_(options.seated ? kSeatedFootLock : FootLock::Options{}),
       height_(model_.skeleton) {
     foot_plant_.configure(skeleton_, fit_);

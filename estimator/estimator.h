@@ -28,9 +28,12 @@ inline constexpr float kDefaultUserHeightM = 1.70f;
 
 // Output smoothing by mode (EstimatorOptions::smoothing = kModeSmoothing, the default): the seated
 // intent body is smoothed more than the standing one, whose hands are on the controllers and whose
-// head is on the headset (docs/results.md, "Seated smoothing").
+// head is on the headset (docs/results.md, "Seated smoothing"). The seated smoother's cutoff also
+// rises faster with speed (kSeatedSmoothingBeta; body_fit.h BodySmoother), so a moving body lags
+// less while a still one is smoothed more ("The seated smoother's speed coefficient").
 inline constexpr float kModeSmoothing = -1.f;
-inline constexpr float kSeatedSmoothing = 0.7f, kStandingSmoothing = 0.5f;
+inline constexpr float kSeatedSmoothing = 0.9f, kStandingSmoothing = 0.5f;
+inline constexpr float kSeatedSmoothingBeta = 4.f, kStandingSmoothingBeta = kSmoothingBeta;
 
 struct EstimatorOptions {
     float user_height_m = 0.f;  // 0: use the model's skeleton as is; else scale skeleton and root motion

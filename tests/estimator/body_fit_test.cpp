@@ -4,6 +4,7 @@
 #include <random>
 
 #include "estimator/body_fit.h"
+#include "estimator/estimator.h"
 #include "estimator/rotation.h"
 
 using namespace intentbody;
@@ -307,6 +308,45 @@ TEST(BodyFit, SmootherCutsNoiseAndHoldsStillBodies) {
         EXPECT_LT(f.orientations[size_t(j)].angularDistance(still.orientations[size_t(j)]), 1e-4f);
     }
     EXPECT_FALSE(BodySmoother(0.f).enabled());
+}
+
+// The speed coefficient: a hand moving at 1 m/s lags behind by less with the seated beta than with
+// the standing one at the same strength, and a hand that only trembles (3 mm at 7 Hz, too fast for
+// the 1 Hz speed estimate to count as motion) is damped about as much by both.
+TEST(BodyFit, SmootherBetaLagsAMovingHandLessAndStillDampsTremor) {
+    std::array<Quaternionf, kNumAvatarJoints> local;
+    local.fill(Quaternionf::Identity());
+    const BodyFrame still = body_from(local);
+    const float dt = 1.f / 30.f;
+    auto lag = [&](float beta) {  // metres behind a 1 m/s sweep after one second
+        BodySmoother sm(kSeatedSmoothing, beta);
+        float behind = 0.f;
+        for (int k = 0; k <= 30; ++k) {
+            BodyFrame f = still;
+            f.positions[kLeftHand].x() += 1.f * dt * k;
+            const float want = f.positions[kLeftHand].x();
+            sm.apply(&f, dt);
+            behind = want - f.positions[kLeftHand].x();
+        }
+        return behind;
+    };
+    auto tremor = [&](float beta) {  // mean |x| of the smoothed tremor over the last two seconds
+        BodySmoother sm(kSeatedSmoothing, beta);
+        double sum = 0.0;
+        for (int k = 0; k < 120; ++k) {
+            BodyFrame f = still;
+            f.positions[kLeftHand].x() += 0.003f * std::sin(2.f * 3.14159265f * 7.f * dt * k);
+            sm.apply(&f, dt);
+            if (k >= 60) sum += std::abs(f.positions[kLeftHand].x() - still.positions[kLeftHand].x());
+        }
+        return sum / 60.0;
+    };
+    const float slow = lag(kStandingSmoothingBeta), fast = lag(kSeatedSmoothingBeta);
+    EXPECT_GT(slow, 0.05f);         // at 1.8 Hz, two stages: about 0.18 s behind
+    EXPECT_LT(fast, 0.6f * slow);   // the seated beta opens the cutoff as the hand moves
+    const double damped_slow = tremor(kStandingSmoothingBeta), damped_fast = tremor(kSeatedSmoothingBeta);
+    EXPECT_LT(damped_slow, 0.2 * 0.003 * 2 / 3.14159265);  // under a fifth of the raw tremor's mean |x|
+    EXPECT_LT(damped_fast, 1.5 * damped_slow + 1e-5);
 }
 
 // Seated intent's lock (kSeatedFootLock) holds a foot the estimate slides at 0.3 m/s, up to 20 cm
