@@ -342,7 +342,7 @@ TEST(BodyFit, SmootherBetaLagsAMovingHandLessAndStillDampsTremor) {
         return sum / 60.0;
     };
     const float slow = lag(kStandingSmoothingBeta), fast = lag(kSeatedSmoothingBeta);
-    EXPECT_GT(slow, 0.05f);         // at 1.8 Hz, two stages: about 0.18 s behind
+    EXPECT_GT(slow, 0.05f);         // 1.6 Hz at rest, two stages: about 0.1 s behind
     EXPECT_LT(fast, 0.6f * slow);   // the seated beta opens the cutoff as the hand moves
     const double damped_slow = tremor(kStandingSmoothingBeta), damped_fast = tremor(kSeatedSmoothingBeta);
     EXPECT_LT(damped_slow, 0.2 * 0.003 * 2 / 3.14159265);  // under a fifth of the raw tremor's mean |x|
