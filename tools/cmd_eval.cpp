@@ -38,8 +38,9 @@ const cli::Spec kSpec{
         cli::choice("--baseline", {"mean", "ik"},
                     "mean: the mean pose (the networks' outputs zeroed) with the same head and hand fitting; ik: the IK peer"),
         cli::text("--smoothing", "auto|S",
-                  "One-Euro smoothing of the output body, 0 = off, up to 1; auto: the mode's own, as the layer's\n"
-                  "default (0.7 seated intent, 0.5 standing direct)")
+                  strprintf("One-Euro smoothing of the output body, 0 = off, up to 1; auto: the mode's own, as the layer's\n"
+                            "default (%.2f seated intent, %.2f standing direct)",
+                            double(kSeatedSmoothing), double(kStandingSmoothing)))
             .fallback("auto"),
         cli::number("--head-follow", "SECONDS", 0, 1e6, "time constant of the body following the head, 0 = at once")
             .fallback(kLayerDefaults.head_follow_s),
